@@ -1,0 +1,18 @@
+//! LEGO bricks, colours and structures on a baseplate: the catalogue, the occupancy index,
+//! buildability and stability checks, and the plan formats (task JSON, LDraw, BrickGPT text).
+//!
+//! Conventions: plate frame in stud cells `(x, y)` with 1-based layers `z`, as in the authors'
+//! task JSON; metres elsewhere. A brick's short side `h` is at most its long side `w`; `ori = 0`
+//! runs the long side along y.
+
+mod brick;
+pub mod catalogue;
+mod colour;
+mod occupancy;
+mod structure;
+
+pub use brick::{Brick, Orientation, PressSide, StepMeta};
+pub use catalogue::BrickKind;
+pub use colour::Colour;
+pub use occupancy::Occupancy;
+pub use structure::{Plate, Structure};

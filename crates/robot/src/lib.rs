@@ -1,0 +1,1 @@
+//! The robot workcell (see issue 7).

@@ -1,0 +1,3 @@
+//! The `salfd` command line (subcommands arrive with the foundation issue).
+
+fn main() {}

@@ -1,0 +1,1 @@
+//! The digital twin (see issue 3).
