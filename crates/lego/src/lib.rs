@@ -5,9 +5,12 @@
 //! task JSON; metres elsewhere. A brick's short side `h` is at most its long side `w`; `ori = 0`
 //! runs the long side along y.
 
+pub mod atomic;
 mod brick;
+pub mod buildability;
 pub mod catalogue;
 mod colour;
+pub mod formats;
 mod occupancy;
 mod structure;
 

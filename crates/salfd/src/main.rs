@@ -1,3 +1,44 @@
-//! The `salfd` command line (subcommands arrive with the foundation issue).
+//! The `salfd` command line: a thin layer that parses arguments, shows progress and calls the
+//! library crates. Each subcommand lives in its own module under `cmd/`.
+//!
+//! Exit codes: 0 success, 1 a check failed (the plan is not buildable, …), 2 the input could not
+//! be read or the command could not run.
 
-fn main() {}
+mod cmd;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Simulation-aided learning from demonstration for robotic LEGO construction.
+#[derive(Parser)]
+#[command(name = "salfd", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check that a plan can be built top-down by one arm and taken apart in reverse.
+    Validate(cmd::validate::Args),
+    /// Summarise a plan: bricks by type and colour, extent, layers, buildability.
+    Info(cmd::info::Args),
+    /// Convert a plan between formats (task JSON, LDraw, BrickGPT text).
+    Convert(cmd::convert::Args),
+    /// Write the disassembly sequence of a plan, checked feasible.
+    Disassemble(cmd::disassemble::Args),
+}
+
+fn main() -> ExitCode {
+    let result = match Cli::parse().command {
+        Command::Validate(args) => cmd::validate::run(args),
+        Command::Info(args) => cmd::info::run(args),
+        Command::Convert(args) => cmd::convert::run(args),
+        Command::Disassemble(args) => cmd::disassemble::run(args),
+    };
+    result.unwrap_or_else(|err| {
+        eprintln!("error: {err:#}");
+        ExitCode::from(2)
+    })
+}

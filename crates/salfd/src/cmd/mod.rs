@@ -1,0 +1,7 @@
+//! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<ExitCode>`.
+
+pub mod convert;
+pub mod disassemble;
+pub mod info;
+mod plan_args;
+pub mod validate;
