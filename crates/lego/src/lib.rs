@@ -12,6 +12,7 @@ pub mod catalogue;
 mod colour;
 pub mod formats;
 mod occupancy;
+pub mod stability;
 mod structure;
 
 pub use brick::{Brick, Orientation, PressSide, StepMeta};

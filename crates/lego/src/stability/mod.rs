@@ -1,0 +1,213 @@
+//! Stability: can every brick be held in force equilibrium under gravity by its stud joints, in
+//! the finished structure and in every state of building it and taking it apart?
+//!
+//! The model is StableLego's (Liu et al., RA-L 2024), solved as a linear programme with the
+//! open-source interior-point solver Clarabel.
+//!
+//! # Model
+//! - **Bodies**: every brick is a rigid body of mass [`BrickKind::mass_kg`](crate::BrickKind)
+//!   under gravity `m·g` (g = 9.8 m/s²) at its centre; the baseplate is fixed.
+//! - **Stud joints**: where a brick's cell sits on a cell of the brick (or plate) one layer below,
+//!   the stud presses on the upper brick's cavity at 3 contact points for 2xN bricks and 4 for
+//!   1xN (the layout is documented at `model::contact_points`). Each point carries a vertical
+//!   force: a **pull** (tension: the knob holding the bricks together) of at most the knob
+//!   capacity **T = 0.98 N** per contact point, or a **push** (compression), unbounded — ABS in
+//!   compression is far stronger than any load a hand-built structure puts on it. The knobs also
+//!   carry a horizontal force between the two bodies, free in size and direction, acting at
+//!   their interface.
+//! - **Side contacts**: two bricks of one layer sharing a face can push on each other (not pull,
+//!   no friction), anywhere over the face's height (pushes at its bottom and top edges).
+//! - **Equilibrium**: per brick, forces along x, y and z and torques about the horizontal x and
+//!   y axes through its centre balance (StableLego's 3 forces and 2 torques; gravity has no
+//!   moment about the vertical, and the free horizontal knob forces can always balance one).
+//!
+//! # Programme and scores
+//! Forces are in units of T and lengths in stud pitches. The unknowns are the peak utilisation
+//! `t`, a utilisation `s_b` per brick, the vertical force `u_k` (pull positive) at every contact
+//! point, two horizontal forces per joined pair and two pushes per side contact. Each contact
+//! point is scored on the brick it holds from below — the upper brick of the joint, like
+//! StableLego's "pull on the brick's knobs" — and also on a brick with no joint underneath that
+//! hangs from it: `u_k ≤ s_b ≤ t`, `s_b ≥ 0`. The programme minimises `t + 10⁻⁴·mean(s_b)`: the
+//! least achievable peak pull over capacity, then the least overall. A brick's **score** is its
+//! `s_b` clipped to [0, 1]: 0 relaxed (its joints only push), 1 at capacity; above 1 it
+//! **breaks**. The state **stands** when the minimised peak is at most 1 (every brick is balanced
+//! by pulls within capacity) and falls otherwise.
+//!
+//! Bricks that no chain of stud joints links to the plate are **floating**: the state falls and
+//! they score 1, without a programme. The rest split into components (bricks joined by studs or
+//! side contacts), each an independent programme. Along a plan, a component whose bricks are
+//! unchanged from the previous step keeps its solution, so each step solves only the component
+//! the new brick joins.
+//!
+//! The published examples hold as tests (`tests/stability_examples.rs`): a 19-step 2x4
+//! staircase stands, 20 steps fall, 20 with a 1x2 prop under the second step stand; a
+//! cantilevered 1xN stick stands with two 1x4 end loads, falls with three, stands with three and
+//! a prop.
+
+mod colour;
+mod model;
+mod report;
+mod solve;
+
+use std::collections::HashMap;
+
+pub use colour::score_colour;
+pub use report::{Analysis, BrickStability, BrickStatus, SequenceAnalysis, Verdict};
+
+use crate::{Brick, Occupancy, Structure};
+use model::Contacts;
+use solve::{ComponentSolution, SolveFailure};
+
+/// Gravity, m/s² (StableLego's value).
+pub const STANDARD_GRAVITY: f64 = 9.8;
+
+/// The most a stud joint's contact point can pull, newtons (StableLego's T: 100 g-force).
+pub const KNOB_CAPACITY_N: f64 = 0.98;
+
+/// The solver found no answer for a group of bricks (it neither solved the programme nor proved
+/// it infeasible). Not expected for any valid structure; reported rather than guessed.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the force problem of the {} bricks of steps {} could not be solved: {status}", steps.len(), list(steps))]
+pub struct StabilityError {
+    /// The steps (1-based) of the bricks concerned.
+    pub steps: Vec<usize>,
+    /// What the solver reported.
+    pub status: String,
+}
+
+fn list(steps: &[usize]) -> String {
+    let shown: Vec<String> = steps.iter().take(8).map(usize::to_string).collect();
+    let more = if steps.len() > 8 { ", …" } else { "" };
+    format!("{}{more}", shown.join(", "))
+}
+
+/// The stability of the finished structure.
+pub fn analyse(structure: &Structure) -> Result<Analysis, StabilityError> {
+    let occupancy = Occupancy::of(structure);
+    analyse_state(&structure.bricks, &occupancy, &mut HashMap::new())
+}
+
+/// The stability of every state of the plan: after each assembly step, and so (in reverse) after
+/// each disassembly step.
+pub fn analyse_sequence(structure: &Structure) -> Result<SequenceAnalysis, StabilityError> {
+    let mut occupancy = Occupancy::new(structure.plate);
+    let mut solved = HashMap::new();
+    let mut states = Vec::with_capacity(structure.len());
+    for (k, brick) in structure.bricks.iter().enumerate() {
+        occupancy.fill(k, brick);
+        states.push(analyse_state(
+            &structure.bricks[..=k],
+            &occupancy,
+            &mut solved,
+        )?);
+    }
+    Ok(SequenceAnalysis { states })
+}
+
+/// Analyses the state made of `bricks`, which `occupancy` indexes. `solved` holds the solutions
+/// of components already solved, keyed by their bricks; on return it holds this state's.
+fn analyse_state(
+    bricks: &[Brick],
+    occupancy: &Occupancy,
+    solved: &mut HashMap<Vec<usize>, ComponentSolution>,
+) -> Result<Analysis, StabilityError> {
+    let contacts = Contacts::of(bricks, occupancy);
+    let grounded = contacts.grounded(bricks.len());
+    let components = contacts.components(&grounded);
+    let per_component = split(&contacts, &components, bricks.len());
+    let mut results = vec![BrickStability::FLOATING; bricks.len()];
+    let mut peak: f64 = 0.0;
+    let mut kept = HashMap::with_capacity(components.len());
+    for (members, contacts) in components.into_iter().zip(per_component) {
+        let solution = match solved.remove(&members) {
+            Some(solution) => solution,
+            None => solve::solve(bricks, &members, &contacts).map_err(|SolveFailure(status)| {
+                StabilityError {
+                    steps: members.iter().map(|i| i + 1).collect(),
+                    status: format!("{status:?}"),
+                }
+            })?,
+        };
+        peak = peak.max(solution.peak);
+        for (&i, &score) in members.iter().zip(&solution.scores) {
+            results[i] = BrickStability::loaded(score);
+        }
+        kept.insert(members, solution);
+    }
+    *solved = kept;
+    Ok(Analysis {
+        bricks: results,
+        peak_utilisation: peak,
+    })
+}
+
+/// The contacts of each component (floating bricks' contacts dropped).
+fn split(contacts: &Contacts, components: &[Vec<usize>], n: usize) -> Vec<Contacts> {
+    let mut component_of = vec![usize::MAX; n];
+    for (c, members) in components.iter().enumerate() {
+        for &i in members {
+            component_of[i] = c;
+        }
+    }
+    // A joint's lower brick is in its upper brick's component: stud joints link both ways.
+    let mut split = vec![Contacts::default(); components.len()];
+    for joint in &contacts.studs {
+        if let Some(part) = split.get_mut(component_of[joint.upper]) {
+            part.studs.push(*joint);
+        }
+    }
+    for side in &contacts.sides {
+        let (a, b) = (component_of[side.low], component_of[side.high]);
+        if a == b
+            && let Some(part) = split.get_mut(a)
+        {
+            part.sides.push(*side);
+        }
+    }
+    split
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BrickKind, Colour, Orientation, Plate};
+    use model::Support;
+
+    fn brick(kind: BrickKind, x: u32, y: u32, z: u32, ori: Orientation) -> Brick {
+        Brick::new(kind, Colour::Red, x, y, z, ori)
+    }
+
+    fn structure(bricks: Vec<Brick>) -> Structure {
+        Structure::new(Plate::STANDARD, bricks)
+    }
+
+    #[test]
+    fn joints_stay_within_their_component() {
+        let s = structure(vec![
+            brick(BrickKind::B2x4, 0, 0, 1, Orientation::AlongX),
+            brick(BrickKind::B2x4, 2, 0, 2, Orientation::AlongX),
+            brick(BrickKind::B2x2, 20, 20, 1, Orientation::AlongY),
+        ]);
+        let contacts = Contacts::of(&s.bricks, &Occupancy::of(&s));
+        let grounded = contacts.grounded(3);
+        let components = contacts.components(&grounded);
+        let parts = split(&contacts, &components, 3);
+        for (members, part) in components.iter().zip(&parts) {
+            for joint in &part.studs {
+                assert!(members.contains(&joint.upper));
+                if let Support::Brick(lower) = joint.lower {
+                    assert!(members.contains(&lower));
+                }
+            }
+        }
+        assert_eq!(parts[0].studs.len(), 8 + 4);
+        assert_eq!(parts[1].studs.len(), 4);
+    }
+
+    #[test]
+    fn an_empty_structure_stands() {
+        let a = analyse(&structure(Vec::new())).unwrap();
+        assert!(a.stands());
+        assert_eq!(a.weakest(), None);
+    }
+}
