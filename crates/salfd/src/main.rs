@@ -28,6 +28,10 @@ enum Command {
     Convert(cmd::convert::Args),
     /// Write the disassembly sequence of a plan, checked feasible.
     Disassemble(cmd::disassemble::Args),
+    /// Check that every state of building the plan, and of taking it apart, stands.
+    Stability(cmd::stability::Args),
+    /// Time the stability analysis on generated 50- and 250-brick structures.
+    BenchStability(cmd::bench_stability::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +40,8 @@ fn main() -> ExitCode {
         Command::Info(args) => cmd::info::run(args),
         Command::Convert(args) => cmd::convert::run(args),
         Command::Disassemble(args) => cmd::disassemble::run(args),
+        Command::Stability(args) => cmd::stability::run(args),
+        Command::BenchStability(args) => cmd::bench_stability::run(args),
     };
     result.unwrap_or_else(|err| {
         eprintln!("error: {err:#}");

@@ -22,16 +22,20 @@
 //!   moment about the vertical, and the free horizontal knob forces can always balance one).
 //!
 //! # Programme and scores
-//! Forces are in units of T and lengths in stud pitches. The unknowns are the peak utilisation
-//! `t`, a utilisation `s_b` per brick, the vertical force `u_k` (pull positive) at every contact
-//! point, two horizontal forces per joined pair and two pushes per side contact. Each contact
-//! point is scored on the brick it holds from below — the upper brick of the joint, like
-//! StableLego's "pull on the brick's knobs" — and also on a brick with no joint underneath that
-//! hangs from it: `u_k ≤ s_b ≤ t`, `s_b ≥ 0`. The programme minimises `t + 10⁻⁴·mean(s_b)`: the
-//! least achievable peak pull over capacity, then the least overall. A brick's **score** is its
-//! `s_b` clipped to [0, 1]: 0 relaxed (its joints only push), 1 at capacity; above 1 it
-//! **breaks**. The state **stands** when the minimised peak is at most 1 (every brick is balanced
-//! by pulls within capacity) and falls otherwise.
+//! Forces are in units of T and lengths in stud pitches. The unknowns are a utilisation `s_b`
+//! per brick, per stud joint a pull bound `σ` and the pushes below it at the corners of the
+//! convex hull of its contact points (equivalent to a force per contact point: only the joint's
+//! total force and moments enter the equilibrium), two horizontal knob forces per joint and two
+//! pushes per side contact. Each joint is scored on the brick it holds from below — the upper
+//! brick, like StableLego's "pull on the brick's knobs" — and also on a brick with no joint
+//! underneath that hangs from it: `σ ≤ s_b`, `s_b ≥ 0`.
+//!
+//! The state **stands** when the programme with `s_b ≤ 1` is feasible; of those distributions
+//! the one with the least total `Σ s_b` is reported (StableLego's objective), and a brick's
+//! **score** is its `s_b`: 0 relaxed (its joints only push), 1 at capacity. When it is
+//! infeasible the state **falls**, and a second programme minimises the peak `t ≥ s_b` (then,
+//! with weight 10⁻⁴, the mean `s_b`): bricks whose `s_b` exceeds 1 **break**, and scores are
+//! clipped to [0, 1].
 //!
 //! Bricks that no chain of stud joints links to the plate are **floating**: the state falls and
 //! they score 1, without a programme. The rest split into components (bricks joined by studs or
@@ -151,9 +155,9 @@ fn split(contacts: &Contacts, components: &[Vec<usize>], n: usize) -> Vec<Contac
     }
     // A joint's lower brick is in its upper brick's component: stud joints link both ways.
     let mut split = vec![Contacts::default(); components.len()];
-    for joint in &contacts.studs {
+    for joint in &contacts.joints {
         if let Some(part) = split.get_mut(component_of[joint.upper]) {
-            part.studs.push(*joint);
+            part.joints.push(joint.clone());
         }
     }
     for side in &contacts.sides {
@@ -193,15 +197,15 @@ mod tests {
         let components = contacts.components(&grounded);
         let parts = split(&contacts, &components, 3);
         for (members, part) in components.iter().zip(&parts) {
-            for joint in &part.studs {
+            for joint in &part.joints {
                 assert!(members.contains(&joint.upper));
                 if let Support::Brick(lower) = joint.lower {
                     assert!(members.contains(&lower));
                 }
             }
         }
-        assert_eq!(parts[0].studs.len(), 8 + 4);
-        assert_eq!(parts[1].studs.len(), 4);
+        assert_eq!(parts[0].joints.len(), 2);
+        assert_eq!(parts[1].joints.len(), 1);
     }
 
     #[test]

@@ -17,15 +17,16 @@ pub(crate) enum Support {
     Brick(usize),
 }
 
-/// One stud of a lower body pressed into the cavity of the brick above.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct StudJoint {
-    /// The brick whose cavity receives the stud.
+/// The studs of a lower body pressed into the cavity of one brick above: one joint per pair of
+/// bodies.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Joint {
+    /// The brick whose cavity receives the studs.
     pub upper: usize,
-    /// The body the stud belongs to.
+    /// The body the studs belong to.
     pub lower: Support,
-    /// The stud cell.
-    pub cell: (u32, u32),
+    /// The stud cells, in the upper brick's cell order.
+    pub cells: Vec<(u32, u32)>,
 }
 
 /// The axis along which two bricks of the same layer touch face to face.
@@ -52,8 +53,8 @@ pub(crate) struct SideContact {
 /// Every contact among a set of bricks on the plate.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Contacts {
-    /// Stud joints, grouped by upper brick in brick order.
-    pub studs: Vec<StudJoint>,
+    /// Stud joints, by upper brick in brick order.
+    pub joints: Vec<Joint>,
     /// Side contacts, each pair once.
     pub sides: Vec<SideContact>,
 }
@@ -65,6 +66,7 @@ impl Contacts {
     pub fn of(bricks: &[Brick], occupancy: &Occupancy) -> Contacts {
         let mut contacts = Contacts::default();
         for (i, brick) in bricks.iter().enumerate() {
+            let first_joint = contacts.joints.len();
             let owns = |x: u32, y: u32| occupancy.at(x, y, brick.z) == Some(i);
             for cell @ (x, y) in brick.cells() {
                 if !owns(x, y) {
@@ -75,11 +77,15 @@ impl Contacts {
                     z => occupancy.at(x, y, z - 1).map(Support::Brick),
                 };
                 if let Some(lower) = lower {
-                    contacts.studs.push(StudJoint {
-                        upper: i,
-                        lower,
-                        cell,
-                    });
+                    let joints = &mut contacts.joints[first_joint..];
+                    match joints.iter_mut().find(|j| j.lower == lower) {
+                        Some(joint) => joint.cells.push(cell),
+                        None => contacts.joints.push(Joint {
+                            upper: i,
+                            lower,
+                            cells: vec![cell],
+                        }),
+                    }
                 }
                 let mut side = |nx: u32, ny: u32, axis: Axis| {
                     if let Some(j) = occupancy.at(nx, ny, brick.z)
@@ -110,7 +116,7 @@ impl Contacts {
         let mut neighbours: Vec<Vec<usize>> = vec![Vec::new(); n];
         let mut grounded = vec![false; n];
         let mut queue = Vec::new();
-        for joint in &self.studs {
+        for joint in &self.joints {
             match joint.lower {
                 Support::Plate => {
                     if !grounded[joint.upper] {
@@ -140,7 +146,7 @@ impl Contacts {
     pub fn components(&self, grounded: &[bool]) -> Vec<Vec<usize>> {
         let mut sets = DisjointSets::new(grounded.len());
         let links = self
-            .studs
+            .joints
             .iter()
             .filter_map(|j| match j.lower {
                 Support::Brick(lower) => Some((j.upper, lower)),
@@ -235,6 +241,43 @@ pub(crate) fn contact_points(upper: &Brick, cell: (u32, u32)) -> Vec<[f64; 2]> {
     }
 }
 
+/// The contact points of a joint: those of each of its studs.
+pub(crate) fn joint_points(upper: &Brick, cells: &[(u32, u32)]) -> Vec<[f64; 2]> {
+    cells
+        .iter()
+        .flat_map(|&cell| contact_points(upper, cell))
+        .collect()
+}
+
+/// The corners of the convex hull of `points`, counter-clockwise, without collinear points
+/// (Andrew's monotone chain). The contact coordinates are multiples of ⅛, so the orientation
+/// tests are exact.
+pub(crate) fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| a.partial_cmp(b).expect("finite coordinates"));
+    sorted.dedup();
+    if sorted.len() < 3 {
+        return sorted;
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let chain = |points: &mut dyn Iterator<Item = [f64; 2]>| {
+        let mut chain: Vec<[f64; 2]> = Vec::new();
+        for p in points {
+            while chain.len() >= 2 && cross(chain[chain.len() - 2], chain[chain.len() - 1], p) <= 0.0 {
+                chain.pop();
+            }
+            chain.push(p);
+        }
+        chain.pop();
+        chain
+    };
+    let mut hull = chain(&mut sorted.iter().copied());
+    hull.extend(chain(&mut sorted.iter().rev().copied()));
+    hull
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -256,16 +299,11 @@ mod tests {
             brick(BrickKind::B2x4, 2, 0, 2, Orientation::AlongX),
         ];
         let c = contacts(&bricks);
-        let plate = c.studs.iter().filter(|j| j.lower == Support::Plate).count();
-        let on_brick: Vec<_> = c
-            .studs
-            .iter()
-            .filter(|j| j.lower == Support::Brick(0))
-            .map(|j| j.cell)
-            .collect();
-        assert_eq!(plate, 8);
-        assert_eq!(on_brick, vec![(2, 0), (3, 0), (2, 1), (3, 1)]);
-        assert!(c.studs.iter().all(|j| j.lower != Support::Brick(1)));
+        assert_eq!(c.joints.len(), 2);
+        assert_eq!((c.joints[0].upper, c.joints[0].lower), (0, Support::Plate));
+        assert_eq!(c.joints[0].cells.len(), 8);
+        assert_eq!((c.joints[1].upper, c.joints[1].lower), (1, Support::Brick(0)));
+        assert_eq!(c.joints[1].cells, vec![(2, 0), (3, 0), (2, 1), (3, 1)]);
         assert_eq!(c.grounded(2), vec![true, true]);
     }
 
@@ -329,5 +367,18 @@ mod tests {
         );
         let narrow = brick(BrickKind::B1x4, 0, 0, 1, Orientation::AlongX);
         assert_eq!(contact_points(&narrow, (3, 0)).len(), 4);
+    }
+
+    #[test]
+    fn hull_keeps_only_corners() {
+        let square = [[0.0, 0.0], [1.0, 0.0], [0.5, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5]];
+        assert_eq!(
+            convex_hull(&square),
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+        );
+        assert_eq!(convex_hull(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.0]]).len(), 2);
+        // One 1x1 stud: its four points are all corners.
+        let b = brick(BrickKind::B1x1, 0, 0, 2, Orientation::AlongY);
+        assert_eq!(convex_hull(&joint_points(&b, &[(0, 0)])).len(), 4);
     }
 }

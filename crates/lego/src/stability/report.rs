@@ -64,8 +64,10 @@ impl BrickStability {
 pub struct Analysis {
     /// Per brick, in plan order.
     pub bricks: Vec<BrickStability>,
-    /// The least peak utilisation any balancing force distribution achieves (the largest pull
-    /// over the knob capacity), over the bricks linked to the plate; above 1 the state falls.
+    /// The largest utilisation (pull over knob capacity) in the force distribution found, over
+    /// the bricks linked to the plate: when the state stands, that of the distribution within
+    /// capacity with the least total utilisation (so at most 1); when it falls, the least peak
+    /// any balancing distribution achieves (above 1).
     pub peak_utilisation: f64,
 }
 

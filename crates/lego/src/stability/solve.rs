@@ -1,30 +1,38 @@
 //! One component's force problem as a linear programme, solved with Clarabel.
 //!
 //! Unknowns (forces in units of the knob capacity T, lengths in stud pitches):
-//! - `t`, the peak utilisation, and `s_b ≥ 0` per brick, its own utilisation;
-//! - `u_k` per contact point of every stud joint, the vertical force there: positive is pull
-//!   (the joint holds the upper brick down and the lower one up), negative is push;
-//! - `(f_x, f_y)` per pair of bodies joined by studs, the horizontal force the knobs carry
-//!   between them, free in sign and size, acting at their interface;
+//! - `s_b ≥ 0` per brick, its utilisation: the most any contact point it is scored on pulls;
+//! - per stud joint, the pull bound `σ` of its contact points, written `u_k = σ − w_k` with
+//!   `w_k ≥ 0` (pull positive, push negative). Only the joint's total force and its moments
+//!   enter the equilibrium, and the `w_k` of points inside the convex hull of the joint's
+//!   contact points add nothing the hull's corners cannot, so only the corners get a column;
+//! - `(f_x, f_y)` per joint, the horizontal force the knobs carry, free, at the interface;
 //! - `p_bottom, p_top ≥ 0` per side contact, pushes at the bottom and top edges of the shared face.
 //!
 //! Constraints: per brick, the three forces and the two tilting torques (about x and y through
-//! its centre) balance its weight; `u_k ≤ s_b` for the brick `b` the point is scored on;
-//! `s_b ≤ t`. Objective: `t + ε/n · Σ s_b` — the smallest peak first, then the least total
-//! utilisation, so that bricks off the critical path get their own (lower) score. The peak found
-//! is within a factor `1 + ε` of the true min–max.
+//! its centre) balance its weight; `σ ≤ s_b` for the brick `b` each joint is scored on.
+//!
+//! Two programmes share these constraints:
+//! 1. **within capacity**: `s_b ≤ 1`, minimise `Σ s_b` (StableLego's objective, the least total
+//!    pull). A solution is a force distribution within capacity: the state stands, and its `s_b`
+//!    are the scores.
+//! 2. **least peak**, only when (1) is infeasible: `s_b ≤ t`, minimise `t + ε·mean(s_b)`. The
+//!    peak `t` found is within a factor `1 + ε` of the least achievable (above 1: the state
+//!    falls), and the small second term gives bricks off the critical path their own score.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
 
-use super::model::{BRICK_HEIGHT_PITCHES, Contacts, Support, contact_points, footprint_centre};
+use super::model::{
+    Axis, BRICK_HEIGHT_PITCHES, Contacts, Support, convex_hull, footprint_centre, joint_points,
+};
 use super::{KNOB_CAPACITY_N, STANDARD_GRAVITY};
 use crate::Brick;
 
-/// Weight of the total utilisation against the peak in the objective.
-const TOTAL_WEIGHT: f64 = 1e-4;
+/// Weight of the mean utilisation against the peak in the least-peak objective.
+const SCORE_WEIGHT: f64 = 1e-4;
 
 /// Equations per brick: forces along x, y, z and torques about x and y.
 const EQUATIONS: usize = 5;
@@ -32,7 +40,8 @@ const EQUATIONS: usize = 5;
 /// The solved force distribution of one component.
 #[derive(Clone, Debug)]
 pub(crate) struct ComponentSolution {
-    /// The least achievable peak utilisation over the component's contact points.
+    /// The largest utilisation in the distribution found: within capacity, the largest score;
+    /// otherwise the least achievable peak (above 1).
     pub peak: f64,
     /// Per member brick, in member order, its utilisation (≥ 0, may exceed 1).
     pub scores: Vec<f64>,
@@ -70,6 +79,27 @@ impl Rows {
     }
 }
 
+/// The force problem of one component, assembled once for either programme.
+struct ForceSystem {
+    /// Bricks in the component.
+    bricks: usize,
+    /// Unknowns other than the peak.
+    columns: usize,
+    /// Equilibrium rows (equalities).
+    equalities: Rows,
+    /// Sign and joint bounds (`≤` rows).
+    bounds: Rows,
+}
+
+/// Which programme to solve.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Objective {
+    /// Every brick within capacity, least total utilisation.
+    WithinCapacity,
+    /// The least peak utilisation, whatever it is.
+    LeastPeak,
+}
+
 /// Solves the force problem of `members` (sorted indices into `bricks`), given their `contacts`
 /// (those whose bodies are all members or the plate).
 pub(crate) fn solve(
@@ -77,159 +107,212 @@ pub(crate) fn solve(
     members: &[usize],
     contacts: &Contacts,
 ) -> Result<ComponentSolution, SolveFailure> {
-    let local = |global: usize| {
-        members
-            .binary_search(&global)
-            .expect("contacts join members only")
-    };
-    let n = members.len();
-    let centres: Vec<[f64; 2]> = members
-        .iter()
-        .map(|&g| footprint_centre(&bricks[g]))
-        .collect();
-    let mut has_bottom = vec![false; n];
-    for joint in &contacts.studs {
-        has_bottom[local(joint.upper)] = true;
-    }
-
-    // Unknown columns: t, s_b, then appended as the contacts are visited.
-    let peak_col = 0;
-    let score_col = |b: usize| 1 + b;
-    let mut columns = 1 + n;
-    let mut equalities = Rows {
-        rhs: vec![0.0; EQUATIONS * n],
-        ..Rows::default()
-    };
-    for (b, &g) in members.iter().enumerate() {
-        equalities.rhs[EQUATIONS * b + 2] =
-            bricks[g].kind.mass_kg() * STANDARD_GRAVITY / KNOB_CAPACITY_N;
-    }
-    let mut bounds = Rows::default();
-    let half_height = BRICK_HEIGHT_PITCHES / 2.0;
-    let (fx, fy, fz, tx, ty) = (0, 1, 2, 3, 4);
-    let eq = |b: usize, which: usize| EQUATIONS * b + which;
-
-    // Vertical forces at the contact points of every stud joint.
-    let mut interfaces: Vec<(usize, Support)> = Vec::new();
-    for joint in &contacts.studs {
-        let upper = local(joint.upper);
-        let lower = match joint.lower {
-            Support::Plate => None,
-            Support::Brick(g) => Some(local(g)),
-        };
-        if interfaces.last() != Some(&(upper, joint.lower)) {
-            interfaces.push((upper, joint.lower));
+    let system = ForceSystem::new(bricks, members, contacts);
+    match system.solve(Objective::WithinCapacity) {
+        Ok(solution) => Ok(solution),
+        Err(SolveFailure(SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible)) => {
+            system.solve(Objective::LeastPeak)
         }
-        for [px, py] in contact_points(&bricks[joint.upper], joint.cell) {
-            let u = columns;
-            columns += 1;
-            let [cx, cy] = centres[upper];
-            equalities.entry(eq(upper, fz), u, -1.0);
-            equalities.entry(eq(upper, tx), u, -(py - cy));
-            equalities.entry(eq(upper, ty), u, px - cx);
-            bounds.push(&[(u, 1.0), (score_col(upper), -1.0)], 0.0);
-            if let Some(lower) = lower {
-                let [cx, cy] = centres[lower];
-                equalities.entry(eq(lower, fz), u, 1.0);
-                equalities.entry(eq(lower, tx), u, py - cy);
-                equalities.entry(eq(lower, ty), u, -(px - cx));
-                if !has_bottom[lower] {
-                    bounds.push(&[(u, 1.0), (score_col(lower), -1.0)], 0.0);
-                }
-            }
-        }
-    }
-    interfaces.sort_unstable_by_key(|&(upper, lower)| (upper, lower_key(lower)));
-    interfaces.dedup();
-
-    // Horizontal knob forces between joined bodies, acting at their interface: on the upper
-    // brick at its bottom (z = −h/2), the reaction on the lower brick at its top (z = +h/2).
-    for &(upper, lower) in &interfaces {
-        let (sx, sy) = (columns, columns + 1);
-        columns += 2;
-        equalities.entry(eq(upper, fx), sx, 1.0);
-        equalities.entry(eq(upper, fy), sy, 1.0);
-        equalities.entry(eq(upper, ty), sx, -half_height);
-        equalities.entry(eq(upper, tx), sy, half_height);
-        if let Support::Brick(g) = lower {
-            let lower = local(g);
-            equalities.entry(eq(lower, fx), sx, -1.0);
-            equalities.entry(eq(lower, fy), sy, -1.0);
-            equalities.entry(eq(lower, ty), sx, -half_height);
-            equalities.entry(eq(lower, tx), sy, half_height);
-        }
-    }
-
-    // Side pushes at the bottom and top edges of each shared face, on `high` along +axis.
-    for side in &contacts.sides {
-        let (low, high) = (local(side.low), local(side.high));
-        for z in [-half_height, half_height] {
-            let p = columns;
-            columns += 1;
-            bounds.push(&[(p, -1.0)], 0.0);
-            match side.axis {
-                super::model::Axis::X => {
-                    equalities.entry(eq(high, fx), p, 1.0);
-                    equalities.entry(eq(high, ty), p, z);
-                    equalities.entry(eq(low, fx), p, -1.0);
-                    equalities.entry(eq(low, ty), p, -z);
-                }
-                super::model::Axis::Y => {
-                    equalities.entry(eq(high, fy), p, 1.0);
-                    equalities.entry(eq(high, tx), p, -z);
-                    equalities.entry(eq(low, fy), p, -1.0);
-                    equalities.entry(eq(low, tx), p, z);
-                }
-            }
-        }
-    }
-
-    for b in 0..n {
-        bounds.push(&[(score_col(b), 1.0), (peak_col, -1.0)], 0.0);
-        bounds.push(&[(score_col(b), -1.0)], 0.0);
-    }
-
-    // Stack the equalities over the bounds.
-    let offset = equalities.rhs.len();
-    let rows = offset + bounds.rhs.len();
-    let mut row = equalities.row;
-    row.extend(bounds.row.iter().map(|r| r + offset));
-    let mut col = equalities.col;
-    col.extend(bounds.col);
-    let mut value = equalities.value;
-    value.extend(bounds.value);
-    let mut rhs = equalities.rhs;
-    rhs.extend(bounds.rhs);
-
-    let a = CscMatrix::new_from_triplets(rows, columns, row, col, value);
-    let p = CscMatrix::zeros((columns, columns));
-    let mut q = vec![0.0; columns];
-    q[peak_col] = 1.0;
-    for b in 0..n {
-        q[score_col(b)] = TOTAL_WEIGHT / n as f64;
-    }
-    let cones = [ZeroConeT(offset), NonnegativeConeT(rows - offset)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .expect("valid solver settings");
-    let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings)
-        .expect("the programme's dimensions agree");
-    solver.solve();
-    let solution = &solver.solution;
-    match solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(ComponentSolution {
-            peak: solution.x[peak_col],
-            scores: (0..n).map(|b| solution.x[score_col(b)].max(0.0)).collect(),
-        }),
-        status => Err(SolveFailure(status)),
+        Err(failure) => Err(failure),
     }
 }
 
-/// An ordering key for the body under a joint: the plate first.
-fn lower_key(lower: Support) -> usize {
-    match lower {
-        Support::Plate => 0,
-        Support::Brick(g) => g + 1,
+/// The column of brick `b`'s utilisation `s_b`.
+const fn score_col(b: usize) -> usize {
+    b
+}
+
+impl ForceSystem {
+    fn new(bricks: &[Brick], members: &[usize], contacts: &Contacts) -> Self {
+        let local = |global: usize| {
+            members
+                .binary_search(&global)
+                .expect("contacts join members only")
+        };
+        let n = members.len();
+        let centres: Vec<[f64; 2]> = members
+            .iter()
+            .map(|&g| footprint_centre(&bricks[g]))
+            .collect();
+        let mut has_bottom = vec![false; n];
+        for joint in &contacts.joints {
+            has_bottom[local(joint.upper)] = true;
+        }
+        let mut columns = n;
+        let mut equalities = Rows {
+            rhs: vec![0.0; EQUATIONS * n],
+            ..Rows::default()
+        };
+        for (b, &g) in members.iter().enumerate() {
+            equalities.rhs[EQUATIONS * b + 2] =
+                bricks[g].kind.mass_kg() * STANDARD_GRAVITY / KNOB_CAPACITY_N;
+        }
+        let mut bounds = Rows::default();
+        for b in 0..n {
+            bounds.push(&[(score_col(b), -1.0)], 0.0);
+        }
+        let half_height = BRICK_HEIGHT_PITCHES / 2.0;
+        let (fx, fy, fz, tx, ty) = (0, 1, 2, 3, 4);
+        let eq = |b: usize, which: usize| EQUATIONS * b + which;
+
+        for joint in &contacts.joints {
+            let upper = local(joint.upper);
+            let lower = match joint.lower {
+                Support::Plate => None,
+                Support::Brick(g) => Some(local(g)),
+            };
+            // A column whose unit value puts vertical force `f` (pull positive) through the joint,
+            // with first moments `mx = Σ u·y`, `my = Σ u·x` about the plate origin.
+            let mut vertical = |col: usize, f: f64, mx: f64, my: f64| {
+                let [cx, cy] = centres[upper];
+                equalities.entry(eq(upper, fz), col, -f);
+                equalities.entry(eq(upper, tx), col, -(mx - cy * f));
+                equalities.entry(eq(upper, ty), col, my - cx * f);
+                if let Some(lower) = lower {
+                    let [cx, cy] = centres[lower];
+                    equalities.entry(eq(lower, fz), col, f);
+                    equalities.entry(eq(lower, tx), col, mx - cy * f);
+                    equalities.entry(eq(lower, ty), col, -(my - cx * f));
+                }
+            };
+            // Every contact point pulls at most σ: u_k = σ − w_k, w_k ≥ 0. Summed over the joint,
+            // σ counts once per point, and the w_k span the cone over the points' convex hull, so
+            // only its corners need a column.
+            let points = joint_points(&bricks[joint.upper], &joint.cells);
+            let sigma = columns;
+            columns += 1;
+            let count = points.len() as f64;
+            let (sum_x, sum_y) = points
+                .iter()
+                .fold((0.0, 0.0), |(sx, sy), p| (sx + p[0], sy + p[1]));
+            vertical(sigma, count, sum_y, sum_x);
+            for [px, py] in convex_hull(&points) {
+                let w = columns;
+                columns += 1;
+                vertical(w, -1.0, -py, -px);
+                bounds.push(&[(w, -1.0)], 0.0);
+            }
+            bounds.push(&[(sigma, 1.0), (score_col(upper), -1.0)], 0.0);
+            if let Some(lower) = lower.filter(|&l| !has_bottom[l]) {
+                bounds.push(&[(sigma, 1.0), (score_col(lower), -1.0)], 0.0);
+            }
+
+            // Horizontal knob forces between the bodies, acting at their interface: on the upper
+            // brick at its bottom (z = −h/2), the reaction on the lower brick at its top (z = +h/2).
+            let (sx, sy) = (columns, columns + 1);
+            columns += 2;
+            equalities.entry(eq(upper, fx), sx, 1.0);
+            equalities.entry(eq(upper, fy), sy, 1.0);
+            equalities.entry(eq(upper, ty), sx, -half_height);
+            equalities.entry(eq(upper, tx), sy, half_height);
+            if let Some(lower) = lower {
+                equalities.entry(eq(lower, fx), sx, -1.0);
+                equalities.entry(eq(lower, fy), sy, -1.0);
+                equalities.entry(eq(lower, ty), sx, -half_height);
+                equalities.entry(eq(lower, tx), sy, half_height);
+            }
+        }
+
+        // Side pushes at the bottom and top edges of each shared face, on `high` along +axis.
+        for side in &contacts.sides {
+            let (low, high) = (local(side.low), local(side.high));
+            for z in [-half_height, half_height] {
+                let p = columns;
+                columns += 1;
+                bounds.push(&[(p, -1.0)], 0.0);
+                match side.axis {
+                    Axis::X => {
+                        equalities.entry(eq(high, fx), p, 1.0);
+                        equalities.entry(eq(high, ty), p, z);
+                        equalities.entry(eq(low, fx), p, -1.0);
+                        equalities.entry(eq(low, ty), p, -z);
+                    }
+                    Axis::Y => {
+                        equalities.entry(eq(high, fy), p, 1.0);
+                        equalities.entry(eq(high, tx), p, -z);
+                        equalities.entry(eq(low, fy), p, -1.0);
+                        equalities.entry(eq(low, tx), p, z);
+                    }
+                }
+            }
+        }
+
+        ForceSystem {
+            bricks: n,
+            columns,
+            equalities,
+            bounds,
+        }
+    }
+
+    /// Solves one programme; for [`Objective::WithinCapacity`] an infeasible programme is the
+    /// failure `PrimalInfeasible`.
+    fn solve(&self, objective: Objective) -> Result<ComponentSolution, SolveFailure> {
+        let n = self.bricks;
+        let mut bounds = Rows::default();
+        let mut columns = self.columns;
+        let mut q = vec![0.0; columns];
+        let peak_col = match objective {
+            Objective::WithinCapacity => {
+                for b in 0..n {
+                    bounds.push(&[(score_col(b), 1.0)], 1.0);
+                    q[score_col(b)] = 1.0;
+                }
+                None
+            }
+            Objective::LeastPeak => {
+                let t = columns;
+                columns += 1;
+                q.push(1.0);
+                for b in 0..n {
+                    bounds.push(&[(score_col(b), 1.0), (t, -1.0)], 0.0);
+                    q[score_col(b)] = SCORE_WEIGHT / n as f64;
+                }
+                Some(t)
+            }
+        };
+
+        // Stack the equalities over the shared bounds over this programme's bounds.
+        let blocks = [&self.equalities, &self.bounds, &bounds];
+        let entries: usize = blocks.iter().map(|b| b.value.len()).sum();
+        let (mut row, mut col, mut value) = (
+            Vec::with_capacity(entries),
+            Vec::with_capacity(entries),
+            Vec::with_capacity(entries),
+        );
+        let mut rhs = Vec::new();
+        for block in blocks {
+            let offset = rhs.len();
+            row.extend(block.row.iter().map(|r| r + offset));
+            col.extend_from_slice(&block.col);
+            value.extend_from_slice(&block.value);
+            rhs.extend_from_slice(&block.rhs);
+        }
+        let equalities = self.equalities.rhs.len();
+        let rows = rhs.len();
+        let a = CscMatrix::new_from_triplets(rows, columns, row, col, value);
+        let p = CscMatrix::zeros((columns, columns));
+        let cones = [ZeroConeT(equalities), NonnegativeConeT(rows - equalities)];
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .build()
+            .expect("valid solver settings");
+        let mut solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings)
+            .expect("the programme's dimensions agree");
+        solver.solve();
+        let solution = &solver.solution;
+        match solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                let scores: Vec<f64> = (0..n)
+                    .map(|b| solution.x[score_col(b)].max(0.0))
+                    .collect();
+                let peak = match peak_col {
+                    Some(t) => solution.x[t],
+                    None => scores.iter().copied().fold(0.0, f64::max),
+                };
+                Ok(ComponentSolution { peak, scores })
+            }
+            status => Err(SolveFailure(status)),
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<ExitCode>`.
 
+pub mod bench_stability;
 pub mod convert;
 pub mod disassemble;
 pub mod info;
 mod plan_args;
+pub mod stability;
 pub mod validate;
