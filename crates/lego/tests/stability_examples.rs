@@ -217,3 +217,90 @@ fn reused_components_match_fresh_solutions() {
         }
     }
 }
+
+#[test]
+fn the_authors_buildable_plans_stand_in_every_state() {
+    let dir = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/reference/robotic_lego_manipulation"
+    ));
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        println!("skipped: {} is absent", dir.display());
+        return;
+    };
+    let mut checked = Vec::new();
+    for path in entries.map(|e| e.unwrap().path()) {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if name.starts_with("env_setup") || name == "lego_library.json" {
+            continue;
+        }
+        let Ok(plan) = lego::formats::read_path(&path, &Default::default()) else {
+            continue;
+        };
+        if !lego::buildability::check(&plan).is_buildable() {
+            continue;
+        }
+        let sequence = stability::analyse_sequence(&plan).unwrap();
+        assert!(
+            sequence.all_stand(),
+            "{name}: falls after step {:?}",
+            sequence.first_assembly_fall()
+        );
+        checked.push(name);
+    }
+    assert!(checked.len() >= 5, "too few plans checked: {checked:?}");
+}
+
+mod random_structures {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn any_brick() -> impl Strategy<Value = Brick> {
+        (
+            0..BrickKind::ALL.len(),
+            0u32..10,
+            0u32..10,
+            1u32..5,
+            any::<bool>(),
+        )
+            .prop_map(|(kind, x, y, z, along_x)| {
+                let ori = if along_x {
+                    Orientation::AlongX
+                } else {
+                    Orientation::AlongY
+                };
+                brick(BrickKind::ALL[kind], x, y, z, ori)
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        #[test]
+        fn scores_are_fractions_and_the_verdict_follows_them(
+            bricks in prop::collection::vec(any_brick(), 1..14)
+        ) {
+            let plan = on_plate(bricks);
+            let sequence = stability::analyse_sequence(&plan).unwrap();
+            let finished = stability::analyse(&plan).unwrap();
+            prop_assert_eq!(sequence.states.last().unwrap().verdict(), finished.verdict());
+            for state in &sequence.states {
+                for b in &state.bricks {
+                    prop_assert!((0.0..=1.0).contains(&b.score), "{:?}", b);
+                    if b.status != BrickStatus::Holds {
+                        prop_assert_eq!(b.score, 1.0);
+                    }
+                }
+                let held = state.bricks.iter().all(|b| b.status == BrickStatus::Holds);
+                prop_assert_eq!(state.stands(), held && state.peak_utilisation <= 1.0 + 1e-6);
+            }
+            // A brick on the plate that owns its cells is never floating.
+            for (i, b) in plan.bricks.iter().enumerate() {
+                let collides = plan.bricks[..i].iter().any(|e| e.collides(b));
+                if b.z == 1 && !collides {
+                    prop_assert_ne!(finished.bricks[i].status, BrickStatus::Floating);
+                }
+            }
+        }
+    }
+}

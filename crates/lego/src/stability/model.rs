@@ -265,7 +265,9 @@ pub(crate) fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let chain = |points: &mut dyn Iterator<Item = [f64; 2]>| {
         let mut chain: Vec<[f64; 2]> = Vec::new();
         for p in points {
-            while chain.len() >= 2 && cross(chain[chain.len() - 2], chain[chain.len() - 1], p) <= 0.0 {
+            while chain.len() >= 2
+                && cross(chain[chain.len() - 2], chain[chain.len() - 1], p) <= 0.0
+            {
                 chain.pop();
             }
             chain.push(p);
@@ -302,7 +304,10 @@ mod tests {
         assert_eq!(c.joints.len(), 2);
         assert_eq!((c.joints[0].upper, c.joints[0].lower), (0, Support::Plate));
         assert_eq!(c.joints[0].cells.len(), 8);
-        assert_eq!((c.joints[1].upper, c.joints[1].lower), (1, Support::Brick(0)));
+        assert_eq!(
+            (c.joints[1].upper, c.joints[1].lower),
+            (1, Support::Brick(0))
+        );
         assert_eq!(c.joints[1].cells, vec![(2, 0), (3, 0), (2, 1), (3, 1)]);
         assert_eq!(c.grounded(2), vec![true, true]);
     }
@@ -371,7 +376,14 @@ mod tests {
 
     #[test]
     fn hull_keeps_only_corners() {
-        let square = [[0.0, 0.0], [1.0, 0.0], [0.5, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5]];
+        let square = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [0.5, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.5, 0.5],
+        ];
         assert_eq!(
             convex_hull(&square),
             vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]

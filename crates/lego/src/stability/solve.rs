@@ -110,9 +110,9 @@ pub(crate) fn solve(
     let system = ForceSystem::new(bricks, members, contacts);
     match system.solve(Objective::WithinCapacity) {
         Ok(solution) => Ok(solution),
-        Err(SolveFailure(SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible)) => {
-            system.solve(Objective::LeastPeak)
-        }
+        Err(SolveFailure(
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible,
+        )) => system.solve(Objective::LeastPeak),
         Err(failure) => Err(failure),
     }
 }
@@ -303,9 +303,7 @@ impl ForceSystem {
         let solution = &solver.solution;
         match solution.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {
-                let scores: Vec<f64> = (0..n)
-                    .map(|b| solution.x[score_col(b)].max(0.0))
-                    .collect();
+                let scores: Vec<f64> = (0..n).map(|b| solution.x[score_col(b)].max(0.0)).collect();
                 let peak = match peak_col {
                     Some(t) => solution.x[t],
                     None => scores.iter().copied().fold(0.0, f64::max),

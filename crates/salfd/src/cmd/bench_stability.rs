@@ -140,7 +140,12 @@ fn wall(count: usize, per_course: u32) -> Structure {
     let bricks = (0..count as u32)
         .map(|i| {
             let (course, k) = (i / per_course, i % per_course);
-            brick(4 * k + 2 * (course % 2), 20, course + 1, Orientation::AlongX)
+            brick(
+                4 * k + 2 * (course % 2),
+                20,
+                course + 1,
+                Orientation::AlongX,
+            )
         })
         .collect();
     Structure::new(Plate::STANDARD, bricks)
