@@ -16,9 +16,10 @@
 //! 1. **within capacity**: `s_b ≤ 1`, minimise `Σ s_b` (StableLego's objective, the least total
 //!    pull). A solution is a force distribution within capacity: the state stands, and its `s_b`
 //!    are the scores.
-//! 2. **least peak**, only when (1) is infeasible: `s_b ≤ t`, minimise `t + ε·mean(s_b)`. The
-//!    peak `t` found is within a factor `1 + ε` of the least achievable (above 1: the state
-//!    falls), and the small second term gives bricks off the critical path their own score.
+//! 2. **least peak**, only when (1) is infeasible (or undecided): `s_b ≤ t`, minimise
+//!    `t + ε·mean(s_b)`. The peak `t` found is within a factor `1 + ε` of the least achievable
+//!    (above 1: the state falls), and the small second term gives bricks off the critical path
+//!    their own score.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -108,13 +109,11 @@ pub(crate) fn solve(
     contacts: &Contacts,
 ) -> Result<ComponentSolution, SolveFailure> {
     let system = ForceSystem::new(bricks, members, contacts);
-    match system.solve(Objective::WithinCapacity) {
-        Ok(solution) => Ok(solution),
-        Err(SolveFailure(
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible,
-        )) => system.solve(Objective::LeastPeak),
-        Err(failure) => Err(failure),
-    }
+    // Infeasible within capacity — or undecided, as can happen right at the capacity — is
+    // settled by the least-peak programme, which always has a solution.
+    system
+        .solve(Objective::WithinCapacity)
+        .or_else(|_| system.solve(Objective::LeastPeak))
 }
 
 /// The column of brick `b`'s utilisation `s_b`.
@@ -246,7 +245,8 @@ impl ForceSystem {
     }
 
     /// Solves one programme; for [`Objective::WithinCapacity`] an infeasible programme is the
-    /// failure `PrimalInfeasible`.
+    /// failure `PrimalInfeasible`. The least-peak programme is always feasible for grounded
+    /// bricks (every brick's studs can balance any load when the pulls are unbounded).
     fn solve(&self, objective: Objective) -> Result<ComponentSolution, SolveFailure> {
         let n = self.bricks;
         let mut bounds = Rows::default();

@@ -7,7 +7,9 @@
 //! - **wall**: a running-bond wall one brick thick, bricks lying along x, each course shifted
 //!   2 studs from the one below, 10 bricks per course (5 for the 50-brick wall);
 //! - **block**: a solid block 16x16 studs, courses of 32 bricks alternating between lying along
-//!   x and along y, so every brick sits on several and touches 2–4 neighbours side to side.
+//!   x and along y, so every brick sits on several and touches 2–4 neighbours side to side;
+//! - **stairs**: StableLego's 20-step staircase (each 2x4 two studs along from the one below),
+//!   whose last state falls: it times the second, least-peak programme (no target).
 
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -38,7 +40,7 @@ struct Case {
     name: &'static str,
     structure: Structure,
     work: Work,
-    target: Duration,
+    target: Option<Duration>,
 }
 
 /// Runs `salfd bench-stability`.
@@ -51,6 +53,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
         case("block", block(250), Work::Finished, 200),
         case("wall", wall(50, 5), Work::EveryState, 500),
         case("block", block(50), Work::EveryState, 500),
+        Case {
+            name: "stairs",
+            structure: stairs(20),
+            work: Work::EveryState,
+            target: None,
+        },
     ];
     let progress = ProgressBar::new((cases.len() * (args.repeat + 1)) as u64).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg}")
@@ -80,7 +88,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     );
     let mut all_within = true;
     for (case, verdict, median, min) in rows {
-        let within = median <= case.target;
+        let within = case.target.is_none_or(|target| median <= target);
         all_within &= within;
         println!(
             "{:<8} {:>6}  {:<12} {:>10.2} {:>10.2} {:>9}  {:<7} {verdict}",
@@ -92,8 +100,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
             },
             median.as_secs_f64() * 1e3,
             min.as_secs_f64() * 1e3,
-            case.target.as_millis(),
-            if within { "yes" } else { "NO" },
+            case.target
+                .map_or("-".to_string(), |t| t.as_millis().to_string()),
+            match (case.target, within) {
+                (None, _) => "-",
+                (Some(_), true) => "yes",
+                (Some(_), false) => "NO",
+            },
         );
     }
     Ok(if all_within {
@@ -108,7 +121,7 @@ fn case(name: &'static str, structure: Structure, work: Work, target_ms: u64) ->
         name,
         structure,
         work,
-        target: Duration::from_millis(target_ms),
+        target: Some(Duration::from_millis(target_ms)),
     }
 }
 
@@ -164,6 +177,14 @@ fn block(count: usize) -> Structure {
                 brick(16 + 2 * b, 16 + 4 * a, course + 1, Orientation::AlongY)
             }
         })
+        .collect();
+    Structure::new(Plate::STANDARD, bricks)
+}
+
+/// A staircase of `levels` 2x4 bricks lying along x, each 2 studs along from the one below.
+fn stairs(levels: u32) -> Structure {
+    let bricks = (1..=levels)
+        .map(|z| brick(2 * (z - 1), 20, z, Orientation::AlongX))
         .collect();
     Structure::new(Plate::STANDARD, bricks)
 }
