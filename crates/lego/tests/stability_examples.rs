@@ -304,3 +304,23 @@ mod random_structures {
         }
     }
 }
+
+#[test]
+fn a_brick_hanging_from_the_one_above_is_scored_on_its_pull() {
+    // Two 2x2 towers bridged by a 1x8 in layer 3, a 1x2 clipped under the bridge's middle.
+    let plan = on_plate(vec![
+        brick(BrickKind::B2x2, 0, 0, 1, Orientation::AlongY),
+        brick(BrickKind::B2x2, 0, 0, 2, Orientation::AlongY),
+        brick(BrickKind::B2x2, 6, 0, 1, Orientation::AlongY),
+        brick(BrickKind::B2x2, 6, 0, 2, Orientation::AlongY),
+        brick(BrickKind::B1x8, 0, 0, 3, Orientation::AlongX),
+        brick(BrickKind::B1x2, 3, 0, 2, Orientation::AlongX),
+    ]);
+    let analysis = stability::analyse(&plan).unwrap();
+    assert!(analysis.stands());
+    // Its weight shared evenly by the 8 contact points of its two studs.
+    let expected = BrickKind::B1x2.mass_kg() * stability::STANDARD_GRAVITY
+        / (8.0 * stability::KNOB_CAPACITY_N);
+    let score = analysis.bricks[5].score;
+    assert!((score - expected).abs() < 1e-6, "{score} vs {expected}");
+}

@@ -94,6 +94,14 @@ pub fn analyse(structure: &Structure) -> Result<Analysis, StabilityError> {
 /// The stability of every state of the plan: after each assembly step, and so (in reverse) after
 /// each disassembly step.
 pub fn analyse_sequence(structure: &Structure) -> Result<SequenceAnalysis, StabilityError> {
+    analyse_sequence_with_progress(structure, |_| {})
+}
+
+/// [`analyse_sequence`], calling `progress(k)` after the state of the first `k` steps is done.
+pub fn analyse_sequence_with_progress(
+    structure: &Structure,
+    mut progress: impl FnMut(usize),
+) -> Result<SequenceAnalysis, StabilityError> {
     let mut occupancy = Occupancy::new(structure.plate);
     let mut solved = HashMap::new();
     let mut states = Vec::with_capacity(structure.len());
@@ -104,6 +112,7 @@ pub fn analyse_sequence(structure: &Structure) -> Result<SequenceAnalysis, Stabi
             &occupancy,
             &mut solved,
         )?);
+        progress(k + 1);
     }
     Ok(SequenceAnalysis { states })
 }

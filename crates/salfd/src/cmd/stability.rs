@@ -5,6 +5,7 @@
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
 use lego::Structure;
 use lego::stability::{self, Analysis, BrickStatus, SequenceAnalysis};
 use serde_json::{Map, Value, json};
@@ -26,8 +27,14 @@ pub struct Args {
 pub fn run(args: Args) -> Result<ExitCode> {
     let structure = args.plan.read()?;
     let name = args.plan.plan.display().to_string();
-    let sequence = stability::analyse_sequence(&structure)
-        .with_context(|| format!("{name}: cannot analyse the plan's stability"))?;
+    let progress = ProgressBar::new(structure.len() as u64).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} states {elapsed}")
+            .expect("valid progress template"),
+    );
+    let sequence =
+        stability::analyse_sequence_with_progress(&structure, |k| progress.set_position(k as u64))
+            .with_context(|| format!("{name}: cannot analyse the plan's stability"))?;
+    progress.finish_and_clear();
     if args.json {
         println!(
             "{}",
