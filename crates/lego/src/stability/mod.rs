@@ -9,17 +9,27 @@
 //!   under gravity `m·g` (g = 9.8 m/s²) at its centre; the baseplate is fixed.
 //! - **Stud joints**: where a brick's cell sits on a cell of the brick (or plate) one layer below,
 //!   the stud presses on the upper brick's cavity at 3 contact points for 2xN bricks and 4 for
-//!   1xN (the layout is documented at `model::contact_points`). Each point carries a vertical
-//!   force: a **pull** (tension: the knob holding the bricks together) of at most the knob
-//!   capacity **T = 0.98 N** per contact point, or a **push** (compression), unbounded — ABS in
-//!   compression is far stronger than any load a hand-built structure puts on it. The knobs also
-//!   carry a horizontal force between the two bodies, free in size and direction, acting at
-//!   their interface.
+//!   1xN. Each point carries a vertical force: a **pull** (tension: the knob holding the bricks
+//!   together) of at most the knob capacity **T = 0.98 N**, or a **push** (compression),
+//!   unbounded — ABS in compression is far stronger than any load a hand-built structure puts on
+//!   it. The knobs also carry a horizontal force between the two bodies, free in size and
+//!   direction, acting at their interface.
 //! - **Side contacts**: two bricks of one layer sharing a face can push on each other (not pull,
 //!   no friction), anywhere over the face's height (pushes at its bottom and top edges).
 //! - **Equilibrium**: per brick, forces along x, y and z and torques about the horizontal x and
-//!   y axes through its centre balance (StableLego's 3 forces and 2 torques; gravity has no
-//!   moment about the vertical, and the free horizontal knob forces can always balance one).
+//!   y axes through its centre balance — StableLego's 3 forces and 2 torques; the torque about
+//!   the vertical is left out (gravity has none).
+//!
+//! # Contact geometry and calibration
+//! Offsets from the stud centre, in stud pitches (8 mm): a 1xN brick is gripped at 4 points ¼
+//! pitch away along ±x and ±y; a 2xN brick at a triangle with its apex ¼ pitch along the brick's
+//! long axis toward the brick's nearer short end and its base corners ⅛ back toward the middle
+//! and ⅛ to either side. This is the layout of StableLego's implementation (in its plate frame,
+//! for a brick lying along +x with the stud in its lower half); turning the apex toward the
+//! nearer end makes it mirror-symmetric. T is per contact point, as there. The paper's figures
+//! leave both open and the published examples pin them: per stud (T shared by the points) the
+//! 19-step staircase would fall, and with the triangle turned the other way the 20-step one
+//! would stand. Nothing else is tuned; masses are the authors' library's.
 //!
 //! # Programme and scores
 //! Forces are in units of T and lengths in stud pitches. The unknowns are a utilisation `s_b`
@@ -38,7 +48,8 @@
 //! clipped to [0, 1].
 //!
 //! Bricks that no chain of stud joints links to the plate are **floating**: the state falls and
-//! they score 1, without a programme. The rest split into components (bricks joined by studs or
+//! they score 1, without a programme. (That includes a brick whose cells are all off the plate
+//! or already filled by an earlier, colliding brick: the buildability check reports those.) The rest split into components (bricks joined by studs or
 //! side contacts), each an independent programme. Along a plan, a component whose bricks are
 //! unchanged from the previous step keeps its solution, so each step solves only the component
 //! the new brick joins.

@@ -209,19 +209,9 @@ pub(crate) fn footprint_centre(brick: &Brick) -> [f64; 2] {
 }
 
 /// The points, in the plate frame (stud pitches), where a stud of cell `(x, y)` presses on the
-/// cavity of `upper`, the brick receiving it.
-///
-/// - 1-wide bricks (1xN): four points a quarter pitch from the stud centre, at ±x and ±y (the
-///   stud is gripped by the two side walls and by the ribs between studs).
-/// - 2-wide bricks (2xN): three points, a triangle with its apex a quarter pitch from the stud
-///   centre along the brick's long axis, toward the brick's nearer short end, and its two base
-///   corners an eighth of a pitch back toward the brick's middle and an eighth to either side
-///   (the outer walls on one side, the tubes on the other).
-///
-/// This is StableLego's layout (the authors' implementation, in their frame for a brick lying
-/// along +x with the stud in its lower half); pointing the apex toward the nearer end makes the
-/// model mirror-symmetric. The published examples pin it: with the triangle turned the other way
-/// the 20-step staircase stands.
+/// cavity of `upper`, the brick receiving it: 4 for a 1-wide brick (the side walls and the ribs
+/// between studs), 3 for a 2-wide one (outer walls and tubes), laid out as the module
+/// documentation of `stability` describes.
 pub(crate) fn contact_points(upper: &Brick, cell: (u32, u32)) -> Vec<[f64; 2]> {
     let centre = [f64::from(cell.0) + 0.5, f64::from(cell.1) + 0.5];
     let at = |along_x: f64, along_y: f64| [centre[0] + along_x, centre[1] + along_y];
