@@ -1,7 +1,20 @@
 //! Plan formats: the authors' task JSON, LDraw (`.ldr`, `.mpd`) and BrickGPT text, chosen by file
 //! extension or explicitly.
+//!
+//! What each format keeps of a [`Structure`] (the plate is never written; readers take it from
+//! [`ReadOptions::plate`]):
+//!
+//! | format | kind, x, y, z | `ori` | colour | `brick_seq`, `press_side`, extra keys |
+//! |---|---|---|---|---|
+//! | task JSON | yes | yes | yes | yes |
+//! | LDraw `.ldr`, `.mpd` | yes | yes (square bricks too) | yes | no |
+//! | BrickGPT `.txt` | yes | not for square bricks (read as 0) | no (read as default) | no |
+//!
+//! A round trip through a format gives back exactly what that format keeps.
 
+pub mod brickgpt;
 mod error;
+pub mod ldraw;
 pub mod task_json;
 
 use std::path::Path;
@@ -15,16 +28,31 @@ use crate::{Plate, Structure};
 pub enum Format {
     /// The authors' task JSON (`.json`).
     TaskJson,
+    /// An LDraw model (`.ldr`).
+    Ldraw,
+    /// An LDraw multi-part document (`.mpd`): its first model is read; a single-model MPD is
+    /// written.
+    Mpd,
+    /// BrickGPT's text, one `hxw (x,y,z)` line per brick (`.txt`).
+    BrickGpt,
 }
 
 impl Format {
     /// Every format, for listings.
-    pub const ALL: [Format; 1] = [Format::TaskJson];
+    pub const ALL: [Format; 4] = [
+        Format::TaskJson,
+        Format::Ldraw,
+        Format::Mpd,
+        Format::BrickGpt,
+    ];
 
     /// The format's name as given to `--format`.
     pub const fn name(self) -> &'static str {
         match self {
             Format::TaskJson => "json",
+            Format::Ldraw => "ldr",
+            Format::Mpd => "mpd",
+            Format::BrickGpt => "txt",
         }
     }
 
@@ -60,8 +88,9 @@ impl Format {
 pub struct ReadOptions {
     /// The format, or `None` to go by the file extension.
     pub format: Option<Format>,
-    /// The layer number a file gives to bricks resting on the plate: 1 for the authors' files,
-    /// 0 for StableLego's.
+    /// The layer number a task JSON file gives to bricks resting on the plate: 1 for the
+    /// authors' files, 0 for StableLego's. LDraw and BrickGPT text fix their own (see their
+    /// modules) and ignore it.
     pub z_base: u32,
     /// The plate the plan is built on (task JSON does not record it).
     pub plate: Plate,
@@ -82,7 +111,8 @@ impl Default for ReadOptions {
 pub struct WriteOptions {
     /// The format, or `None` to go by the file extension.
     pub format: Option<Format>,
-    /// The layer number written for bricks resting on the plate (task JSON).
+    /// The layer number written for bricks resting on the plate (task JSON only; LDraw and
+    /// BrickGPT text fix their own).
     pub z_base: u32,
 }
 
@@ -104,6 +134,8 @@ pub fn read_str(
 ) -> Result<Structure, FormatError> {
     match format {
         Format::TaskJson => task_json::read(text, file, options),
+        Format::Ldraw | Format::Mpd => ldraw::read(text, file, options),
+        Format::BrickGpt => brickgpt::read(text, file, options),
     }
 }
 
@@ -111,6 +143,9 @@ pub fn read_str(
 pub fn write_string(structure: &Structure, format: Format, options: &WriteOptions) -> String {
     match format {
         Format::TaskJson => task_json::write(structure, options),
+        Format::Ldraw => ldraw::write(structure, options),
+        Format::Mpd => ldraw::write_mpd(structure, options),
+        Format::BrickGpt => brickgpt::write(structure, options),
     }
 }
 
