@@ -1,0 +1,151 @@
+//! The formats against the authors' and BrickGPT's own files in `../shared/reference/`: every task
+//! file survives LDraw (and MPD, and BrickGPT text) and back, and BrickGPT's `.txt` and `.ldr` of
+//! the same design read as the same structure. Skips, saying so, when the files are absent.
+
+use std::path::{Path, PathBuf};
+
+use lego::formats::{self, Format, ReadOptions, WriteOptions};
+use lego::{Brick, Orientation, StepMeta, Structure};
+
+fn reference() -> Option<PathBuf> {
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/reference"
+    ));
+    if dir.is_dir() {
+        Some(dir.to_path_buf())
+    } else {
+        println!(
+            "skipped: reference files not found at {} (../shared/reference)",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// The authors' task files: every JSON file but the workcell and brick library files.
+fn task_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir.join("robotic_lego_manipulation"))
+        .expect("the reference folder lists")
+        .map(|entry| entry.expect("a readable entry").path())
+        .filter(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            name.ends_with(".json") && !name.starts_with("env_setup") && name != "lego_library.json"
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// The layer number of bricks on the plate in an authors' file: `test.json` is StableLego's.
+fn z_base(path: &Path) -> u32 {
+    u32::from(path.file_name().unwrap() != "test.json")
+}
+
+/// The structure without what `format` cannot hold.
+fn kept_by(structure: &Structure, format: Format) -> Structure {
+    let bricks = structure
+        .bricks
+        .iter()
+        .map(|b| {
+            let mut kept = Brick {
+                meta: StepMeta::default(),
+                ..b.clone()
+            };
+            if format == Format::BrickGpt {
+                kept.colour = lego::Colour::default();
+                if b.kind.is_square() {
+                    kept.ori = Orientation::AlongY;
+                }
+            }
+            kept
+        })
+        .collect();
+    Structure::new(structure.plate, bricks)
+}
+
+fn round_trip(structure: &Structure, format: Format) -> Structure {
+    let text = formats::write_string(structure, format, &WriteOptions::default());
+    formats::read_str(&text, format, "round trip", &ReadOptions::default())
+        .unwrap_or_else(|e| panic!("{} does not read back: {e}\n{text}", format.name()))
+}
+
+#[test]
+fn every_task_file_survives_every_format() {
+    let Some(dir) = reference() else { return };
+    let files = task_files(&dir);
+    assert!(
+        files.len() >= 12,
+        "expected the 12 task files, found {files:?}"
+    );
+    for path in files {
+        let options = ReadOptions {
+            z_base: z_base(&path),
+            ..ReadOptions::default()
+        };
+        let plan = formats::read_path(&path, &options)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(!plan.is_empty(), "{}", path.display());
+        assert_eq!(
+            round_trip(&plan, Format::TaskJson),
+            plan,
+            "{}",
+            path.display()
+        );
+        for format in [Format::Ldraw, Format::Mpd, Format::BrickGpt] {
+            assert_eq!(
+                round_trip(&plan, format),
+                kept_by(&plan, format),
+                "{} through {}",
+                path.display(),
+                format.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn task_files_convert_to_ldraw_files_and_back() {
+    let Some(dir) = reference() else { return };
+    let out = tempfile::tempdir().unwrap();
+    for path in task_files(&dir) {
+        let options = ReadOptions {
+            z_base: z_base(&path),
+            ..ReadOptions::default()
+        };
+        let plan = formats::read_path(&path, &options).unwrap();
+        let ldr = out.path().join("plan.ldr");
+        formats::write_path(&plan, &ldr, &WriteOptions::default()).unwrap();
+        let json = out.path().join("plan.json");
+        let from_ldr = formats::read_path(&ldr, &ReadOptions::default()).unwrap();
+        formats::write_path(&from_ldr, &json, &WriteOptions::default()).unwrap();
+        let back = formats::read_path(&json, &ReadOptions::default()).unwrap();
+        assert_eq!(back, kept_by(&plan, Format::Ldraw), "{}", path.display());
+    }
+}
+
+#[test]
+fn brickgpt_text_and_ldraw_of_the_same_design_agree() {
+    let Some(dir) = reference() else { return };
+    for design in ["chair", "guitar"] {
+        let read = |ext: &str| {
+            let path = dir.join("brickgpt").join(format!("{design}.{ext}"));
+            formats::read_path(&path, &ReadOptions::default())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        };
+        let text = read("txt");
+        let ldraw = read("ldr");
+        assert!(text.len() > 20, "{design}: {} bricks", text.len());
+        assert!(
+            ldraw
+                .bricks
+                .iter()
+                .all(|b| b.colour == lego::Colour::MediumLime),
+            "{design}: BrickGPT writes colour 115"
+        );
+        // The text holds no colour: compare everything else, brick by brick in order.
+        assert_eq!(kept_by(&ldraw, Format::BrickGpt), text, "{design}");
+        // And our own LDraw of the text design reads back as the design.
+        assert_eq!(round_trip(&text, Format::Ldraw), text, "{design}");
+    }
+}
