@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+use lego::Structure;
 use lego::formats::{self, Format, ReadOptions, WriteOptions};
-use lego::{Brick, Orientation, StepMeta, Structure};
 
 fn reference() -> Option<PathBuf> {
     let dir = Path::new(concat!(
@@ -42,28 +42,6 @@ fn z_base(path: &Path) -> u32 {
     u32::from(path.file_name().unwrap() != "test.json")
 }
 
-/// The structure without what `format` cannot hold.
-fn kept_by(structure: &Structure, format: Format) -> Structure {
-    let bricks = structure
-        .bricks
-        .iter()
-        .map(|b| {
-            let mut kept = Brick {
-                meta: StepMeta::default(),
-                ..b.clone()
-            };
-            if format == Format::BrickGpt {
-                kept.colour = lego::Colour::default();
-                if b.kind.is_square() {
-                    kept.ori = Orientation::AlongY;
-                }
-            }
-            kept
-        })
-        .collect();
-    Structure::new(structure.plate, bricks)
-}
-
 fn round_trip(structure: &Structure, format: Format) -> Structure {
     let text = formats::write_string(structure, format, &WriteOptions::default());
     formats::read_str(&text, format, "round trip", &ReadOptions::default())
@@ -95,7 +73,7 @@ fn every_task_file_survives_every_format() {
         for format in [Format::Ldraw, Format::Mpd, Format::BrickGpt] {
             assert_eq!(
                 round_trip(&plan, format),
-                kept_by(&plan, format),
+                format.kept(&plan),
                 "{} through {}",
                 path.display(),
                 format.name()
@@ -120,7 +98,7 @@ fn task_files_convert_to_ldraw_files_and_back() {
         let from_ldr = formats::read_path(&ldr, &ReadOptions::default()).unwrap();
         formats::write_path(&from_ldr, &json, &WriteOptions::default()).unwrap();
         let back = formats::read_path(&json, &ReadOptions::default()).unwrap();
-        assert_eq!(back, kept_by(&plan, Format::Ldraw), "{}", path.display());
+        assert_eq!(back, Format::Ldraw.kept(&plan), "{}", path.display());
     }
 }
 
@@ -144,7 +122,7 @@ fn brickgpt_text_and_ldraw_of_the_same_design_agree() {
             "{design}: BrickGPT writes colour 115"
         );
         // The text holds no colour: compare everything else, brick by brick in order.
-        assert_eq!(kept_by(&ldraw, Format::BrickGpt), text, "{design}");
+        assert_eq!(Format::BrickGpt.kept(&ldraw), text, "{design}");
         // And our own LDraw of the text design reads back as the design.
         assert_eq!(round_trip(&text, Format::Ldraw), text, "{design}");
     }

@@ -21,7 +21,7 @@ use std::path::Path;
 
 pub use error::{FormatError, Location};
 
-use crate::{Plate, Structure};
+use crate::{Colour, Orientation, Plate, StepMeta, Structure};
 
 /// A plan file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -67,6 +67,47 @@ impl Format {
     pub fn from_path(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?;
         Format::from_name(ext)
+    }
+
+    /// `structure` as this format holds it: what a round trip through the format gives back.
+    /// LDraw drops the task keys ([`crate::StepMeta`]); BrickGPT text also drops colours (read
+    /// as [`crate::Colour::default`]) and square bricks' orientation (read as `ori = 0`).
+    pub fn kept(self, structure: &Structure) -> Structure {
+        let bricks = structure
+            .bricks
+            .iter()
+            .map(|brick| {
+                let mut kept = brick.clone();
+                if self != Format::TaskJson {
+                    kept.meta = StepMeta::default();
+                }
+                if self == Format::BrickGpt {
+                    kept.colour = Colour::default();
+                    if kept.kind.is_square() {
+                        kept.ori = Orientation::AlongY;
+                    }
+                }
+                kept
+            })
+            .collect();
+        Structure::new(structure.plate, bricks)
+    }
+
+    /// What of `structure` this format cannot hold, in words (empty when it holds everything).
+    pub fn losses(self, structure: &Structure) -> Vec<&'static str> {
+        let kept = self.kept(structure);
+        let pairs = || structure.bricks.iter().zip(&kept.bricks);
+        let mut lost = Vec::new();
+        if pairs().any(|(a, b)| a.meta != b.meta) {
+            lost.push("the task keys (brick_seq, press_side and the rest)");
+        }
+        if pairs().any(|(a, b)| a.colour != b.colour) {
+            lost.push("the colours");
+        }
+        if pairs().any(|(a, b)| a.ori != b.ori) {
+            lost.push("the orientation of square bricks");
+        }
+        lost
     }
 
     fn resolve(explicit: Option<Format>, path: &Path) -> Result<Format, FormatError> {
