@@ -1,4 +1,6 @@
-//! `salfd convert IN OUT`: convert a plan between formats, chosen by extension or flag.
+//! `salfd convert IN OUT`: convert a plan between formats, chosen by extension or flag. What the
+//! output format cannot hold (LDraw: the task keys; BrickGPT text: also colours and square
+//! bricks' orientation) is named on stderr.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -30,6 +32,16 @@ pub fn run(args: Args) -> Result<ExitCode> {
         format: args.to,
         z_base: args.out_z_base,
     };
+    if let Some(format) = args.to.or_else(|| Format::from_path(&args.output)) {
+        let lost = format.losses(&structure);
+        if !lost.is_empty() {
+            eprintln!(
+                "note: {} does not hold {}; not written",
+                format.name(),
+                lost.join(", ")
+            );
+        }
+    }
     formats::write_path(&structure, &args.output, &options).context("cannot write the plan")?;
     println!(
         "{} -> {} ({} bricks)",
