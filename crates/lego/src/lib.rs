@@ -10,6 +10,7 @@ mod brick;
 pub mod buildability;
 pub mod catalogue;
 mod colour;
+pub mod compare;
 pub mod formats;
 mod occupancy;
 mod structure;

@@ -26,8 +26,12 @@ enum Command {
     Info(cmd::info::Args),
     /// Convert a plan between formats (task JSON, LDraw, BrickGPT text).
     Convert(cmd::convert::Args),
+    /// Compare a plan with the truth step by step (exit 0 identical, 1 different).
+    Compare(cmd::compare::Args),
     /// Write the disassembly sequence of a plan, checked feasible.
     Disassemble(cmd::disassemble::Args),
+    /// Benchmark the hot paths (release build).
+    Bench(cmd::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -35,7 +39,9 @@ fn main() -> ExitCode {
         Command::Validate(args) => cmd::validate::run(args),
         Command::Info(args) => cmd::info::run(args),
         Command::Convert(args) => cmd::convert::run(args),
+        Command::Compare(args) => cmd::compare::run(args),
         Command::Disassemble(args) => cmd::disassemble::run(args),
+        Command::Bench(args) => cmd::bench::run(args),
     };
     result.unwrap_or_else(|err| {
         eprintln!("error: {err:#}");

@@ -1,0 +1,93 @@
+//! `salfd bench TOPIC`: release-build benchmarks of the hot paths, printed as figures.
+
+use std::hint::black_box;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use anyhow::Result;
+use clap::Subcommand;
+use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+
+/// Arguments of `salfd bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    topic: Topic,
+}
+
+#[derive(Subcommand)]
+enum Topic {
+    /// Buildability checks of a large running-bond wall.
+    Validate {
+        /// Number of bricks in the wall.
+        #[arg(long, default_value_t = 10_000)]
+        bricks: usize,
+    },
+}
+
+/// Runs `salfd bench`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    match args.topic {
+        Topic::Validate { bricks } => bench_validate(bricks),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Times `f` over enough repetitions to fill about a second; returns the median duration.
+pub fn median_time<T>(mut f: impl FnMut() -> T) -> Duration {
+    let start = Instant::now();
+    black_box(f());
+    let once = start.elapsed().max(Duration::from_micros(1));
+    let reps =
+        (Duration::from_secs(1).as_secs_f64() / once.as_secs_f64()).clamp(3.0, 1000.0) as usize;
+    let mut times: Vec<Duration> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(f());
+            t.elapsed()
+        })
+        .collect();
+    times.sort();
+    times[times.len() / 2]
+}
+
+/// A running-bond wall of 2x4 bricks, 20 x 20 bricks a layer, alternate layers shifted by two
+/// studs, laid layer by layer: buildable, `n` bricks in all.
+pub fn wall(n: usize) -> Structure {
+    const PER_ROW: u32 = 20;
+    let plate = Plate {
+        width: PER_ROW * 2,
+        depth: PER_ROW * 4 + 2,
+    };
+    let bricks = (0..n as u32)
+        .map(|i| {
+            let layer = i / (PER_ROW * PER_ROW);
+            let (row, col) = ((i / PER_ROW) % PER_ROW, i % PER_ROW);
+            Brick::new(
+                BrickKind::B2x4,
+                Colour::ALL[(i % 11) as usize],
+                col * 2,
+                row * 4 + 2 * (layer % 2),
+                layer + 1,
+                Orientation::AlongY,
+            )
+        })
+        .collect();
+    Structure::new(plate, bricks)
+}
+
+fn bench_validate(bricks: usize) {
+    let structure = wall(bricks);
+    let report = lego::buildability::check(&structure);
+    let t = median_time(|| lego::buildability::check(&structure));
+    println!(
+        "validate: {} bricks, {} layers, plate {}x{}: {:.2} ms ({:.0} ns/brick), buildable: {}",
+        structure.len(),
+        structure.top_layer(),
+        structure.plate.width,
+        structure.plate.depth,
+        t.as_secs_f64() * 1e3,
+        t.as_nanos() as f64 / bricks.max(1) as f64,
+        report.is_buildable()
+    );
+}
