@@ -11,11 +11,8 @@
 
 use std::fmt::Write;
 
-use super::{FormatError, Location, ReadOptions, WriteOptions};
+use super::{FormatError, Location, MAX_INDEX, ReadOptions, WriteOptions};
 use crate::{Brick, BrickKind, Colour, Orientation, Structure};
-
-/// The largest stud index or layer the reader accepts, as the task JSON reader does.
-const MAX_INDEX: u32 = 1 << 20;
 
 /// Reads BrickGPT text; `file` names it in errors.
 pub fn read(text: &str, file: &str, options: &ReadOptions) -> Result<Structure, FormatError> {

@@ -21,6 +21,10 @@ use std::path::Path;
 
 pub use error::{FormatError, Location};
 
+/// The largest stud index or layer any reader accepts: far beyond any plate, small enough that
+/// sums of indices and extents cannot overflow.
+pub(crate) const MAX_INDEX: u32 = 1 << 20;
+
 use crate::{Colour, Orientation, Plate, StepMeta, Structure};
 
 /// A plan file format.

@@ -9,7 +9,7 @@
 
 use serde_json::{Map, Value};
 
-use super::{FormatError, Location, ReadOptions, WriteOptions};
+use super::{FormatError, Location, MAX_INDEX, ReadOptions, WriteOptions};
 use crate::{Brick, BrickKind, Colour, Orientation, PressSide, StepMeta, Structure};
 
 /// Keys the reader interprets; all others go to [`StepMeta::extra`].
@@ -149,7 +149,7 @@ fn as_uint(value: &Value) -> Option<u64> {
 fn small(key: &str, value: u64) -> Result<u32, String> {
     u32::try_from(value)
         .ok()
-        .filter(|&v| v < 1 << 20)
+        .filter(|&v| v < MAX_INDEX)
         .ok_or_else(|| format!("\"{key}\" is {value}, far beyond any plate"))
 }
 

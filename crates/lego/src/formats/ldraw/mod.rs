@@ -19,205 +19,44 @@
 //! # What the reader accepts
 //! - Type 1 lines whose part is a brick of the catalogue (`3001.dat`, any case, `.dat` optional),
 //!   upright, turned by a multiple of 90° about −Y, on the stud grid at a layer from 1 up.
-//! - Colours: a palette code; 16 (LDraw's "inherit from the parent") reads as the default colour,
-//!   since a plan has no parent to inherit from; a direct colour `0x2RRGGBB` reads as the nearest
+//! - Colours: a palette code; 16 (LDraw's "inherit from the parent") takes the colour of the
+//!   submodel reference that places it, and at the top level reads as the default colour, since
+//!   a plan has no parent to inherit from; a direct colour `0x2RRGGBB` reads as the nearest
 //!   palette colour, as the task JSON's `[r, g, b]` does.
 //! - Type 0 lines are comments or meta commands and are skipped, except `0 FILE` and `0 NOFILE`,
-//!   which delimit MPD models: a file with `0 FILE` sections is read up to the start of its second
-//!   section (or its first `0 NOFILE`), so the first model is the plan. `0 STEP` needs no handling:
-//!   the bricks' order is the order of their lines.
+//!   which delimit MPD models. A file with `0 FILE` sections is a multi-part document: its first
+//!   section is the plan, and a type 1 line of it that names another section places that
+//!   submodel's bricks (its rotation and offset applied, nested up to 32 deep), so a LeoCAD model
+//!   built from grouped submodels reads as one plan. Lines outside any section are not read.
+//!   `0 STEP` needs no handling: the bricks' order is the order of their lines.
 //! - Lines of types 2 to 5 draw raw geometry (lines, triangles, quads); no brick is drawn that way,
 //!   so the reader refuses them rather than silently drop part of the model.
 //!
-//! Everything else — an unknown part (a submodel reference included), a tilted or mirrored
-//! rotation, an off-grid position, an unknown colour, a malformed line — is an error naming the
-//! file and line. The brick's `meta` (`brick_seq`, `press_side`, extra task keys) has no place in
-//! LDraw and is not written; what LDraw keeps is kind, colour, position, layer and orientation.
+//! Everything else — an unknown part, a tilted or mirrored rotation, an off-grid position (a
+//! negative coordinate included: the plate's corner is the LDraw origin), an unknown colour, a
+//! malformed line, a submodel that contains itself — is an error naming the file and line (and
+//! the submodel, for a line inside one). The brick's `meta` (`brick_seq`, `press_side`, extra task
+//! keys) has no place in LDraw and is not written; what LDraw keeps is kind, colour, position,
+//! layer and orientation.
+
+mod read;
 
 use std::fmt::Write;
 
-use super::{FormatError, Location, ReadOptions, WriteOptions};
-use crate::{Brick, BrickKind, Colour, Orientation, Structure};
+pub use read::read;
+
+use super::WriteOptions;
+use crate::{Orientation, Structure};
 
 /// LDraw units per stud, along X and Z.
 pub const LDU_PER_STUD: f64 = 20.0;
 /// LDraw units per brick layer, along −Y.
 pub const LDU_PER_LAYER: f64 = 24.0;
-/// LDraw's colour code "inherit the parent's colour", read as [`Colour::default`].
+/// LDraw's colour code "inherit the parent's colour", read as [`crate::Colour::default`].
 pub const INHERIT_COLOUR: u32 = 16;
 
-/// How far (in studs or layers, and in matrix entries) a value may lie from the grid.
-const TOLERANCE: f64 = 1e-3;
-/// The largest stud index or layer a reader accepts, as the task JSON reader does.
-const MAX_INDEX: f64 = (1u32 << 20) as f64;
 /// The model name written into `0 Name:` and an MPD's `0 FILE` line.
 const MODEL_NAME: &str = "plan.ldr";
-
-/// Reads an LDraw `.ldr` or `.mpd` text (the first model of an MPD); `file` names it in errors.
-pub fn read(text: &str, file: &str, options: &ReadOptions) -> Result<Structure, FormatError> {
-    let mut bricks = Vec::new();
-    let mut in_first_model = false;
-    for (index, raw) in text.lines().enumerate() {
-        let line_no = index + 1;
-        let line = raw.trim_start_matches('\u{feff}').trim();
-        let fields: Vec<&str> = line.split_whitespace().collect();
-        let error = |message: String| FormatError::new(file, Location::Line(line_no), message);
-        match fields.first().copied() {
-            None => {}
-            Some("0") => match fields.get(1).map(|m| m.to_ascii_uppercase()).as_deref() {
-                Some("FILE") if in_first_model => break,
-                Some("FILE") => in_first_model = true,
-                Some("NOFILE") if in_first_model => break,
-                _ => {}
-            },
-            Some("1") => bricks.push(read_brick(&fields[1..]).map_err(error)?),
-            Some(kind @ ("2" | "3" | "4" | "5")) => {
-                return Err(error(format!(
-                    "line type {kind} draws raw geometry; a plan holds only bricks (type 1 lines)"
-                )));
-            }
-            Some(other) => {
-                return Err(error(format!(
-                    "'{other}' is not an LDraw line type (0 to 5)"
-                )));
-            }
-        }
-    }
-    Ok(Structure::new(options.plate, bricks))
-}
-
-/// Parses the fields of a type 1 line after the `1`.
-fn read_brick(fields: &[&str]) -> Result<Brick, String> {
-    if fields.len() < 14 {
-        return Err(format!(
-            "a type 1 line needs a colour, 3 coordinates, 9 matrix entries and a part; found {} \
-             fields after the 1",
-            fields.len()
-        ));
-    }
-    let colour = read_colour(fields[0])?;
-    let mut numbers = [0.0; 12];
-    for (value, field) in numbers.iter_mut().zip(&fields[1..13]) {
-        *value = field
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("'{field}' is not a number"))?;
-    }
-    let part = fields[13..].join(" ");
-    let kind = BrickKind::from_ldraw_part(&part).ok_or_else(|| {
-        format!(
-            "unknown part '{part}'; salfd knows {}",
-            BrickKind::ALL
-                .map(|k| format!("{}.dat ({k})", k.ldraw_part()))
-                .join(", ")
-        )
-    })?;
-    let [px, py, pz, matrix @ ..] = numbers;
-    let ori = read_orientation(&matrix)?;
-    let mut brick = Brick::new(kind, colour, 0, 0, 1, ori);
-    let corner = |centre: f64, extent: u32, axis: &str| {
-        let studs = centre / LDU_PER_STUD - f64::from(extent) / 2.0;
-        grid_index(studs).map_err(|problem| {
-            format!(
-                "{axis} = {centre} puts the brick's corner at stud {studs} along {}: {problem} \
-                 ({axis} = (corner + extent / 2)·20 LDU)",
-                if axis == "X" { "x" } else { "y" }
-            )
-        })
-    };
-    brick.x = corner(px, brick.extent_x(), "X")?;
-    brick.y = corner(pz, brick.extent_y(), "Z")?;
-    let layer = -py / LDU_PER_LAYER;
-    brick.z = 1 + grid_index(layer).map_err(|problem| {
-        format!(
-            "Y = {py} puts the brick at layer {} counted from 1: {problem} (Y = −24·(layer − 1) \
-             LDU, −Y up)",
-            layer + 1.0
-        )
-    })?;
-    Ok(brick)
-}
-
-/// A whole, non-negative grid index within reach of a plate.
-fn grid_index(value: f64) -> Result<u32, &'static str> {
-    let rounded = value.round();
-    if (value - rounded).abs() > TOLERANCE {
-        Err("off the stud grid")
-    } else if rounded < 0.0 {
-        Err("below or before the plate")
-    } else if rounded >= MAX_INDEX {
-        Err("far beyond any plate")
-    } else {
-        Ok(rounded as u32)
-    }
-}
-
-/// A colour field: a palette code, 16 (inherit), or a direct colour `0x2RRGGBB`.
-fn read_colour(field: &str) -> Result<Colour, String> {
-    if let Some(hex) = field
-        .strip_prefix("0x2")
-        .or_else(|| field.strip_prefix("0X2"))
-        .filter(|hex| hex.len() == 6)
-        && let Ok(rgb) = u32::from_str_radix(hex, 16)
-    {
-        let [_, r, g, b] = rgb.to_be_bytes();
-        return Ok(Colour::nearest([r, g, b]));
-    }
-    let code: u32 = field
-        .parse()
-        .map_err(|_| format!("colour '{field}' is not an LDraw colour code"))?;
-    if code == INHERIT_COLOUR {
-        return Ok(Colour::default());
-    }
-    Colour::from_ldraw_code(code).ok_or_else(|| {
-        format!(
-            "colour {code} is not in the palette ({}; 16 reads as {})",
-            Colour::ALL
-                .map(|c| format!("{} {c}", c.ldraw_code()))
-                .join(", "),
-            Colour::default()
-        )
-    })
-}
-
-/// The orientation a rotation matrix (row-major `a b c d e f g h i`) gives a brick, when it
-/// turns the part by a multiple of 90° about the vertical.
-fn read_orientation(m: &[f64; 9]) -> Result<Orientation, String> {
-    let near = |v: f64, target: f64| (v - target).abs() <= TOLERANCE;
-    let written = m.map(|v| v.to_string()).join(" ");
-    let upright =
-        near(m[1], 0.0) && near(m[3], 0.0) && near(m[4], 1.0) && near(m[5], 0.0) && near(m[7], 0.0);
-    if !upright {
-        return Err(format!(
-            "rotation {written} tilts or flips the brick; salfd takes only turns about the vertical (−Y) \
-             axis by a multiple of 90°"
-        ));
-    }
-    // A turn by θ about Y: a = i = cos θ, c = −g = sin θ.
-    let (cos, sin) = (m[0], m[2]);
-    if !(near(m[8], cos) && near(m[6], -sin)) {
-        return Err(format!(
-            "rotation {written} mirrors or distorts the brick; salfd takes only turns about the \
-             vertical (−Y) axis by a multiple of 90°"
-        ));
-    }
-    let quarter = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
-        .into_iter()
-        .position(|(c, s)| near(cos, c) && near(sin, s))
-        .ok_or_else(|| {
-            format!(
-                "rotation {written} turns the brick by {:.1}° about the vertical; it must be a \
-                 multiple of 90°",
-                sin.atan2(cos).to_degrees()
-            )
-        })?;
-    Ok(if quarter % 2 == 0 {
-        Orientation::AlongX
-    } else {
-        Orientation::AlongY
-    })
-}
 
 /// The rotation matrix the writer uses for an orientation (row-major).
 fn matrix(ori: Orientation) -> &'static str {
@@ -261,6 +100,8 @@ pub fn write_mpd(structure: &Structure, options: &WriteOptions) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::formats::{FormatError, Location, ReadOptions};
+    use crate::{Brick, BrickKind, Colour};
 
     fn read_text(text: &str) -> Result<Structure, FormatError> {
         read(text, "m.ldr", &ReadOptions::default())
