@@ -127,3 +127,28 @@ fn brickgpt_text_and_ldraw_of_the_same_design_agree() {
         assert_eq!(round_trip(&text, Format::Ldraw), text, "{design}");
     }
 }
+
+/// The position and part of each type 1 line of an LDraw text, in order.
+fn placements(ldraw: &str) -> Vec<([f64; 3], String)> {
+    ldraw
+        .lines()
+        .filter(|l| l.starts_with("1 "))
+        .map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let at = |i: usize| f[i].parse::<f64>().unwrap();
+            ([at(2), at(3), at(4)], f[14].to_ascii_lowercase())
+        })
+        .collect()
+}
+
+#[test]
+fn our_ldraw_of_brickgpt_designs_puts_every_part_where_brickgpt_does() {
+    let Some(dir) = reference() else { return };
+    for design in ["chair", "guitar"] {
+        let path = dir.join("brickgpt").join(format!("{design}.txt"));
+        let plan = formats::read_path(&path, &ReadOptions::default()).unwrap();
+        let ours = formats::write_string(&plan, Format::Ldraw, &WriteOptions::default());
+        let theirs = std::fs::read_to_string(path.with_extension("ldr")).unwrap();
+        assert_eq!(placements(&ours), placements(&theirs), "{design}");
+    }
+}
