@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Result;
 use clap::Subcommand;
+use lego::formats::{self, Format, ReadOptions, WriteOptions};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
 
 /// Arguments of `salfd bench`.
@@ -23,12 +24,19 @@ enum Topic {
         #[arg(long, default_value_t = 10_000)]
         bricks: usize,
     },
+    /// Writing and reading a large wall in every plan format.
+    Formats {
+        /// Number of bricks in the wall.
+        #[arg(long, default_value_t = 10_000)]
+        bricks: usize,
+    },
 }
 
 /// Runs `salfd bench`.
 pub fn run(args: Args) -> Result<ExitCode> {
     match args.topic {
         Topic::Validate { bricks } => bench_validate(bricks),
+        Topic::Formats { bricks } => bench_formats(bricks)?,
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -90,4 +98,33 @@ fn bench_validate(bricks: usize) {
         t.as_nanos() as f64 / bricks.max(1) as f64,
         report.is_buildable()
     );
+}
+
+fn bench_formats(bricks: usize) -> Result<()> {
+    let structure = wall(bricks);
+    let read_options = ReadOptions {
+        plate: structure.plate,
+        ..ReadOptions::default()
+    };
+    for format in Format::ALL {
+        let write = || formats::write_string(&structure, format, &WriteOptions::default());
+        let text = write();
+        let read = || formats::read_str(&text, format, "bench", &read_options);
+        anyhow::ensure!(
+            read()? == format.kept(&structure),
+            "{} does not read back what it wrote",
+            format.name()
+        );
+        let (tw, tr) = (median_time(write), median_time(read));
+        println!(
+            "{:>4}: {} bricks, {} KiB: write {:.2} ms, read {:.2} ms ({:.0} ns/brick)",
+            format.name(),
+            structure.len(),
+            text.len() / 1024,
+            tw.as_secs_f64() * 1e3,
+            tr.as_secs_f64() * 1e3,
+            tr.as_nanos() as f64 / bricks.max(1) as f64
+        );
+    }
+    Ok(())
 }
