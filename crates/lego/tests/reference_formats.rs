@@ -1,6 +1,7 @@
-//! The formats against the authors' and BrickGPT's own files in `../shared/reference/`: every task
-//! file survives LDraw (and MPD, and BrickGPT text) and back, and BrickGPT's `.txt` and `.ldr` of
-//! the same design read as the same structure. Skips, saying so, when the files are absent.
+//! The formats against real plans: every task file of the authors (in `../shared/reference/`)
+//! and of the project's `examples/` survives LDraw (and MPD, and BrickGPT text) and back, and
+//! BrickGPT's `.txt` and `.ldr` of the same design read as the same structure. The tests on the
+//! reference files skip, saying so, when those files are absent.
 
 use std::path::{Path, PathBuf};
 
@@ -48,6 +49,32 @@ fn round_trip(structure: &Structure, format: Format) -> Structure {
         .unwrap_or_else(|e| panic!("{} does not read back: {e}\n{text}", format.name()))
 }
 
+/// Reads the plan at `path` and checks that every format gives back what it holds of it.
+fn survives_every_format(path: &Path, z_base: u32) {
+    let options = ReadOptions {
+        z_base,
+        ..ReadOptions::default()
+    };
+    let plan =
+        formats::read_path(path, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert!(!plan.is_empty(), "{}", path.display());
+    assert_eq!(
+        round_trip(&plan, Format::TaskJson),
+        plan,
+        "{}",
+        path.display()
+    );
+    for format in [Format::Ldraw, Format::Mpd, Format::BrickGpt] {
+        assert_eq!(
+            round_trip(&plan, format),
+            format.kept(&plan),
+            "{} through {}",
+            path.display(),
+            format.name()
+        );
+    }
+}
+
 #[test]
 fn every_task_file_survives_every_format() {
     let Some(dir) = reference() else { return };
@@ -57,29 +84,22 @@ fn every_task_file_survives_every_format() {
         "expected the 12 task files, found {files:?}"
     );
     for path in files {
-        let options = ReadOptions {
-            z_base: z_base(&path),
-            ..ReadOptions::default()
-        };
-        let plan = formats::read_path(&path, &options)
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        assert!(!plan.is_empty(), "{}", path.display());
-        assert_eq!(
-            round_trip(&plan, Format::TaskJson),
-            plan,
-            "{}",
-            path.display()
-        );
-        for format in [Format::Ldraw, Format::Mpd, Format::BrickGpt] {
-            assert_eq!(
-                round_trip(&plan, format),
-                format.kept(&plan),
-                "{} through {}",
-                path.display(),
-                format.name()
-            );
+        survives_every_format(&path, z_base(&path));
+    }
+}
+
+#[test]
+fn every_example_survives_every_format() {
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).expect("examples/ lists") {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            survives_every_format(&path, 1);
+            count += 1;
         }
     }
+    assert!(count >= 11, "expected the eleven examples, found {count}");
 }
 
 #[test]
