@@ -218,37 +218,56 @@ fn reused_components_match_fresh_solutions() {
     }
 }
 
-#[test]
-fn the_authors_buildable_plans_stand_in_every_state() {
-    let dir = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/reference/robotic_lego_manipulation"
-    ));
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        println!("skipped: {} is absent", dir.display());
-        return;
-    };
-    let mut checked = Vec::new();
+/// The buildable task plans of `dir` (files that do not read as plans are passed over), or
+/// `None` when the folder is absent.
+fn buildable_plans(dir: &str) -> Option<Vec<(String, Structure)>> {
+    let entries = std::fs::read_dir(dir).ok()?;
+    let mut plans: Vec<(String, Structure)> = Vec::new();
     for path in entries.map(|e| e.unwrap().path()) {
-        let name = path.file_name().unwrap().to_string_lossy().to_string();
-        if name.starts_with("env_setup") || name == "lego_library.json" {
+        if path.extension().is_none_or(|e| e != "json") {
             continue;
         }
         let Ok(plan) = lego::formats::read_path(&path, &Default::default()) else {
             continue;
         };
-        if !lego::buildability::check(&plan).is_buildable() {
-            continue;
+        if lego::buildability::check(&plan).is_buildable() {
+            plans.push((path.file_name().unwrap().to_string_lossy().into(), plan));
         }
-        let sequence = stability::analyse_sequence(&plan).unwrap();
+    }
+    plans.sort_by(|a, b| a.0.cmp(&b.0));
+    Some(plans)
+}
+
+fn assert_every_state_stands(plans: &[(String, Structure)]) {
+    for (name, plan) in plans {
+        let sequence = stability::analyse_sequence(plan).unwrap();
         assert!(
             sequence.all_stand(),
             "{name}: falls after step {:?}",
             sequence.first_assembly_fall()
         );
-        checked.push(name);
     }
-    assert!(checked.len() >= 5, "too few plans checked: {checked:?}");
+}
+
+#[test]
+fn the_projects_examples_stand_in_every_state() {
+    let plans = buildable_plans(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples")).unwrap();
+    assert!(plans.len() >= 11, "{} examples", plans.len());
+    assert_every_state_stands(&plans);
+}
+
+#[test]
+fn the_authors_buildable_plans_stand_in_every_state() {
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/reference/robotic_lego_manipulation"
+    );
+    let Some(plans) = buildable_plans(dir) else {
+        println!("skipped: {dir} is absent");
+        return;
+    };
+    assert!(plans.len() >= 5, "too few plans: {}", plans.len());
+    assert_every_state_stands(&plans);
 }
 
 mod random_structures {

@@ -26,12 +26,14 @@ enum Command {
     Info(cmd::info::Args),
     /// Convert a plan between formats (task JSON, LDraw, BrickGPT text).
     Convert(cmd::convert::Args),
+    /// Compare a plan with the truth step by step (exit 0 identical, 1 different).
+    Compare(cmd::compare::Args),
     /// Write the disassembly sequence of a plan, checked feasible.
     Disassemble(cmd::disassemble::Args),
     /// Check that every state of building the plan, and of taking it apart, stands.
     Stability(cmd::stability::Args),
-    /// Time the stability analysis on generated 50- and 250-brick structures.
-    BenchStability(cmd::bench_stability::Args),
+    /// Benchmark the hot paths (release build).
+    Bench(cmd::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,9 +41,10 @@ fn main() -> ExitCode {
         Command::Validate(args) => cmd::validate::run(args),
         Command::Info(args) => cmd::info::run(args),
         Command::Convert(args) => cmd::convert::run(args),
+        Command::Compare(args) => cmd::compare::run(args),
         Command::Disassemble(args) => cmd::disassemble::run(args),
         Command::Stability(args) => cmd::stability::run(args),
-        Command::BenchStability(args) => cmd::bench_stability::run(args),
+        Command::Bench(args) => cmd::bench::run(args),
     };
     result.unwrap_or_else(|err| {
         eprintln!("error: {err:#}");

@@ -1,6 +1,6 @@
-//! `salfd bench-stability`: times the stability analysis on generated structures of 50 and 250
+//! `salfd bench stability`: times the stability analysis on generated structures of 50 and 250
 //! bricks (one state) and on every assembly state of 50-brick plans, against the targets
-//! 10 ms, 200 ms and 0.5 s.
+//! 10 ms, 200 ms and 0.5 s (median of repeated runs filling about a second each).
 //!
 //! The structures, all of 2x4 bricks, one connected component each (the worst case: nothing can
 //! be solved separately):
@@ -11,20 +11,13 @@
 //! - **stairs**: StableLego's 20-step staircase (each 2x4 two studs along from the one below),
 //!   whose last state falls: it times the second, least-peak programme (no target).
 
-use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use anyhow::{Result, ensure};
+use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure, stability};
 
-/// Arguments of `salfd bench-stability`.
-#[derive(clap::Args)]
-pub struct Args {
-    /// Timed runs per case (the median is reported).
-    #[arg(long, default_value_t = 15)]
-    repeat: usize,
-}
+use super::bench::median_time;
 
 /// What one case times.
 #[derive(Clone, Copy)]
@@ -43,9 +36,8 @@ struct Case {
     target: Option<Duration>,
 }
 
-/// Runs `salfd bench-stability`.
-pub fn run(args: Args) -> Result<ExitCode> {
-    ensure!(args.repeat > 0, "--repeat must be at least 1");
+/// Runs `salfd bench stability`, printing one line per case.
+pub fn run() -> Result<()> {
     let cases = [
         case("wall", wall(50, 5), Work::Finished, 10),
         case("block", block(50), Work::Finished, 10),
@@ -60,38 +52,23 @@ pub fn run(args: Args) -> Result<ExitCode> {
             target: None,
         },
     ];
-    let progress = ProgressBar::new((cases.len() * (args.repeat + 1)) as u64).with_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs {msg}")
+    let progress = ProgressBar::new(cases.len() as u64).with_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases {msg}")
             .expect("valid progress template"),
     );
-    let mut rows = Vec::new();
+    let mut lines = Vec::new();
     for case in &cases {
         progress.set_message(format!("{} {}", case.name, case.structure.len()));
-        // One untimed run first: it checks the case and warms caches.
-        let verdict = run_case(case)?;
-        progress.inc(1);
-        let mut times = Vec::with_capacity(args.repeat);
-        for _ in 0..args.repeat {
-            let start = Instant::now();
-            run_case(case)?;
-            times.push(start.elapsed());
-            progress.inc(1);
-        }
-        times.sort();
-        rows.push((case, verdict, times[times.len() / 2], times[0]));
-    }
-    progress.finish_and_clear();
-
-    println!(
-        "{:<8} {:>6}  {:<12} {:>10} {:>10} {:>9}  {:<7} result",
-        "case", "bricks", "work", "median ms", "min ms", "target ms", "within"
-    );
-    let mut all_within = true;
-    for (case, verdict, median, min) in rows {
-        let within = case.target.is_none_or(|target| median <= target);
-        all_within &= within;
-        println!(
-            "{:<8} {:>6}  {:<12} {:>10.2} {:>10.2} {:>9}  {:<7} {verdict}",
+        // One run first: it checks the case and says what it found.
+        let found = run_case(case)?;
+        let median = median_time(|| run_case(case));
+        let within = match case.target {
+            None => "-",
+            Some(target) if median <= target => "yes",
+            Some(_) => "NO",
+        };
+        lines.push(format!(
+            "{:<8} {:>6}  {:<12} {:>10.2} {:>9}  {within:<7} {found}",
             case.name,
             case.structure.len(),
             match case.work {
@@ -99,21 +76,20 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 Work::EveryState => "every state",
             },
             median.as_secs_f64() * 1e3,
-            min.as_secs_f64() * 1e3,
             case.target
                 .map_or("-".to_string(), |t| t.as_millis().to_string()),
-            match (case.target, within) {
-                (None, _) => "-",
-                (Some(_), true) => "yes",
-                (Some(_), false) => "NO",
-            },
-        );
+        ));
+        progress.inc(1);
     }
-    Ok(if all_within {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    progress.finish_and_clear();
+    println!(
+        "{:<8} {:>6}  {:<12} {:>10} {:>9}  {:<7} result",
+        "case", "bricks", "work", "median ms", "target ms", "within"
+    );
+    for line in lines {
+        println!("{line}");
+    }
+    Ok(())
 }
 
 fn case(name: &'static str, structure: Structure, work: Work, target_ms: u64) -> Case {

@@ -1,6 +1,8 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<ExitCode>`.
 
-pub mod bench_stability;
+pub mod bench;
+mod bench_stability;
+pub mod compare;
 pub mod convert;
 pub mod disassemble;
 pub mod info;
