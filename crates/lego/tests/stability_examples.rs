@@ -343,3 +343,26 @@ fn a_brick_hanging_from_the_one_above_is_scored_on_its_pull() {
     let score = analysis.bricks[5].score;
     assert!((score - expected).abs() < 1e-6, "{score} vs {expected}");
 }
+
+#[test]
+fn bricks_off_the_plate_or_below_it_float_without_a_panic() {
+    let plate = Plate { width: 8, depth: 8 };
+    let analysis = stability::analyse(&Structure::new(
+        plate,
+        vec![
+            brick(BrickKind::B2x4, 2, 2, 1, Orientation::AlongY),
+            brick(BrickKind::B2x4, 20, 20, 1, Orientation::AlongY),
+            brick(BrickKind::B2x2, 2, 2, 0, Orientation::AlongY),
+        ],
+    ))
+    .unwrap();
+    let status: Vec<BrickStatus> = analysis.bricks.iter().map(|b| b.status).collect();
+    assert_eq!(
+        status,
+        [
+            BrickStatus::Holds,
+            BrickStatus::Floating,
+            BrickStatus::Floating
+        ]
+    );
+}

@@ -1,6 +1,8 @@
 //! `salfd bench stability`: times the stability analysis on generated structures of 50 and 250
 //! bricks (one state) and on every assembly state of 50-brick plans, against the targets
-//! 10 ms, 200 ms and 0.5 s (median of repeated runs filling about a second each).
+//! 10 ms, 200 ms and 0.5 s: the median wall-clock time of repeated runs filling about a second,
+//! and, where Linux reports it, the mean CPU time of this thread per run (which other programs
+//! sharing the cores inflate far less).
 //!
 //! The structures, all of 2x4 bricks, one connected component each (the worst case: nothing can
 //! be solved separately):
@@ -62,13 +64,14 @@ pub fn run() -> Result<()> {
         // One run first: it checks the case and says what it found.
         let found = run_case(case)?;
         let median = median_time(|| run_case(case));
+        let cpu = mean_cpu_time(|| run_case(case), 10);
         let within = match case.target {
             None => "-",
             Some(target) if median <= target => "yes",
             Some(_) => "NO",
         };
         lines.push(format!(
-            "{:<8} {:>6}  {:<12} {:>10.2} {:>9}  {within:<7} {found}",
+            "{:<8} {:>6}  {:<12} {:>10.2} {:>7} {:>9}  {within:<7} {found}",
             case.name,
             case.structure.len(),
             match case.work {
@@ -76,6 +79,7 @@ pub fn run() -> Result<()> {
                 Work::EveryState => "every state",
             },
             median.as_secs_f64() * 1e3,
+            cpu.map_or("-".to_string(), |t| format!("{:.2}", t.as_secs_f64() * 1e3)),
             case.target
                 .map_or("-".to_string(), |t| t.as_millis().to_string()),
         ));
@@ -83,13 +87,29 @@ pub fn run() -> Result<()> {
     }
     progress.finish_and_clear();
     println!(
-        "{:<8} {:>6}  {:<12} {:>10} {:>9}  {:<7} result",
-        "case", "bricks", "work", "median ms", "target ms", "within"
+        "{:<8} {:>6}  {:<12} {:>10} {:>7} {:>9}  {:<7} result",
+        "case", "bricks", "work", "median ms", "cpu ms", "target ms", "within"
     );
     for line in lines {
         println!("{line}");
     }
     Ok(())
+}
+
+/// The CPU time this thread has run, from Linux's scheduler statistics.
+fn thread_cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let nanos: u64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(nanos))
+}
+
+/// The mean CPU time of `runs` calls of `f`, where the platform reports it.
+fn mean_cpu_time<T>(mut f: impl FnMut() -> T, runs: u32) -> Option<Duration> {
+    let start = thread_cpu_time()?;
+    for _ in 0..runs {
+        std::hint::black_box(f());
+    }
+    Some((thread_cpu_time()? - start) / runs)
 }
 
 fn case(name: &'static str, structure: Structure, work: Work, target_ms: u64) -> Case {
