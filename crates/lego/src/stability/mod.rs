@@ -47,6 +47,11 @@
 //! with weight 10⁻⁴, the mean `s_b`): bricks whose `s_b` exceeds 1 **break**, and scores are
 //! clipped to [0, 1].
 //!
+//! The verdict is exact either way (a distribution within capacity is its own proof). The
+//! standing scores are StableLego's least-total distribution: where a structure offers two load
+//! paths, it may load the cheaper one fully, so a brick can score higher than a more even
+//! distribution would load it.
+//!
 //! Bricks that no chain of stud joints links to the plate are **floating**: the state falls and
 //! they score 1, without a programme. (That includes a brick whose cells are all off the plate
 //! or already filled by an earlier, colliding brick: the buildability check reports those.) The rest split into components (bricks joined by studs or
