@@ -2,15 +2,17 @@
 //!
 //! Unknowns (forces in units of the knob capacity T, lengths in stud pitches):
 //! - `s_b ≥ 0` per brick, its utilisation: the most any contact point it is scored on pulls;
-//! - per stud joint, the pull bound `σ` of its contact points, written `u_k = σ − w_k` with
-//!   `w_k ≥ 0` (pull positive, push negative). Only the joint's total force and its moments
-//!   enter the equilibrium, and the `w_k` of points inside the convex hull of the joint's
-//!   contact points add nothing the hull's corners cannot, so only the corners get a column;
+//! - per stud joint, the forces `u_k = σ − w_k`, `w_k ≥ 0`, at its contact points (pull
+//!   positive, push negative), under the pull bound `σ`: the upper brick's `s_b`, or a bound of
+//!   its own under the `s_b` of both bricks where the lower one hangs from the joint. Only the
+//!   joint's total force and its moments enter the equilibrium, and the `w_k` of points inside
+//!   the convex hull of the joint's contact points add nothing the hull's corners cannot, so
+//!   only the corners get a column;
 //! - `(f_x, f_y)` per joint, the horizontal force the knobs carry, free, at the interface;
 //! - `p_bottom, p_top ≥ 0` per side contact, pushes at the bottom and top edges of the shared face.
 //!
 //! Constraints: per brick, the three forces and the two tilting torques (about x and y through
-//! its centre) balance its weight; `σ ≤ s_b` for the brick `b` each joint is scored on.
+//! its centre) balance its weight.
 //!
 //! Two programmes share these constraints:
 //! 1. **within capacity**: `s_b ≤ 1`, minimise `Σ s_b` (StableLego's objective, the least total
@@ -176,24 +178,30 @@ impl ForceSystem {
             };
             // Every contact point pulls at most σ: u_k = σ − w_k, w_k ≥ 0. Summed over the joint,
             // σ counts once per point, and the w_k span the cone over the points' convex hull, so
-            // only its corners need a column.
+            // only its corners need a column. σ is the upper brick's own s_b (a smaller σ adds
+            // nothing: the joint's σ-term lies in that cone), unless the lower brick hangs from
+            // the joint and is scored on it too.
+            let bound = match lower.filter(|&l| !has_bottom[l]) {
+                None => score_col(upper),
+                Some(hanging) => {
+                    let sigma = columns;
+                    columns += 1;
+                    bounds.push(&[(sigma, 1.0), (score_col(upper), -1.0)], 0.0);
+                    bounds.push(&[(sigma, 1.0), (score_col(hanging), -1.0)], 0.0);
+                    sigma
+                }
+            };
             let points = joint_points(&bricks[joint.upper], &joint.cells);
-            let sigma = columns;
-            columns += 1;
             let count = points.len() as f64;
             let (sum_x, sum_y) = points
                 .iter()
                 .fold((0.0, 0.0), |(sx, sy), p| (sx + p[0], sy + p[1]));
-            vertical(sigma, count, sum_y, sum_x);
+            vertical(bound, count, sum_y, sum_x);
             for [px, py] in convex_hull(&points) {
                 let w = columns;
                 columns += 1;
                 vertical(w, -1.0, -py, -px);
                 bounds.push(&[(w, -1.0)], 0.0);
-            }
-            bounds.push(&[(sigma, 1.0), (score_col(upper), -1.0)], 0.0);
-            if let Some(lower) = lower.filter(|&l| !has_bottom[l]) {
-                bounds.push(&[(sigma, 1.0), (score_col(lower), -1.0)], 0.0);
             }
 
             // Horizontal knob forces between the bodies, acting at their interface: on the upper
