@@ -1,0 +1,70 @@
+//! Why a plan is refused or a workcell cannot be read.
+
+use std::path::PathBuf;
+
+/// Every way the robot crate refuses its input.
+#[derive(Debug, thiserror::Error)]
+pub enum RobotError {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system's reason.
+        source: std::io::Error,
+    },
+    /// A workcell or DH file is malformed.
+    #[error("{source_name}: {reason}")]
+    Parse {
+        /// The file or text the problem is in.
+        source_name: String,
+        /// What is wrong, with the line or key.
+        reason: String,
+    },
+    /// The storage holds no free brick of the kind and colour a step needs.
+    #[error("step {step}: the storage has no free {colour} {kind} brick ({reason})")]
+    MissingBrick {
+        /// 1-based plan step.
+        step: usize,
+        /// The brick type needed.
+        kind: lego::BrickKind,
+        /// The colour needed.
+        colour: lego::Colour,
+        /// Why none is free.
+        reason: String,
+    },
+    /// No joint configuration within the limits reaches a pose the step needs.
+    #[error("step {step}: {what} is out of the robot's reach")]
+    Unreachable {
+        /// 1-based plan step.
+        step: usize,
+        /// Which pose (e.g. "15 mm above the target").
+        what: String,
+    },
+    /// The tool cannot engage the brick without hitting bricks already built.
+    #[error("step {step}: {reason}")]
+    Blocked {
+        /// 1-based plan step.
+        step: usize,
+        /// Which neighbours are in the way.
+        reason: String,
+    },
+    /// A sampled trajectory point breaks a limit or collides.
+    #[error("step {step}, t = {time:.3} s: {reason}")]
+    UnsafeSample {
+        /// 1-based plan step.
+        step: usize,
+        /// Time from the start of the program, seconds.
+        time: f64,
+        /// The limit or the collision.
+        reason: String,
+    },
+    /// The plan is not buildable (from `lego::buildability`).
+    #[error("step {step}: not buildable: {reason}")]
+    NotBuildable {
+        /// 1-based plan step.
+        step: usize,
+        /// The finding.
+        reason: String,
+    },
+}

@@ -1,0 +1,207 @@
+//! Which stored brick each step uses, and storage layouts: the paper's default storage and a
+//! storage stocked with exactly what a plan needs.
+//!
+//! A slot is free when its brick is still in storage; bricks stacked on one another are taken
+//! from the top. A step that names a `brick_seq` gets that copy (`b{code}_{seq}` of its kind);
+//! otherwise the first free top slot of the step's kind and colour (a slot without a colour, as
+//! in the authors' files, serves any colour).
+
+use lego::{Brick, BrickKind, Colour, Orientation, Structure};
+
+use crate::error::RobotError;
+use crate::workcell::{PlatePose, Slot, Workcell, size_code};
+
+/// The storage plate columns the arm reaches with the tool pointing down in the paper's
+/// workcell: stud x below this (measured with the IK; the far part of the plate is beyond reach).
+pub const PAPER_REACHABLE_X: u32 = 16;
+
+/// The colours of the paper workcell's default storage, every brick type in each.
+pub const DEFAULT_COLOURS: [Colour; 6] = [
+    Colour::Red,
+    Colour::Blue,
+    Colour::Yellow,
+    Colour::Green,
+    Colour::White,
+    Colour::Black,
+];
+
+/// Copies of each (type, colour) in the default storage: one stack.
+pub const DEFAULT_STACK: u32 = 5;
+
+/// For each plan step, the index of the workcell slot its brick comes from.
+///
+/// Refuses the first step whose brick the storage lacks, naming it.
+pub fn allocate(plan: &Structure, workcell: &Workcell) -> Result<Vec<usize>, RobotError> {
+    let mut taken = vec![false; workcell.slots.len()];
+    let mut out = Vec::with_capacity(plan.bricks.len());
+    for (i, brick) in plan.bricks.iter().enumerate() {
+        let step = i + 1;
+        let fits = |slot: &Slot| {
+            slot.kind == brick.kind && slot.colour.is_none_or(|c| c == brick.colour)
+        };
+        let chosen = match brick.meta.brick_seq {
+            Some(seq) => {
+                let index = workcell
+                    .slots
+                    .iter()
+                    .position(|s| s.kind == brick.kind && s.seq() == Some(seq))
+                    .ok_or_else(|| missing(step, brick, format!("no copy number {seq}")))?;
+                let slot = &workcell.slots[index];
+                if !fits(slot) {
+                    return Err(missing(
+                        step,
+                        brick,
+                        format!("{} holds another colour", slot.name),
+                    ));
+                }
+                if taken[index] {
+                    return Err(missing(step, brick, format!("{} is used twice", slot.name)));
+                }
+                if covered(workcell, &taken, index) {
+                    return Err(missing(
+                        step,
+                        brick,
+                        format!("{} lies under another stored brick", slot.name),
+                    ));
+                }
+                index
+            }
+            None => (0..workcell.slots.len())
+                .find(|&s| !taken[s] && fits(&workcell.slots[s]) && !covered(workcell, &taken, s))
+                .ok_or_else(|| missing(step, brick, "all used by earlier steps".to_string()))?,
+        };
+        taken[chosen] = true;
+        out.push(chosen);
+    }
+    Ok(out)
+}
+
+/// True when a slot still in storage sits on slot `index`.
+fn covered(workcell: &Workcell, taken: &[bool], index: usize) -> bool {
+    let below = workcell.slots[index].brick(Colour::Black);
+    workcell.slots.iter().enumerate().any(|(j, s)| {
+        !taken[j] && s.z > below.z && s.brick(Colour::Black).overlaps_footprint(&below)
+    })
+}
+
+fn missing(step: usize, brick: &Brick, reason: String) -> RobotError {
+    RobotError::MissingBrick {
+        step,
+        kind: brick.kind,
+        colour: brick.colour,
+        reason,
+    }
+}
+
+/// The plan with each step's `brick_seq` set to the copy it uses.
+pub fn with_brick_seq(plan: &Structure, workcell: &Workcell, slots: &[usize]) -> Structure {
+    let mut plan = plan.clone();
+    for (brick, &slot) in plan.bricks.iter_mut().zip(slots) {
+        brick.meta.brick_seq = workcell.slots[slot].seq();
+    }
+    plan
+}
+
+/// Lays out stacks of `(kind, colour, count)` on `plate` within stud columns `0..reach_x`, every
+/// brick along y with a free stud all round, stacks at most `max_stack` high. `None` when it does
+/// not fit.
+pub fn layout(
+    items: &[(BrickKind, Colour, u32)],
+    plate: &PlatePose,
+    reach_x: u32,
+    max_stack: u32,
+) -> Option<Vec<Slot>> {
+    // Columns of one brick width: (x, width, next free y).
+    let mut columns: Vec<(u32, u32, u32)> = Vec::new();
+    let mut next_x = 0;
+    let mut slots = Vec::new();
+    let mut copies = std::collections::BTreeMap::<BrickKind, u32>::new();
+    for &(kind, colour, count) in items {
+        let mut left = count;
+        while left > 0 {
+            let height = left.min(max_stack);
+            left -= height;
+            let (w, l) = (kind.short(), kind.long());
+            let column = columns
+                .iter_mut()
+                .find(|(_, width, y)| *width == w && y + l <= plate.depth);
+            let (x, y) = match column {
+                Some(c) => {
+                    let y = c.2;
+                    c.2 += l + 1;
+                    (c.0, y)
+                }
+                None => {
+                    if next_x + w > reach_x.min(plate.width) || l > plate.depth {
+                        return None;
+                    }
+                    columns.push((next_x, w, l + 1));
+                    next_x += w + 1;
+                    (next_x - w - 1, 0)
+                }
+            };
+            for z in 1..=height {
+                let n = copies.entry(kind).or_insert(0);
+                *n += 1;
+                slots.push(Slot {
+                    name: format!("b{}_{}", size_code(kind), n),
+                    kind,
+                    colour: Some(colour),
+                    x,
+                    y,
+                    z,
+                    ori: Orientation::AlongY,
+                });
+            }
+        }
+    }
+    Some(slots)
+}
+
+/// The paper's two plates (from its `env_setup.json`).
+pub fn paper_plates() -> (PlatePose, PlatePose) {
+    let plate = |x: f64, y: f64| PlatePose {
+        centre: [x, y, 0.0016],
+        rpy: [0.0; 3],
+        width: 48,
+        depth: 48,
+    };
+    (plate(0.5395, -0.0015), plate(0.924808, -0.0008))
+}
+
+/// The default workcell: the paper's plates, and on the reachable part of the storage plate a
+/// stack of [`DEFAULT_STACK`] of every brick type in each of [`DEFAULT_COLOURS`].
+pub fn paper_workcell() -> Workcell {
+    let (assembly, storage) = paper_plates();
+    let items: Vec<_> = DEFAULT_COLOURS
+        .iter()
+        .flat_map(|&c| BrickKind::ALL.map(|k| (k, c, DEFAULT_STACK)))
+        .collect();
+    let slots = layout(&items, &storage, PAPER_REACHABLE_X, DEFAULT_STACK)
+        .expect("the default storage fits the reachable part of the plate");
+    Workcell {
+        assembly,
+        storage,
+        slots,
+    }
+}
+
+/// A workcell with `base`'s plates whose storage holds exactly the bricks `plan` needs, stacked
+/// as low as fits in the reachable columns `0..reach_x`. `None` when even stacks of eight do not
+/// fit.
+pub fn stock(plan: &Structure, base: &Workcell, reach_x: u32) -> Option<Workcell> {
+    let mut counts = std::collections::BTreeMap::<(BrickKind, Colour), u32>::new();
+    for b in &plan.bricks {
+        *counts.entry((b.kind, b.colour)).or_insert(0) += 1;
+    }
+    // Longest bricks first packs the columns best.
+    let mut items: Vec<_> = counts.into_iter().map(|((k, c), n)| (k, c, n)).collect();
+    items.sort_by_key(|(k, c, _)| (std::cmp::Reverse(k.long()), k.short(), *c));
+    (1..=8).find_map(|stack| {
+        layout(&items, &base.storage, reach_x, stack).map(|slots| Workcell {
+            assembly: base.assembly.clone(),
+            storage: base.storage.clone(),
+            slots,
+        })
+    })
+}
