@@ -12,6 +12,8 @@ pub mod dh;
 pub mod error;
 pub mod ik;
 pub mod kinematics;
+pub mod motion;
+pub mod program;
 pub mod storage;
 pub mod tool;
 pub mod trajectory;

@@ -15,18 +15,50 @@ use crate::workcell::{PlatePose, Slot, Workcell, size_code};
 /// workcell: stud x below this (measured with the IK; the far part of the plate is beyond reach).
 pub const PAPER_REACHABLE_X: u32 = 16;
 
-/// The colours of the paper workcell's default storage, every brick type in each.
-pub const DEFAULT_COLOURS: [Colour; 6] = [
-    Colour::Red,
-    Colour::Blue,
-    Colour::Yellow,
-    Colour::Green,
-    Colour::White,
-    Colour::Black,
-];
-
-/// Copies of each (type, colour) in the default storage: one stack.
-pub const DEFAULT_STACK: u32 = 5;
+/// The default storage: for each (type, colour), the most that any plan in the project's
+/// `examples/` uses, rounded up to a stack of three (`crates/robot/tests/examples.rs` checks that
+/// every example finds its bricks here).
+pub const DEFAULT_STOCK: [(BrickKind, Colour, u32); 35] = {
+    use BrickKind::*;
+    use Colour::*;
+    [
+        (B2x4, Black, 3),
+        (B2x4, Blue, 3),
+        (B2x4, Red, 6),
+        (B2x4, Pink, 3),
+        (B2x4, Yellow, 3),
+        (B2x4, White, 3),
+        (B2x4, LightBluishGrey, 3),
+        (B2x4, DarkBluishGrey, 6),
+        (B2x6, Black, 6),
+        (B2x6, Red, 6),
+        (B2x6, Yellow, 3),
+        (B2x6, LightBluishGrey, 6),
+        (B1x8, Black, 3),
+        (B1x8, Red, 6),
+        (B1x8, Yellow, 3),
+        (B1x8, White, 3),
+        (B1x8, Orange, 6),
+        (B1x4, Blue, 3),
+        (B1x4, Red, 3),
+        (B1x4, Yellow, 3),
+        (B1x6, Blue, 3),
+        (B1x6, Green, 3),
+        (B1x6, Red, 3),
+        (B1x6, Yellow, 6),
+        (B1x2, Blue, 3),
+        (B1x2, Yellow, 6),
+        (B1x2, White, 3),
+        (B1x2, Orange, 3),
+        (B2x2, Black, 9),
+        (B2x2, Blue, 6),
+        (B2x2, Green, 3),
+        (B2x2, Yellow, 3),
+        (B2x2, White, 9),
+        (B2x2, Orange, 3),
+        (B2x2, DarkBluishGrey, 6),
+    ]
+};
 
 /// For each plan step, the index of the workcell slot its brick comes from.
 ///
@@ -169,15 +201,11 @@ pub fn paper_plates() -> (PlatePose, PlatePose) {
     (plate(0.5395, -0.0015), plate(0.924808, -0.0008))
 }
 
-/// The default workcell: the paper's plates, and on the reachable part of the storage plate a
-/// stack of [`DEFAULT_STACK`] of every brick type in each of [`DEFAULT_COLOURS`].
+/// The default workcell: the paper's plates, and [`DEFAULT_STOCK`] on the reachable part of the
+/// storage plate in stacks of at most three.
 pub fn paper_workcell() -> Workcell {
     let (assembly, storage) = paper_plates();
-    let items: Vec<_> = DEFAULT_COLOURS
-        .iter()
-        .flat_map(|&c| BrickKind::ALL.map(|k| (k, c, DEFAULT_STACK)))
-        .collect();
-    let slots = layout(&items, &storage, PAPER_REACHABLE_X, DEFAULT_STACK)
+    let slots = layout(&sorted(DEFAULT_STOCK.to_vec()), &storage, PAPER_REACHABLE_X, 3)
         .expect("the default storage fits the reachable part of the plate");
     Workcell {
         assembly,
@@ -186,18 +214,22 @@ pub fn paper_workcell() -> Workcell {
     }
 }
 
+/// Longest bricks first packs the columns best.
+fn sorted(mut items: Vec<(BrickKind, Colour, u32)>) -> Vec<(BrickKind, Colour, u32)> {
+    items.sort_by_key(|(k, c, _)| (std::cmp::Reverse(k.long()), k.short(), *c));
+    items
+}
+
 /// A workcell with `base`'s plates whose storage holds exactly the bricks `plan` needs, stacked
-/// as low as fits in the reachable columns `0..reach_x`. `None` when even stacks of eight do not
+/// as low as fits in the reachable columns `0..reach_x`. `None` when even stacks of three do not
 /// fit.
 pub fn stock(plan: &Structure, base: &Workcell, reach_x: u32) -> Option<Workcell> {
     let mut counts = std::collections::BTreeMap::<(BrickKind, Colour), u32>::new();
     for b in &plan.bricks {
         *counts.entry((b.kind, b.colour)).or_insert(0) += 1;
     }
-    // Longest bricks first packs the columns best.
-    let mut items: Vec<_> = counts.into_iter().map(|((k, c), n)| (k, c, n)).collect();
-    items.sort_by_key(|(k, c, _)| (std::cmp::Reverse(k.long()), k.short(), *c));
-    (1..=8).find_map(|stack| {
+    let items = sorted(counts.into_iter().map(|((k, c), n)| (k, c, n)).collect());
+    (1..=3).find_map(|stack| {
         layout(&items, &base.storage, reach_x, stack).map(|slots| Workcell {
             assembly: base.assembly.clone(),
             storage: base.storage.clone(),

@@ -1,0 +1,281 @@
+//! The assembly and disassembly programs of a plan: storage allocation, press sides, waypoints,
+//! timed trajectories, and the check of every streamed sample.
+
+use lego::{Brick, Structure};
+use nalgebra::{Point3, Vector3};
+
+use crate::dh::ToolFrame;
+use crate::error::RobotError;
+use crate::kinematics::{forward, home, limit_violation};
+use crate::motion::{Site, Stage, Waypoint, transfer};
+use crate::storage::{allocate, with_brick_seq};
+use crate::tool::{PREFERENCE, obstruction};
+use crate::trajectory::{Limits, Sample, Segment, sample};
+use crate::workcell::{PlatePose, Workcell};
+
+/// How far above the highest brick (built or stored) the tool tip crosses, metres.
+pub const CLEARANCE: f64 = 0.04;
+
+/// How deep a tool point may touch a brick's surface before it counts as inside, metres.
+pub const CONTACT_TOLERANCE: f64 = 0.0005;
+
+/// Points checked along the tool, from its tip up to the flange (metres above the tip along the
+/// tool axis).
+pub const TOOL_POINTS: [f64; 4] = [0.0, 0.03, 0.07, 0.1142];
+
+/// Options for building programs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Fraction of the data sheet's joint speeds used (0 < scale ≤ 1).
+    pub speed_scale: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { speed_scale: 0.5 }
+    }
+}
+
+/// One timed program (assembly or disassembly).
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// The joint targets, in order, starting and ending at home.
+    pub waypoints: Vec<Waypoint>,
+    /// The moves between consecutive waypoints.
+    pub segments: Vec<Segment>,
+    /// The 125 Hz stream.
+    pub samples: Vec<Sample>,
+    /// Seconds spent on each plan step, indexed by step − 1 (the opening and closing moves home
+    /// count to the first and last brick handled).
+    pub step_seconds: Vec<f64>,
+}
+
+impl Program {
+    /// Total duration, seconds.
+    pub fn duration(&self) -> f64 {
+        self.segments.iter().map(Segment::duration).sum()
+    }
+}
+
+/// Both programs of a plan.
+#[derive(Clone, Debug)]
+pub struct Programs {
+    /// The plan with each step's `brick_seq` and `press_side` filled in.
+    pub plan: Structure,
+    /// Workcell slot of each step.
+    pub slots: Vec<usize>,
+    /// Builds the plan from storage.
+    pub assembly: Program,
+    /// Takes it apart, last brick first, back to the slots.
+    pub disassembly: Program,
+}
+
+/// Builds and checks both programs, or refuses the plan with the step and the reason.
+pub fn build(
+    plan: &Structure,
+    workcell: &Workcell,
+    options: &Options,
+) -> Result<Programs, RobotError> {
+    if !(options.speed_scale > 0.0 && options.speed_scale <= 1.0) {
+        return Err(RobotError::Parse {
+            source_name: "options".into(),
+            reason: format!("speed scale {} is not in (0, 1]", options.speed_scale),
+        });
+    }
+    let slots = allocate(plan, workcell)?;
+    let mut plan = with_brick_seq(plan, workcell, &slots);
+    let stored: Vec<Brick> = slots_as_bricks(workcell, &plan, &slots);
+    let clearance_z = clearance_height(workcell, &plan, &stored);
+
+    // Assembly: choose each step's press side and its waypoints.
+    let start = home();
+    let mut waypoints = vec![Waypoint {
+        step: 1,
+        stage: Stage::Home,
+        q: start,
+    }];
+    let mut sides = Vec::with_capacity(plan.bricks.len());
+    for i in 0..plan.bricks.len() {
+        let step = i + 1;
+        let target = &plan.bricks[i];
+        let in_storage = present_in_storage(workcell, &stored, &slots, i);
+        let slot_brick = &stored[slots[i]];
+        let mut reasons = Vec::new();
+        let mut found = None;
+        let preferred = target.meta.press_side.into_iter();
+        for side in preferred.chain(PREFERENCE.into_iter().filter(|s| Some(*s) != target.meta.press_side)) {
+            if let Some(b) = obstruction(target, side, &plan.bricks[..i]) {
+                reasons.push(format!("side {}: the tool would hit {b}", side.code()));
+                continue;
+            }
+            if let Some(b) = obstruction(slot_brick, side, in_storage.iter().copied()) {
+                reasons.push(format!("side {}: in storage the tool would hit {b}", side.code()));
+                continue;
+            }
+            let q = waypoints.last().expect("starts at home").q;
+            let from = Site { plate: &workcell.storage, brick: slot_brick };
+            let to = Site { plate: &workcell.assembly, brick: target };
+            match transfer(step, from, to, side, clearance_z, &q) {
+                Ok(w) => {
+                    found = Some((side, w));
+                    break;
+                }
+                Err(what) => reasons.push(format!("side {}: {what} is out of reach", side.code())),
+            }
+        }
+        let Some((side, w)) = found else {
+            let blocked = reasons.iter().all(|r| !r.ends_with("out of reach"));
+            return Err(if blocked {
+                RobotError::Blocked { step, reason: reasons.join("; ") }
+            } else {
+                RobotError::Unreachable { step, what: reasons.join("; ") }
+            });
+        };
+        sides.push(side);
+        waypoints.extend(w);
+    }
+    let last_step = plan.bricks.len().max(1);
+    waypoints.push(Waypoint { step: last_step, stage: Stage::Home, q: start });
+    for (brick, side) in plan.bricks.iter_mut().zip(&sides) {
+        brick.meta.press_side = Some(*side);
+    }
+
+    // Disassembly: the same steps in reverse, each brick back to its slot.
+    let mut back = vec![Waypoint { step: last_step, stage: Stage::Home, q: start }];
+    for i in (0..plan.bricks.len()).rev() {
+        let q = back.last().expect("starts at home").q;
+        let from = Site { plate: &workcell.assembly, brick: &plan.bricks[i] };
+        let to = Site { plate: &workcell.storage, brick: &stored[slots[i]] };
+        let w = transfer(i + 1, from, to, sides[i], clearance_z, &q)
+            .map_err(|what| RobotError::Unreachable { step: i + 1, what })?;
+        back.extend(w);
+    }
+    back.push(Waypoint { step: 1, stage: Stage::Home, q: start });
+
+    let limits = Limits::scaled(options.speed_scale);
+    let assembly = timed(waypoints, &limits, plan.bricks.len());
+    let disassembly = timed(back, &limits, plan.bricks.len());
+    for program in [&assembly, &disassembly] {
+        check(program, &plan, workcell, &stored, &slots)?;
+    }
+    Ok(Programs { plan, slots, assembly, disassembly })
+}
+
+/// The stored bricks of every slot, coloured as the steps that use them need.
+fn slots_as_bricks(workcell: &Workcell, plan: &Structure, slots: &[usize]) -> Vec<Brick> {
+    let mut bricks = workcell.stored_bricks();
+    for (brick, &slot) in plan.bricks.iter().zip(slots) {
+        bricks[slot] = workcell.slots[slot].brick(brick.colour);
+    }
+    bricks
+}
+
+/// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.
+fn present_in_storage<'a>(
+    workcell: &Workcell,
+    stored: &'a [Brick],
+    slots: &[usize],
+    i: usize,
+) -> Vec<&'a Brick> {
+    (0..workcell.slots.len())
+        .filter(|s| !slots[..=i].contains(s))
+        .map(|s| &stored[s])
+        .collect()
+}
+
+/// The tool tip's crossing height: [`CLEARANCE`] above the highest brick top on either plate.
+fn clearance_height(workcell: &Workcell, plan: &Structure, stored: &[Brick]) -> f64 {
+    let h = lego::catalogue::BRICK_HEIGHT;
+    let top = |plate: &PlatePose, bricks: &mut dyn Iterator<Item = &Brick>| {
+        plate.centre[2] + f64::from(bricks.map(|b| b.z).max().unwrap_or(0)) * h
+    };
+    top(&workcell.assembly, &mut plan.bricks.iter())
+        .max(top(&workcell.storage, &mut stored.iter()))
+        + CLEARANCE
+}
+
+/// Times the waypoints and splits the duration by step.
+fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
+    let segments: Vec<Segment> = waypoints
+        .windows(2)
+        .map(|w| Segment::new(w[0].q, w[1].q, limits))
+        .collect();
+    let mut step_seconds = vec![0.0; steps];
+    for (segment, target) in segments.iter().zip(&waypoints[1..]) {
+        if let Some(t) = step_seconds.get_mut(target.step.wrapping_sub(1)) {
+            *t += segment.duration();
+        }
+    }
+    let samples = sample(&segments);
+    Program { waypoints, segments, samples, step_seconds }
+}
+
+/// Checks every sample: joint limits, the tool above the table and outside every brick other than
+/// the one the step handles.
+fn check(
+    program: &Program,
+    plan: &Structure,
+    workcell: &Workcell,
+    stored: &[Brick],
+    slots: &[usize],
+) -> Result<(), RobotError> {
+    let table_z = workcell.assembly.centre[2].min(workcell.storage.centre[2]);
+    let boxes_of = |plate: &PlatePose, bricks: &mut dyn Iterator<Item = &Brick>| {
+        bricks.map(|b| (plate.brick_frame(b), *b.kind.size_m().first().unwrap(), b.kind.size_m()[1])).collect::<Vec<_>>()
+    };
+    let built = boxes_of(&workcell.assembly, &mut plan.bricks.iter());
+    let storage = boxes_of(&workcell.storage, &mut stored.iter());
+    let in_slot: Vec<Option<usize>> = (0..stored.len())
+        .map(|s| slots.iter().position(|&x| x == s))
+        .collect();
+    for s in &program.samples {
+        let target = &program.waypoints[s.segment + 1];
+        let step = target.step;
+        let stage = target.stage.name().to_lowercase();
+        let fail = |reason: String| RobotError::UnsafeSample {
+            step,
+            time: s.time,
+            reason: format!("moving to {stage}: {reason}"),
+        };
+        if let Some((j, deg)) = limit_violation(&s.positions) {
+            return Err(fail(format!("J{} at {deg:.2}° is beyond its limit", j + 1)));
+        }
+        let tip = forward(&s.positions, ToolFrame::Tool);
+        let up = -tip.rotation.matrix().column(2).into_owned();
+        for along in TOOL_POINTS {
+            let p = Point3::from(tip.translation.vector + along * up);
+            if p.z < table_z + CONTACT_TOLERANCE {
+                return Err(fail(format!("the tool is {:.1} mm below the table top", (table_z - p.z) * 1e3)));
+            }
+            // Built bricks are there up to the step's own brick (exclusive).
+            for (k, (frame, sx, sy)) in built.iter().enumerate().take(step.saturating_sub(1)) {
+                if inside(frame, *sx, *sy, &p) {
+                    return Err(fail(format!("the tool enters the built {}", plan.bricks[k])));
+                }
+            }
+            for (k, (frame, sx, sy)) in storage.iter().enumerate() {
+                // In both programs, while step n runs, storage holds the unused slots and those of
+                // the steps after n (not yet picked, or already returned).
+                let present = match in_slot[k] {
+                    None => true,
+                    Some(owner) => owner + 1 > step,
+                };
+                if present && inside(frame, *sx, *sy, &p) {
+                    return Err(fail(format!("the tool enters the stored {}", stored[k])));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// True when `p` lies inside the brick body of top-face frame `frame` (sides `sx × sy`),
+/// deeper than [`CONTACT_TOLERANCE`].
+fn inside(frame: &nalgebra::IsometryMatrix3<f64>, sx: f64, sy: f64, p: &Point3<f64>) -> bool {
+    let l: Vector3<f64> = (frame.inverse() * p).coords;
+    let t = CONTACT_TOLERANCE;
+    l.x.abs() < sx / 2.0 - t
+        && l.y.abs() < sy / 2.0 - t
+        && l.z < -t
+        && l.z > -lego::catalogue::BRICK_HEIGHT + t
+}
