@@ -67,4 +67,12 @@ pub enum RobotError {
         /// The finding.
         reason: String,
     },
+    /// Simulated execution went wrong.
+    #[error("simulation, step {step}: {reason}")]
+    Simulation {
+        /// 1-based plan step.
+        step: usize,
+        /// What happened.
+        reason: String,
+    },
 }

@@ -10,10 +10,12 @@
 
 pub mod dh;
 pub mod error;
+pub mod export;
 pub mod ik;
 pub mod kinematics;
 pub mod motion;
 pub mod program;
+pub mod simulate;
 pub mod storage;
 pub mod tool;
 pub mod trajectory;

@@ -8,7 +8,7 @@ use crate::dh::ToolFrame;
 use crate::error::RobotError;
 use crate::kinematics::{forward, home, limit_violation};
 use crate::motion::{Site, Stage, Waypoint, transfer};
-use crate::storage::{allocate, with_brick_seq};
+use crate::storage::{allocate, stored_bricks, with_brick_seq};
 use crate::tool::{PREFERENCE, obstruction};
 use crate::trajectory::{Limits, Sample, Segment, sample};
 use crate::workcell::{PlatePose, Workcell};
@@ -84,7 +84,7 @@ pub fn build(
     }
     let slots = allocate(plan, workcell)?;
     let mut plan = with_brick_seq(plan, workcell, &slots);
-    let stored: Vec<Brick> = slots_as_bricks(workcell, &plan, &slots);
+    let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);
     let clearance_z = clearance_height(workcell, &plan, &stored);
 
     // Assembly: choose each step's press side and its waypoints.
@@ -159,15 +159,6 @@ pub fn build(
         check(program, &plan, workcell, &stored, &slots)?;
     }
     Ok(Programs { plan, slots, assembly, disassembly })
-}
-
-/// The stored bricks of every slot, coloured as the steps that use them need.
-fn slots_as_bricks(workcell: &Workcell, plan: &Structure, slots: &[usize]) -> Vec<Brick> {
-    let mut bricks = workcell.stored_bricks();
-    for (brick, &slot) in plan.bricks.iter().zip(slots) {
-        bricks[slot] = workcell.slots[slot].brick(brick.colour);
-    }
-    bricks
 }
 
 /// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.

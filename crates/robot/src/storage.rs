@@ -125,6 +125,16 @@ fn missing(step: usize, brick: &Brick, reason: String) -> RobotError {
     }
 }
 
+/// The brick in every slot, coloured as the step that uses it needs where the slot names no
+/// colour (the authors' files).
+pub fn stored_bricks(workcell: &Workcell, plan: &Structure, slots: &[usize]) -> Vec<Brick> {
+    let mut bricks = workcell.stored_bricks();
+    for (brick, &slot) in plan.bricks.iter().zip(slots) {
+        bricks[slot] = workcell.slots[slot].brick(brick.colour);
+    }
+    bricks
+}
+
 /// The plan with each step's `brick_seq` set to the copy it uses.
 pub fn with_brick_seq(plan: &Structure, workcell: &Workcell, slots: &[usize]) -> Structure {
     let mut plan = plan.clone();

@@ -1,8 +1,12 @@
 //! Programs for plans built in code: built, checked, timed and simulated.
 
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-use robot::program::{Options, build};
-use robot::storage::paper_workcell;
+use robot::RobotError;
+use robot::export::{fanuc_ls, files, write_all};
+use robot::program::{Options, Programs, build};
+use robot::simulate::verify;
+use robot::storage::{paper_workcell, stock, stored_bricks};
+use robot::workcell::Workcell;
 
 fn brick(kind: BrickKind, colour: Colour, x: u32, y: u32, z: u32, ori: Orientation) -> Brick {
     Brick::new(kind, colour, x, y, z, ori)
@@ -11,7 +15,7 @@ fn brick(kind: BrickKind, colour: Colour, x: u32, y: u32, z: u32, ori: Orientati
 /// A 2x4 staircase of `n` levels stepped 2 studs along x.
 pub fn staircase(n: u32) -> Structure {
     let bricks = (0..n)
-        .map(|i| brick(BrickKind::B2x4, Colour::Red, 20 + 2 * i, 20, i + 1, Orientation::AlongY))
+        .map(|i| brick(BrickKind::B2x4, Colour::Red, 20 + 2 * i, 20, i + 1, Orientation::AlongX))
         .collect();
     Structure::new(Plate::STANDARD, bricks)
 }
@@ -47,5 +51,88 @@ fn plans_yield_checked_programs_within_the_paper_time() {
             dis.duration()
         );
         assert!(programs.plan.bricks.iter().all(|b| b.meta.press_side.is_some() && b.meta.brick_seq.is_some()));
+        simulate_written_programs(&programs, &plan, &workcell, name);
     }
+}
+
+/// Writes the programs, reads the `.LS` files back and runs them in the simulated world.
+fn simulate_written_programs(programs: &Programs, plan: &Structure, workcell: &Workcell, name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    write_all(&out, &files(programs, 0.5)).unwrap();
+    let read = |f: &str| {
+        let path = out.join(f);
+        fanuc_ls::parse(&std::fs::read_to_string(&path).unwrap(), f).unwrap()
+    };
+    let stored = stored_bricks(workcell, &programs.plan, &programs.slots);
+    let report = verify(&read("ASSEMBLY.LS"), &read("DISASSEMBLY.LS"), plan, workcell, &stored)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(report.built_matches_plan, "{name}: built {:?}", report.built);
+    assert!(report.storage_restored, "{name}: storage not restored");
+}
+
+#[test]
+fn a_wrong_program_simulates_to_the_wrong_structure() {
+    let workcell = paper_workcell();
+    let plan = staircase(3);
+    let programs = build(&plan, &workcell, &Options::default()).unwrap();
+    let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
+    // The same programs against a plan one stud off: the simulated build does not match it.
+    let mut moved = plan.clone();
+    moved.bricks[2].x += 1;
+    let report = verify(&programs.assembly.waypoints, &programs.disassembly.waypoints, &moved, &workcell, &stored).unwrap();
+    assert!(!report.built_matches_plan);
+    // A press waypoint nudged 1 mm sideways is refused as off the grid or pressing nothing.
+    let mut nudged = programs.assembly.waypoints.clone();
+    let press = nudged.iter().rposition(|w| w.stage == robot::motion::Stage::Press).unwrap();
+    nudged[press].q[0] += 0.001 / 0.55;
+    let err = verify(&nudged, &programs.disassembly.waypoints, &plan, &workcell, &stored).unwrap_err();
+    assert!(matches!(err, RobotError::Simulation { step: 3, .. }), "{err}");
+}
+
+#[test]
+fn a_plate_moved_out_of_reach_is_refused_naming_the_step() {
+    let mut workcell = paper_workcell();
+    workcell.assembly.centre[0] = 1.3;
+    let err = build(&staircase(2), &workcell, &Options::default()).unwrap_err();
+    assert!(matches!(err, RobotError::Unreachable { step: 1, .. }), "{err}");
+}
+
+#[test]
+fn a_brick_the_storage_lacks_is_refused_naming_the_step() {
+    let workcell = paper_workcell();
+    let mut plan = staircase(2);
+    plan.bricks[1].colour = Colour::Pink;
+    plan.bricks[1].kind = BrickKind::B1x1;
+    let err = build(&plan, &workcell, &Options::default()).unwrap_err();
+    assert!(matches!(err, RobotError::MissingBrick { step: 2, .. }), "{err}");
+}
+
+#[test]
+fn a_brick_walled_in_on_every_side_is_refused_as_blocked() {
+    use BrickKind::*;
+    use Orientation::*;
+    // A 2x2 dropped into a 2x2 hole with bricks hard against all four edges.
+    let ring = vec![
+        brick(B2x4, Colour::Red, 20, 20, 1, AlongY),
+        brick(B2x4, Colour::Red, 24, 20, 1, AlongY),
+        brick(B2x2, Colour::Blue, 22, 20, 1, AlongY),
+        brick(B2x2, Colour::Blue, 22, 24, 1, AlongY),
+        brick(B2x2, Colour::Black, 22, 22, 1, AlongY),
+    ];
+    let plan = Structure::new(Plate::STANDARD, ring);
+    let err = build(&plan, &paper_workcell(), &Options::default()).unwrap_err();
+    assert!(matches!(err, RobotError::Blocked { step: 5, .. }), "{err}");
+}
+
+#[test]
+fn a_stocked_storage_holds_exactly_the_plan_and_builds_it() {
+    let plan = wall();
+    let workcell = stock(&plan, &paper_workcell(), robot::storage::PAPER_REACHABLE_X).unwrap();
+    assert_eq!(workcell.slots.len(), plan.bricks.len());
+    let text = workcell.to_json();
+    let back = Workcell::from_json_str(&text, "stocked").unwrap();
+    assert_eq!(back, workcell);
+    let programs = build(&plan, &workcell, &Options::default()).unwrap();
+    simulate_written_programs(&programs, &plan, &workcell, "stocked wall");
 }

@@ -1,0 +1,90 @@
+//! Program files for a controller: the trajectory_msgs/JointTrajectory stream as JSON, the
+//! waypoints as CSV and FANUC `.LS` programs; written all together or not at all.
+
+pub mod csv;
+pub mod fanuc_ls;
+pub mod joint_trajectory;
+
+use std::path::Path;
+
+use crate::error::RobotError;
+use crate::program::Programs;
+
+/// The files [`files`] makes, by name.
+pub const FILE_NAMES: [&str; 6] = [
+    "assembly.json",
+    "disassembly.json",
+    "waypoints.csv",
+    "ASSEMBLY.LS",
+    "DISASSEMBLY.LS",
+    "timing.json",
+];
+
+/// Every output file's name and contents.
+pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
+    let percent = (speed_scale * 100.0).round().clamp(1.0, 100.0) as u32;
+    let timing = serde_json::json!({
+        "speed_scale": speed_scale,
+        "assembly_seconds": programs.assembly.duration(),
+        "disassembly_seconds": programs.disassembly.duration(),
+        "assembly_seconds_per_step": programs.assembly.step_seconds,
+        "disassembly_seconds_per_step": programs.disassembly.step_seconds,
+        "press_side_per_step": programs.plan.bricks.iter()
+            .map(|b| b.meta.press_side.map(|s| s.code())).collect::<Vec<_>>(),
+        "brick_seq_per_step": programs.plan.bricks.iter()
+            .map(|b| b.meta.brick_seq).collect::<Vec<_>>(),
+    });
+    let contents = [
+        joint_trajectory::to_json(&programs.assembly.samples),
+        joint_trajectory::to_json(&programs.disassembly.samples),
+        csv::waypoints(&[
+            ("assembly", &programs.assembly.waypoints),
+            ("disassembly", &programs.disassembly.waypoints),
+        ]),
+        fanuc_ls::program("ASSEMBLY", "salfd assembly", &programs.assembly.waypoints, percent),
+        fanuc_ls::program(
+            "DISASSEMBLY",
+            "salfd disassembly",
+            &programs.disassembly.waypoints,
+            percent,
+        ),
+        serde_json::to_string_pretty(&timing).expect("plain JSON") + "\n",
+    ];
+    FILE_NAMES
+        .iter()
+        .map(|n| n.to_string())
+        .zip(contents)
+        .collect()
+}
+
+/// Writes `files` into `dir` (created if missing): all are first written to a temporary folder
+/// beside it, then renamed into place, so a failure leaves no half-written output.
+pub fn write_all(dir: &Path, files: &[(String, String)]) -> Result<(), RobotError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| RobotError::Io { path, source }
+    };
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+    std::fs::create_dir_all(&staging).map_err(io(&staging))?;
+    let result = (|| {
+        for (file, text) in files {
+            let path = staging.join(file);
+            std::fs::write(&path, text).map_err(io(&path))?;
+        }
+        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        for (file, _) in files {
+            std::fs::rename(staging.join(file), dir.join(file)).map_err(io(&dir.join(file)))?;
+        }
+        Ok(())
+    })();
+    let _ = std::fs::remove_dir_all(&staging);
+    result
+}
