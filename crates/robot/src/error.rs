@@ -60,11 +60,11 @@ pub enum RobotError {
         reason: String,
     },
     /// The plan is not buildable (from `lego::buildability`).
-    #[error("step {step}: not buildable: {reason}")]
+    #[error("not buildable: {reason}")]
     NotBuildable {
         /// 1-based plan step.
         step: usize,
-        /// The finding.
+        /// The finding, with its step.
         reason: String,
     },
     /// Simulated execution went wrong.

@@ -82,6 +82,13 @@ pub fn build(
             reason: format!("speed scale {} is not in (0, 1]", options.speed_scale),
         });
     }
+    let report = lego::buildability::check(plan);
+    if let Some(finding) = report.findings.first() {
+        return Err(RobotError::NotBuildable {
+            step: finding.step(),
+            reason: finding.to_string(),
+        });
+    }
     let slots = allocate(plan, workcell)?;
     let mut plan = with_brick_seq(plan, workcell, &slots);
     let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);

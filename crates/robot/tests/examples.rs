@@ -1,0 +1,66 @@
+//! Every example plan in `examples/` yields programs on the default workcell that pass every
+//! check, read back from the written `.LS` files and simulate to the plan and back to storage;
+//! except those in [`KNOWN_BLOCKED`], which the tool's footprint refuses.
+
+use lego::formats::{self, ReadOptions};
+use robot::RobotError;
+use robot::export::{fanuc_ls, files, write_all};
+use robot::program::{Options, build};
+use robot::simulate::verify;
+use robot::storage::{paper_workcell, stored_bricks};
+
+const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+
+/// Examples with a brick dropped into a pocket closed on all four sides at its own layer: no
+/// press side leaves the tool's lip room (see `robot::tool`). Reordering the plan fixes them.
+const KNOWN_BLOCKED: [&str; 1] = ["pyramid"];
+
+#[test]
+fn every_example_builds_simulates_and_comes_apart() {
+    let mut paths: Vec<_> = std::fs::read_dir(EXAMPLES)
+        .expect("examples/ exists")
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 11, "the project's examples");
+    let workcell = paper_workcell();
+    let options = Options::default();
+    for path in &paths {
+        let name = path.file_stem().unwrap().to_string_lossy();
+        let plan = formats::read_path(path, &ReadOptions::default()).unwrap();
+        let built = build(&plan, &workcell, &options);
+        if KNOWN_BLOCKED.contains(&name.as_ref()) {
+            match built {
+                Err(e @ RobotError::Blocked { .. }) => {
+                    println!("{name}: refused: {e}");
+                    continue;
+                }
+                other => panic!("{name}: expected the tool to be blocked, got {:?}", other.err()),
+            }
+        }
+        let programs = built.unwrap_or_else(|e| panic!("{name}: {e}"));
+        let dir = tempfile::tempdir().unwrap();
+        write_all(dir.path(), &files(&programs, options.speed_scale)).unwrap();
+        let read = |f: &str| {
+            let p = dir.path().join(f);
+            fanuc_ls::parse(&std::fs::read_to_string(&p).unwrap(), &p.display().to_string()).unwrap()
+        };
+        let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
+        let report = verify(&read("ASSEMBLY.LS"), &read("DISASSEMBLY.LS"), &plan, &workcell, &stored)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(report.built_matches_plan, "{name}: the simulated build differs from the plan");
+        assert!(report.storage_restored, "{name}: the storage is not as it was");
+        let n = plan.bricks.len() as f64;
+        let worst = programs.assembly.step_seconds.iter().cloned().fold(0.0, f64::max);
+        println!(
+            "{name}: {} bricks, assembly {:.1} s ({:.2} s/brick, slowest {:.2} s), disassembly {:.1} s ({:.2} s/brick)",
+            plan.bricks.len(),
+            programs.assembly.duration(),
+            programs.assembly.duration() / n,
+            worst,
+            programs.disassembly.duration(),
+            programs.disassembly.duration() / n,
+        );
+    }
+}
