@@ -34,11 +34,11 @@ pub enum RobotError {
         reason: String,
     },
     /// No joint configuration within the limits reaches a pose the step needs.
-    #[error("step {step}: {what} is out of the robot's reach")]
+    #[error("step {step}: out of the robot's reach: {what}")]
     Unreachable {
         /// 1-based plan step.
         step: usize,
-        /// Which pose (e.g. "15 mm above the target").
+        /// The brick and, per press side tried, the pose no configuration reaches.
         what: String,
     },
     /// The tool cannot engage the brick without hitting bricks already built.

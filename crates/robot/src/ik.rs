@@ -150,15 +150,24 @@ mod tests {
             for tool in [ToolFrame::Tool, ToolFrame::Assemble, ToolFrame::Disassemble] {
                 let goal = forward(&q, tool);
                 let all = solve_all(&goal, tool, &q);
-                assert!(!all.is_empty(), "no solution for a pose made by FK at {q:?}");
+                assert!(
+                    !all.is_empty(),
+                    "no solution for a pose made by FK at {q:?}"
+                );
                 for s in &all {
                     let got = forward(s, tool);
                     let dp = (got.translation.vector - goal.translation.vector).norm();
                     let dr = (got.rotation.matrix() - goal.rotation.matrix()).norm();
-                    assert!(dp < 1e-6 && dr < 1e-6, "{tool:?}: {dp} m, {dr} off at {s:?}");
+                    assert!(
+                        dp < 1e-6 && dr < 1e-6,
+                        "{tool:?}: {dp} m, {dr} off at {s:?}"
+                    );
                 }
                 let nearest = solve_nearest(&goal, tool, &q).unwrap();
-                assert!(distance2(&nearest, &q) < 1e-12, "the nearest is not the source");
+                assert!(
+                    distance2(&nearest, &q) < 1e-12,
+                    "the nearest is not the source"
+                );
                 solved += all.len();
             }
         }

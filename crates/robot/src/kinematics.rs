@@ -41,10 +41,13 @@ pub fn within_limits(q: &Joints, slack: f64) -> bool {
 
 /// The first joint outside its limit, as `(joint index 0..6, angle in degrees)`.
 pub fn limit_violation(q: &Joints) -> Option<(usize, f64)> {
-    q.iter().zip(LIMITS_DEG).enumerate().find_map(|(i, (v, (lo, hi)))| {
-        let deg = v.to_degrees();
-        (deg < lo - 1e-9 || deg > hi + 1e-9).then_some((i, deg))
-    })
+    q.iter()
+        .zip(LIMITS_DEG)
+        .enumerate()
+        .find_map(|(i, (v, (lo, hi)))| {
+            let deg = v.to_degrees();
+            (deg < lo - 1e-9 || deg > hi + 1e-9).then_some((i, deg))
+        })
 }
 
 /// The joint angles as FANUC's controller shows them, degrees (J3 measured from the horizontal).
@@ -92,4 +95,43 @@ pub fn link_points(q: &Joints, tool: ToolFrame) -> [Vector3<f64>; 8] {
         points[i + 2] = t.translation.vector;
     }
     points
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At q = 0 the DH table puts the upper arm straight up (0.33 + 0.44 + 0.035 = 0.805 m) and
+    /// the forearm forward (0.05 + 0.42 = 0.47 m); the tool row then adds its length along the
+    /// forearm: frame 5's z axis points back (−x), and α6 = π turns the tool's z to +x.
+    #[test]
+    fn fk_at_the_zero_pose_matches_the_hand_computation() {
+        let q = [0.0; 6];
+        let expect = |tool: ToolFrame, p: [f64; 3]| {
+            let t = forward(&q, tool);
+            let got = t.translation.vector;
+            assert!((got - Vector3::from(p)).norm() < 1e-12, "{tool:?}: {got:?}");
+            let r = Matrix3::new(0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0);
+            assert!((t.rotation.matrix() - r).norm() < 1e-12, "{tool:?}");
+        };
+        expect(ToolFrame::Flange, [0.47 + 0.08, 0.0, 0.805]);
+        expect(ToolFrame::Tool, [0.47 + 0.1942, 0.0, 0.805]);
+        expect(ToolFrame::Disassemble, [0.47 + 0.2038, 0.0, 0.805]);
+        // The assembly pivot sits 7.8 mm along the tool's x axis, which points up here.
+        expect(ToolFrame::Assemble, [0.47 + 0.1942, 0.0, 0.805 + 0.0078]);
+        let points = link_points(&q, ToolFrame::Tool);
+        assert!(
+            (points[3] - Vector3::new(0.05, 0.0, 0.77)).norm() < 1e-12,
+            "the elbow"
+        );
+    }
+
+    #[test]
+    fn the_home_pose_is_within_the_limits_and_above_the_build_plate() {
+        let q = home();
+        assert!(within_limits(&q, 0.0));
+        let tip = forward(&q, ToolFrame::Tool).translation.vector;
+        assert!(tip.z > 0.2 && (tip.x - 0.5395).abs() < 0.05, "{tip:?}");
+        assert_eq!(to_controller_degrees(&q)[2], -44.181 + 27.224 - 27.224);
+    }
 }

@@ -8,6 +8,7 @@
 //! assembly and disassembly, [`export`] writes it for a controller and [`simulate`] runs it in a
 //! simulated world.
 
+pub mod bench;
 pub mod dh;
 pub mod error;
 pub mod export;

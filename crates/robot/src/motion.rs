@@ -120,27 +120,51 @@ pub fn transfer(
         let grab = grab_pose(site.plate, site.brick, side);
         let over = raised(&grab, APPROACH_HEIGHT);
         let above = raised(&grab, clearance_z - grab.translation.z);
-        go(Stage::Cross, above, ToolFrame::Tool, &format!("the crossing above {name}"))?;
-        go(Stage::Approach, over, ToolFrame::Tool, &format!("15 mm above {name}"))?;
-        let mut now = go(Stage::Press, grab, ToolFrame::Tool, &format!("the press at {name}"))?;
+        go(
+            Stage::Cross,
+            above,
+            ToolFrame::Tool,
+            &format!("the crossing above {name}"),
+        )?;
+        go(
+            Stage::Approach,
+            over,
+            ToolFrame::Tool,
+            &format!("15 mm above {name}"),
+        )?;
+        let mut now = go(
+            Stage::Press,
+            grab,
+            ToolFrame::Tool,
+            &format!("the press at {name}"),
+        )?;
         let pivot = if sign > 0.0 {
             ToolFrame::Disassemble
         } else {
             ToolFrame::Assemble
         };
         for _ in 0..TWIST_STEPS {
-            let turn = Rotation3::from_axis_angle(
-                &Vector3::y_axis(),
-                sign * TWIST_STEP_DEG.to_radians(),
-            );
-            let pose = forward(&now, pivot) * IsometryMatrix3::from_parts(Translation3::identity(), turn);
+            let turn =
+                Rotation3::from_axis_angle(&Vector3::y_axis(), sign * TWIST_STEP_DEG.to_radians());
+            let pose =
+                forward(&now, pivot) * IsometryMatrix3::from_parts(Translation3::identity(), turn);
             now = go(Stage::Twist, pose, pivot, &format!("the twist at {name}"))?;
         }
         let lift = raised(&forward(&now, ToolFrame::Assemble), APPROACH_HEIGHT);
-        now = go(Stage::Lift, lift, ToolFrame::Assemble, &format!("the lift at {name}"))?;
+        now = go(
+            Stage::Lift,
+            lift,
+            ToolFrame::Assemble,
+            &format!("the lift at {name}"),
+        )?;
         let tip = forward(&now, ToolFrame::Tool);
         let up = raised(&tip, clearance_z - tip.translation.z);
-        go(Stage::Rise, up, ToolFrame::Tool, &format!("the rise above {name}"))?;
+        go(
+            Stage::Rise,
+            up,
+            ToolFrame::Tool,
+            &format!("the rise above {name}"),
+        )?;
     }
     Ok(out)
 }

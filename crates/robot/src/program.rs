@@ -107,57 +107,102 @@ pub fn build(
         let target = &plan.bricks[i];
         let in_storage = present_in_storage(workcell, &stored, &slots, i);
         let slot_brick = &stored[slots[i]];
-        let mut reasons = Vec::new();
+        let mut blocked = Vec::new();
+        let mut unreachable = Vec::new();
         let mut found = None;
-        let preferred = target.meta.press_side.into_iter();
-        for side in preferred.chain(PREFERENCE.into_iter().filter(|s| Some(*s) != target.meta.press_side)) {
+        let given = target.meta.press_side;
+        let candidates = given
+            .into_iter()
+            .chain(PREFERENCE.into_iter().filter(|s| Some(*s) != given));
+        for side in candidates {
             if let Some(b) = obstruction(target, side, &plan.bricks[..i]) {
-                reasons.push(format!("side {}: the tool would hit {b}", side.code()));
+                blocked.push(format!("side {}: the tool would hit {b}", side.code()));
                 continue;
             }
             if let Some(b) = obstruction(slot_brick, side, in_storage.iter().copied()) {
-                reasons.push(format!("side {}: in storage the tool would hit {b}", side.code()));
+                blocked.push(format!(
+                    "side {}: in storage the tool would hit {b}",
+                    side.code()
+                ));
                 continue;
             }
             let q = waypoints.last().expect("starts at home").q;
-            let from = Site { plate: &workcell.storage, brick: slot_brick };
-            let to = Site { plate: &workcell.assembly, brick: target };
+            let from = Site {
+                plate: &workcell.storage,
+                brick: slot_brick,
+            };
+            let to = Site {
+                plate: &workcell.assembly,
+                brick: target,
+            };
             match transfer(step, from, to, side, clearance_z, &q) {
                 Ok(w) => {
                     found = Some((side, w));
                     break;
                 }
-                Err(what) => reasons.push(format!("side {}: {what} is out of reach", side.code())),
+                Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
             }
         }
         let Some((side, w)) = found else {
-            let blocked = reasons.iter().all(|r| !r.ends_with("out of reach"));
-            return Err(if blocked {
-                RobotError::Blocked { step, reason: reasons.join("; ") }
+            let slot = &workcell.slots[slots[i]].name;
+            return Err(if unreachable.is_empty() {
+                RobotError::Blocked {
+                    step,
+                    reason: format!("no press side leaves the tool room: {}", blocked.join("; ")),
+                }
             } else {
-                RobotError::Unreachable { step, what: reasons.join("; ") }
+                unreachable.extend(blocked);
+                RobotError::Unreachable {
+                    step,
+                    what: format!(
+                        "{target} from storage slot {slot}: {}",
+                        unreachable.join("; ")
+                    ),
+                }
             });
         };
         sides.push(side);
         waypoints.extend(w);
     }
     let last_step = plan.bricks.len().max(1);
-    waypoints.push(Waypoint { step: last_step, stage: Stage::Home, q: start });
+    waypoints.push(Waypoint {
+        step: last_step,
+        stage: Stage::Home,
+        q: start,
+    });
     for (brick, side) in plan.bricks.iter_mut().zip(&sides) {
         brick.meta.press_side = Some(*side);
     }
 
     // Disassembly: the same steps in reverse, each brick back to its slot.
-    let mut back = vec![Waypoint { step: last_step, stage: Stage::Home, q: start }];
+    let mut back = vec![Waypoint {
+        step: last_step,
+        stage: Stage::Home,
+        q: start,
+    }];
     for i in (0..plan.bricks.len()).rev() {
         let q = back.last().expect("starts at home").q;
-        let from = Site { plate: &workcell.assembly, brick: &plan.bricks[i] };
-        let to = Site { plate: &workcell.storage, brick: &stored[slots[i]] };
-        let w = transfer(i + 1, from, to, sides[i], clearance_z, &q)
-            .map_err(|what| RobotError::Unreachable { step: i + 1, what })?;
+        let from = Site {
+            plate: &workcell.assembly,
+            brick: &plan.bricks[i],
+        };
+        let to = Site {
+            plate: &workcell.storage,
+            brick: &stored[slots[i]],
+        };
+        let w = transfer(i + 1, from, to, sides[i], clearance_z, &q).map_err(|what| {
+            RobotError::Unreachable {
+                step: i + 1,
+                what: format!("taking {} apart: {what}", plan.bricks[i]),
+            }
+        })?;
         back.extend(w);
     }
-    back.push(Waypoint { step: 1, stage: Stage::Home, q: start });
+    back.push(Waypoint {
+        step: 1,
+        stage: Stage::Home,
+        q: start,
+    });
 
     let limits = Limits::scaled(options.speed_scale);
     let assembly = timed(waypoints, &limits, plan.bricks.len());
@@ -165,7 +210,12 @@ pub fn build(
     for program in [&assembly, &disassembly] {
         check(program, &plan, workcell, &stored, &slots)?;
     }
-    Ok(Programs { plan, slots, assembly, disassembly })
+    Ok(Programs {
+        plan,
+        slots,
+        assembly,
+        disassembly,
+    })
 }
 
 /// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.
@@ -187,8 +237,7 @@ fn clearance_height(workcell: &Workcell, plan: &Structure, stored: &[Brick]) -> 
     let top = |plate: &PlatePose, bricks: &mut dyn Iterator<Item = &Brick>| {
         plate.centre[2] + f64::from(bricks.map(|b| b.z).max().unwrap_or(0)) * h
     };
-    top(&workcell.assembly, &mut plan.bricks.iter())
-        .max(top(&workcell.storage, &mut stored.iter()))
+    top(&workcell.assembly, &mut plan.bricks.iter()).max(top(&workcell.storage, &mut stored.iter()))
         + CLEARANCE
 }
 
@@ -205,7 +254,12 @@ fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
         }
     }
     let samples = sample(&segments);
-    Program { waypoints, segments, samples, step_seconds }
+    Program {
+        waypoints,
+        segments,
+        samples,
+        step_seconds,
+    }
 }
 
 /// Checks every sample: joint limits, the tool above the table and outside every brick other than
@@ -219,7 +273,15 @@ fn check(
 ) -> Result<(), RobotError> {
     let table_z = workcell.assembly.centre[2].min(workcell.storage.centre[2]);
     let boxes_of = |plate: &PlatePose, bricks: &mut dyn Iterator<Item = &Brick>| {
-        bricks.map(|b| (plate.brick_frame(b), *b.kind.size_m().first().unwrap(), b.kind.size_m()[1])).collect::<Vec<_>>()
+        bricks
+            .map(|b| {
+                (
+                    plate.brick_frame(b),
+                    *b.kind.size_m().first().unwrap(),
+                    b.kind.size_m()[1],
+                )
+            })
+            .collect::<Vec<_>>()
     };
     let built = boxes_of(&workcell.assembly, &mut plan.bricks.iter());
     let storage = boxes_of(&workcell.storage, &mut stored.iter());
@@ -243,12 +305,18 @@ fn check(
         for along in TOOL_POINTS {
             let p = Point3::from(tip.translation.vector + along * up);
             if p.z < table_z + CONTACT_TOLERANCE {
-                return Err(fail(format!("the tool is {:.1} mm below the table top", (table_z - p.z) * 1e3)));
+                return Err(fail(format!(
+                    "the tool is {:.1} mm below the table top",
+                    (table_z - p.z) * 1e3
+                )));
             }
             // Built bricks are there up to the step's own brick (exclusive).
             for (k, (frame, sx, sy)) in built.iter().enumerate().take(step.saturating_sub(1)) {
                 if inside(frame, *sx, *sy, &p) {
-                    return Err(fail(format!("the tool enters the built {}", plan.bricks[k])));
+                    return Err(fail(format!(
+                        "the tool enters the built {}",
+                        plan.bricks[k]
+                    )));
                 }
             }
             for (k, (frame, sx, sy)) in storage.iter().enumerate() {

@@ -58,7 +58,11 @@ impl World {
 }
 
 /// Runs one program's waypoints on `world`.
-pub fn run(waypoints: &[Waypoint], workcell: &Workcell, world: &mut World) -> Result<(), RobotError> {
+pub fn run(
+    waypoints: &[Waypoint],
+    workcell: &Workcell,
+    world: &mut World,
+) -> Result<(), RobotError> {
     let plates = [
         (Place::Assembly, &workcell.assembly),
         (Place::Storage, &workcell.storage),
@@ -67,11 +71,16 @@ pub fn run(waypoints: &[Waypoint], workcell: &Workcell, world: &mut World) -> Re
     let mut holding: Option<(BrickKind, Colour, PressSide)> = None;
     let mut previous = Stage::Home;
     for w in waypoints {
-        let fail = |reason: String| RobotError::Simulation { step: w.step, reason };
+        let fail = |reason: String| RobotError::Simulation {
+            step: w.step,
+            reason,
+        };
         match w.stage {
             Stage::Press => press = Some(forward(&w.q, ToolFrame::Tool)),
             Stage::Lift if previous == Stage::Twist => {
-                let pose = press.take().ok_or_else(|| fail("a twist without a press".into()))?;
+                let pose = press
+                    .take()
+                    .ok_or_else(|| fail("a twist without a press".into()))?;
                 match holding.take() {
                     None => holding = Some(pick(&pose, &plates, world).map_err(fail)?),
                     Some(carried) => place(&pose, carried, &plates, world).map_err(fail)?,
@@ -99,7 +108,9 @@ fn pick(
     for &(place, plate) in plates {
         let bricks = world.bricks(place);
         let found = bricks.iter().enumerate().find_map(|(i, b)| {
-            let covered = bricks.iter().any(|o| o.z == b.z + 1 && o.overlaps_footprint(b));
+            let covered = bricks
+                .iter()
+                .any(|o| o.z == b.z + 1 && o.overlaps_footprint(b));
             if covered {
                 return None;
             }
@@ -148,8 +159,10 @@ fn place(
     if let Some(other) = bricks.iter().find(|o| o.collides(&brick)) {
         return Err(format!("{brick} was pressed into {other}"));
     }
-    let supported =
-        brick.z == 1 || bricks.iter().any(|o| o.z + 1 == brick.z && o.overlaps_footprint(&brick));
+    let supported = brick.z == 1
+        || bricks
+            .iter()
+            .any(|o| o.z + 1 == brick.z && o.overlaps_footprint(&brick));
     if !supported {
         return Err(format!("{brick} was released with nothing under it"));
     }
@@ -161,7 +174,8 @@ fn place(
 fn close(a: &IsometryMatrix3<f64>, b: &IsometryMatrix3<f64>) -> bool {
     let dp = (a.translation.vector - b.translation.vector).norm();
     // ‖Ra − Rb‖_F = 2√2·sin(θ/2), robust where acos of the trace is not.
-    let chord = (a.rotation.matrix() - b.rotation.matrix()).norm() / (2.0 * std::f64::consts::SQRT_2);
+    let chord =
+        (a.rotation.matrix() - b.rotation.matrix()).norm() / (2.0 * std::f64::consts::SQRT_2);
     let angle = 2.0 * chord.min(1.0).asin();
     dp <= POSITION_TOLERANCE && angle <= ANGLE_TOLERANCE
 }

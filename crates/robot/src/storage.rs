@@ -8,12 +8,34 @@
 
 use lego::{Brick, BrickKind, Colour, Orientation, Structure};
 
+use crate::dh::ToolFrame;
 use crate::error::RobotError;
+use crate::ik::solve_all;
+use crate::tool::grab_pose;
 use crate::workcell::{PlatePose, Slot, Workcell, size_code};
 
-/// The storage plate columns the arm reaches with the tool pointing down in the paper's
-/// workcell: stud x below this (measured with the IK; the far part of the plate is beyond reach).
-pub const PAPER_REACHABLE_X: u32 = 16;
+/// The stud columns `0..n` of `plate` where the tool reaches every edge of a brick at every
+/// stud row, in layers 1 to 3 (checked with the IK on 2x4 probes): where storage can be laid out.
+/// In the paper's workcell the far part of the storage plate is beyond the arm's reach.
+pub fn reachable_columns(plate: &PlatePose) -> u32 {
+    let reachable = |x: u32| {
+        (1..=3).all(|z| {
+            (0..=plate.depth.saturating_sub(4)).step_by(2).all(|y| {
+                let probe =
+                    Brick::new(BrickKind::B2x4, Colour::Black, x, y, z, Orientation::AlongY);
+                lego::PressSide::ALL.iter().all(|side| {
+                    !solve_all(&grab_pose(plate, &probe, *side), ToolFrame::Tool, &[0.0; 6])
+                        .is_empty()
+                })
+            })
+        })
+    };
+    // Columns 0..n hold a brick when a 2-wide probe at n − 2 is reachable.
+    (0..plate.width.saturating_sub(1))
+        .take_while(|&x| reachable(x))
+        .last()
+        .map_or(0, |x| x + 2)
+}
 
 /// The default storage: for each (type, colour), the most that any plan in the project's
 /// `examples/` uses, rounded up to a stack of three (`crates/robot/tests/examples.rs` checks that
@@ -68,9 +90,8 @@ pub fn allocate(plan: &Structure, workcell: &Workcell) -> Result<Vec<usize>, Rob
     let mut out = Vec::with_capacity(plan.bricks.len());
     for (i, brick) in plan.bricks.iter().enumerate() {
         let step = i + 1;
-        let fits = |slot: &Slot| {
-            slot.kind == brick.kind && slot.colour.is_none_or(|c| c == brick.colour)
-        };
+        let fits =
+            |slot: &Slot| slot.kind == brick.kind && slot.colour.is_none_or(|c| c == brick.colour);
         let chosen = match brick.meta.brick_seq {
             Some(seq) => {
                 let index = workcell
@@ -215,7 +236,8 @@ pub fn paper_plates() -> (PlatePose, PlatePose) {
 /// storage plate in stacks of at most three.
 pub fn paper_workcell() -> Workcell {
     let (assembly, storage) = paper_plates();
-    let slots = layout(&sorted(DEFAULT_STOCK.to_vec()), &storage, PAPER_REACHABLE_X, 3)
+    let reach = reachable_columns(&storage);
+    let slots = layout(&sorted(DEFAULT_STOCK.to_vec()), &storage, reach, 3)
         .expect("the default storage fits the reachable part of the plate");
     Workcell {
         assembly,
@@ -231,9 +253,10 @@ fn sorted(mut items: Vec<(BrickKind, Colour, u32)>) -> Vec<(BrickKind, Colour, u
 }
 
 /// A workcell with `base`'s plates whose storage holds exactly the bricks `plan` needs, stacked
-/// as low as fits in the reachable columns `0..reach_x`. `None` when even stacks of three do not
-/// fit.
-pub fn stock(plan: &Structure, base: &Workcell, reach_x: u32) -> Option<Workcell> {
+/// as low as fits in the reachable columns ([`reachable_columns`]). `None` when even stacks of
+/// three do not fit.
+pub fn stock(plan: &Structure, base: &Workcell) -> Option<Workcell> {
+    let reach_x = reachable_columns(&base.storage);
     let mut counts = std::collections::BTreeMap::<(BrickKind, Colour), u32>::new();
     for b in &plan.bricks {
         *counts.entry((b.kind, b.colour)).or_insert(0) += 1;

@@ -28,10 +28,26 @@ fn edge(brick: &Brick, side: PressSide) -> (Vector3<f64>, Vector3<f64>, u32) {
     let half = |n: u32| (f64::from(n) * p - POSITION_OFFSET) / 2.0;
     let shift = |n: u32| if n % 2 == 1 && n > 1 { p / 2.0 } else { 0.0 };
     match side {
-        PressSide::PlusX => (Vector3::new(half(short), shift(long), 0.0), -Vector3::x(), long),
-        PressSide::MinusX => (Vector3::new(-half(short), shift(long), 0.0), Vector3::x(), long),
-        PressSide::PlusY => (Vector3::new(shift(short), half(long), 0.0), -Vector3::y(), short),
-        PressSide::MinusY => (Vector3::new(shift(short), -half(long), 0.0), Vector3::y(), short),
+        PressSide::PlusX => (
+            Vector3::new(half(short), shift(long), 0.0),
+            -Vector3::x(),
+            long,
+        ),
+        PressSide::MinusX => (
+            Vector3::new(-half(short), shift(long), 0.0),
+            Vector3::x(),
+            long,
+        ),
+        PressSide::PlusY => (
+            Vector3::new(shift(short), half(long), 0.0),
+            -Vector3::y(),
+            short,
+        ),
+        PressSide::MinusY => (
+            Vector3::new(shift(short), -half(long), 0.0),
+            Vector3::y(),
+            short,
+        ),
     }
 }
 
@@ -103,10 +119,7 @@ pub fn obstruction<'a>(
     let lip = lip_cells(brick, side);
     others.into_iter().find(|other| {
         (other.z > brick.z && other.overlaps_footprint(brick))
-            || (other.z >= brick.z
-                && lip
-                    .iter()
-                    .any(|&(x, y)| other.cells().any(|c| c == (x, y))))
+            || (other.z >= brick.z && lip.iter().any(|&(x, y)| other.cells().any(|c| c == (x, y))))
     })
 }
 
@@ -131,12 +144,33 @@ mod tests {
     #[test]
     fn a_neighbour_at_the_engaged_edge_blocks_only_that_side() {
         let b = Brick::new(BrickKind::B2x4, Colour::Red, 10, 10, 1, Orientation::AlongY);
-        let right = Brick::new(BrickKind::B1x2, Colour::Blue, 12, 11, 1, Orientation::AlongY);
-        let below = Brick::new(BrickKind::B2x4, Colour::Blue, 12, 11, 0, Orientation::AlongY);
+        let right = Brick::new(
+            BrickKind::B1x2,
+            Colour::Blue,
+            12,
+            11,
+            1,
+            Orientation::AlongY,
+        );
+        let below = Brick::new(
+            BrickKind::B2x4,
+            Colour::Blue,
+            12,
+            11,
+            0,
+            Orientation::AlongY,
+        );
         assert!(obstruction(&b, PressSide::PlusX, [&right]).is_some());
         assert!(obstruction(&b, PressSide::MinusX, [&right]).is_none());
         assert!(obstruction(&b, PressSide::PlusX, [&below]).is_none());
-        let over = Brick::new(BrickKind::B2x2, Colour::Blue, 11, 12, 2, Orientation::AlongY);
+        let over = Brick::new(
+            BrickKind::B2x2,
+            Colour::Blue,
+            11,
+            12,
+            2,
+            Orientation::AlongY,
+        );
         assert!(obstruction(&b, PressSide::MinusY, [&over]).is_some());
     }
 

@@ -197,14 +197,12 @@ impl Segment {
     /// Joint positions, velocities and accelerations at time `t` into the segment.
     pub fn at(&self, t: f64) -> [Joints; 3] {
         let [s, v, a, _] = self.profile.at(t);
-        let mut out = [[0.0; 6]; 3];
-        for i in 0..6 {
-            let d = self.to[i] - self.from[i];
-            out[0][i] = self.from[i] + s * d;
-            out[1][i] = v * d;
-            out[2][i] = a * d;
-        }
-        out
+        let delta: Joints = std::array::from_fn(|i| self.to[i] - self.from[i]);
+        [
+            std::array::from_fn(|i| self.from[i] + s * delta[i]),
+            delta.map(|d| v * d),
+            delta.map(|d| a * d),
+        ]
     }
 }
 
@@ -279,8 +277,14 @@ mod tests {
         for k in 1..=n {
             let t = total * f64::from(k) / f64::from(n);
             let [s, sv, sa, sj] = profile.at(t);
-            assert!(sv <= v * (1.0 + 1e-9) && sv >= -1e-12, "speed {sv} > {v} at {t}");
-            assert!(sa.abs() <= a * (1.0 + 1e-9), "acceleration {sa} > {a} at {t}");
+            assert!(
+                sv <= v * (1.0 + 1e-9) && sv >= -1e-12,
+                "speed {sv} > {v} at {t}"
+            );
+            assert!(
+                sa.abs() <= a * (1.0 + 1e-9),
+                "acceleration {sa} > {a} at {t}"
+            );
             assert!(sj.abs() <= j * (1.0 + 1e-9), "jerk {sj} > {j}");
             assert!(s >= previous[0] - 1e-12, "went backwards at {t}");
             // Continuity: position and speed change by what the next derivative allows.
@@ -290,7 +294,11 @@ mod tests {
             assert!((sa - previous[2]).abs() <= j * dt * (1.0 + 1e-6) + 1e-12);
             previous = [s, sv, sa, sj];
         }
-        assert!((previous[0] - profile.length).abs() < 1e-9, "ends at {}", previous[0]);
+        assert!(
+            (previous[0] - profile.length).abs() < 1e-9,
+            "ends at {}",
+            previous[0]
+        );
         assert!(previous[1].abs() < 1e-9 && previous[2].abs() < 1e-9);
     }
 

@@ -263,9 +263,7 @@ impl Workcell {
         for (name, _) in &slot_entries {
             codes.push(code_of(name)?);
         }
-        let sizes = codes
-            .iter()
-            .all(|c| SIZE_CODES.iter().any(|(s, _)| s == c));
+        let sizes = codes.iter().all(|c| SIZE_CODES.iter().any(|(s, _)| s == c));
         let mut slots = Vec::with_capacity(slot_entries.len());
         for ((name, value), code) in slot_entries.into_iter().zip(codes) {
             let entry = value
@@ -302,7 +300,9 @@ impl Workcell {
                     v.as_u64()
                         .and_then(|c| Colour::from_ldraw_code(c as u32))
                         .ok_or_else(|| {
-                            fail(format!("slot \"{name}\": \"colour\" is not a palette LDraw code"))
+                            fail(format!(
+                                "slot \"{name}\": \"colour\" is not a palette LDraw code"
+                            ))
                         })?,
                 ),
             };

@@ -36,7 +36,10 @@ fn every_example_builds_simulates_and_comes_apart() {
                     println!("{name}: refused: {e}");
                     continue;
                 }
-                other => panic!("{name}: expected the tool to be blocked, got {:?}", other.err()),
+                other => panic!(
+                    "{name}: expected the tool to be blocked, got {:?}",
+                    other.err()
+                ),
             }
         }
         let programs = built.unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -44,15 +47,36 @@ fn every_example_builds_simulates_and_comes_apart() {
         write_all(dir.path(), &files(&programs, options.speed_scale)).unwrap();
         let read = |f: &str| {
             let p = dir.path().join(f);
-            fanuc_ls::parse(&std::fs::read_to_string(&p).unwrap(), &p.display().to_string()).unwrap()
+            fanuc_ls::parse(
+                &std::fs::read_to_string(&p).unwrap(),
+                &p.display().to_string(),
+            )
+            .unwrap()
         };
         let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
-        let report = verify(&read("ASSEMBLY.LS"), &read("DISASSEMBLY.LS"), &plan, &workcell, &stored)
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(report.built_matches_plan, "{name}: the simulated build differs from the plan");
-        assert!(report.storage_restored, "{name}: the storage is not as it was");
+        let report = verify(
+            &read("ASSEMBLY.LS"),
+            &read("DISASSEMBLY.LS"),
+            &plan,
+            &workcell,
+            &stored,
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            report.built_matches_plan,
+            "{name}: the simulated build differs from the plan"
+        );
+        assert!(
+            report.storage_restored,
+            "{name}: the storage is not as it was"
+        );
         let n = plan.bricks.len() as f64;
-        let worst = programs.assembly.step_seconds.iter().cloned().fold(0.0, f64::max);
+        let worst = programs
+            .assembly
+            .step_seconds
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max);
         println!(
             "{name}: {} bricks, assembly {:.1} s ({:.2} s/brick, slowest {:.2} s), disassembly {:.1} s ({:.2} s/brick)",
             plan.bricks.len(),

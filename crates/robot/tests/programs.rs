@@ -15,7 +15,16 @@ fn brick(kind: BrickKind, colour: Colour, x: u32, y: u32, z: u32, ori: Orientati
 /// A 2x4 staircase of `n` levels stepped 2 studs along x.
 pub fn staircase(n: u32) -> Structure {
     let bricks = (0..n)
-        .map(|i| brick(BrickKind::B2x4, Colour::Red, 20 + 2 * i, 20, i + 1, Orientation::AlongX))
+        .map(|i| {
+            brick(
+                BrickKind::B2x4,
+                Colour::Red,
+                20 + 2 * i,
+                20,
+                i + 1,
+                Orientation::AlongX,
+            )
+        })
         .collect();
     Structure::new(Plate::STANDARD, bricks)
 }
@@ -41,22 +50,37 @@ pub fn wall() -> Structure {
 fn plans_yield_checked_programs_within_the_paper_time() {
     let workcell = paper_workcell();
     for (name, plan) in [("staircase", staircase(5)), ("wall", wall())] {
-        let programs = build(&plan, &workcell, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let programs =
+            build(&plan, &workcell, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let asm = &programs.assembly;
         let dis = &programs.disassembly;
         println!(
             "{name}: assembly {:.2} s ({:?}), disassembly {:.2} s",
             asm.duration(),
-            asm.step_seconds.iter().map(|t| format!("{t:.2}")).collect::<Vec<_>>(),
+            asm.step_seconds
+                .iter()
+                .map(|t| format!("{t:.2}"))
+                .collect::<Vec<_>>(),
             dis.duration()
         );
-        assert!(programs.plan.bricks.iter().all(|b| b.meta.press_side.is_some() && b.meta.brick_seq.is_some()));
+        assert!(
+            programs
+                .plan
+                .bricks
+                .iter()
+                .all(|b| b.meta.press_side.is_some() && b.meta.brick_seq.is_some())
+        );
         simulate_written_programs(&programs, &plan, &workcell, name);
     }
 }
 
 /// Writes the programs, reads the `.LS` files back and runs them in the simulated world.
-fn simulate_written_programs(programs: &Programs, plan: &Structure, workcell: &Workcell, name: &str) {
+fn simulate_written_programs(
+    programs: &Programs,
+    plan: &Structure,
+    workcell: &Workcell,
+    name: &str,
+) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     write_all(&out, &files(programs, 0.5)).unwrap();
@@ -65,9 +89,19 @@ fn simulate_written_programs(programs: &Programs, plan: &Structure, workcell: &W
         fanuc_ls::parse(&std::fs::read_to_string(&path).unwrap(), f).unwrap()
     };
     let stored = stored_bricks(workcell, &programs.plan, &programs.slots);
-    let report = verify(&read("ASSEMBLY.LS"), &read("DISASSEMBLY.LS"), plan, workcell, &stored)
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
-    assert!(report.built_matches_plan, "{name}: built {:?}", report.built);
+    let report = verify(
+        &read("ASSEMBLY.LS"),
+        &read("DISASSEMBLY.LS"),
+        plan,
+        workcell,
+        &stored,
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(
+        report.built_matches_plan,
+        "{name}: built {:?}",
+        report.built
+    );
     assert!(report.storage_restored, "{name}: storage not restored");
 }
 
@@ -80,14 +114,34 @@ fn a_wrong_program_simulates_to_the_wrong_structure() {
     // The same programs against a plan one stud off: the simulated build does not match it.
     let mut moved = plan.clone();
     moved.bricks[2].x += 1;
-    let report = verify(&programs.assembly.waypoints, &programs.disassembly.waypoints, &moved, &workcell, &stored).unwrap();
+    let report = verify(
+        &programs.assembly.waypoints,
+        &programs.disassembly.waypoints,
+        &moved,
+        &workcell,
+        &stored,
+    )
+    .unwrap();
     assert!(!report.built_matches_plan);
     // A press waypoint nudged 1 mm sideways is refused as off the grid or pressing nothing.
     let mut nudged = programs.assembly.waypoints.clone();
-    let press = nudged.iter().rposition(|w| w.stage == robot::motion::Stage::Press).unwrap();
+    let press = nudged
+        .iter()
+        .rposition(|w| w.stage == robot::motion::Stage::Press)
+        .unwrap();
     nudged[press].q[0] += 0.001 / 0.55;
-    let err = verify(&nudged, &programs.disassembly.waypoints, &plan, &workcell, &stored).unwrap_err();
-    assert!(matches!(err, RobotError::Simulation { step: 3, .. }), "{err}");
+    let err = verify(
+        &nudged,
+        &programs.disassembly.waypoints,
+        &plan,
+        &workcell,
+        &stored,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, RobotError::Simulation { step: 3, .. }),
+        "{err}"
+    );
 }
 
 #[test]
@@ -95,7 +149,10 @@ fn a_plate_moved_out_of_reach_is_refused_naming_the_step() {
     let mut workcell = paper_workcell();
     workcell.assembly.centre[0] = 1.3;
     let err = build(&staircase(2), &workcell, &Options::default()).unwrap_err();
-    assert!(matches!(err, RobotError::Unreachable { step: 1, .. }), "{err}");
+    assert!(
+        matches!(err, RobotError::Unreachable { step: 1, .. }),
+        "{err}"
+    );
 }
 
 #[test]
@@ -105,7 +162,10 @@ fn a_brick_the_storage_lacks_is_refused_naming_the_step() {
     plan.bricks[1].colour = Colour::Pink;
     plan.bricks[1].kind = BrickKind::B1x1;
     let err = build(&plan, &workcell, &Options::default()).unwrap_err();
-    assert!(matches!(err, RobotError::MissingBrick { step: 2, .. }), "{err}");
+    assert!(
+        matches!(err, RobotError::MissingBrick { step: 2, .. }),
+        "{err}"
+    );
 }
 
 #[test]
@@ -128,7 +188,7 @@ fn a_brick_walled_in_on_every_side_is_refused_as_blocked() {
 #[test]
 fn a_stocked_storage_holds_exactly_the_plan_and_builds_it() {
     let plan = wall();
-    let workcell = stock(&plan, &paper_workcell(), robot::storage::PAPER_REACHABLE_X).unwrap();
+    let workcell = stock(&plan, &paper_workcell()).unwrap();
     assert_eq!(workcell.slots.len(), plan.bricks.len());
     let text = workcell.to_json();
     let back = Workcell::from_json_str(&text, "stocked").unwrap();

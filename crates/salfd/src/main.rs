@@ -30,6 +30,8 @@ enum Command {
     Compare(cmd::compare::Args),
     /// Write the disassembly sequence of a plan, checked feasible.
     Disassemble(cmd::disassemble::Args),
+    /// Write the robot's assembly and disassembly programs for a plan, checked and simulated.
+    Robot(cmd::robot::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
 }
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => cmd::convert::run(args),
         Command::Compare(args) => cmd::compare::run(args),
         Command::Disassemble(args) => cmd::disassemble::run(args),
+        Command::Robot(args) => cmd::robot::run(args),
         Command::Bench(args) => cmd::bench::run(args),
     };
     result.unwrap_or_else(|err| {

@@ -12,7 +12,12 @@ pub fn waypoints(programs: &[(&str, &[Waypoint])]) -> String {
     out.push('\n');
     for (name, waypoints) in programs {
         for (i, w) in waypoints.iter().enumerate() {
-            out += &format!("{name},{},{},{}", i + 1, w.step, w.stage.name().to_lowercase());
+            out += &format!(
+                "{name},{},{},{}",
+                i + 1,
+                w.step,
+                w.stage.name().to_lowercase()
+            );
             for q in w.q {
                 out += &format!(",{:.6}", q.to_degrees());
             }

@@ -65,7 +65,9 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
             let (step, stage) = comment
                 .split_once(' ')
                 .ok_or_else(|| fail(n, format!("bad step comment {body:?}")))?;
-            let step = step.parse().map_err(|_| fail(n, format!("bad step in {body:?}")))?;
+            let step = step
+                .parse()
+                .map_err(|_| fail(n, format!("bad step in {body:?}")))?;
             let stage = Stage::from_name(stage.trim())
                 .ok_or_else(|| fail(n, format!("unknown stage in {body:?}")))?;
             tag = Some((step, stage));
@@ -110,8 +112,10 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
                     && (1..=6).contains(&j)
                 {
                     let v = value.trim().trim_end_matches("deg").trim();
-                    values[j - 1] =
-                        Some(v.parse().map_err(|_| fail(n, format!("bad angle {value:?}")))?);
+                    values[j - 1] = Some(
+                        v.parse()
+                            .map_err(|_| fail(n, format!("bad angle {value:?}")))?,
+                    );
                 }
             }
         }
@@ -142,13 +146,24 @@ mod tests {
         let mut q = home();
         q[2] = 3.5;
         let waypoints = vec![
-            Waypoint { step: 1, stage: Stage::Home, q: home() },
-            Waypoint { step: 1, stage: Stage::Press, q },
+            Waypoint {
+                step: 1,
+                stage: Stage::Home,
+                q: home(),
+            },
+            Waypoint {
+                step: 1,
+                stage: Stage::Press,
+                q,
+            },
         ];
         let text = program("TEST", "test", &waypoints, 50);
         assert!(text.starts_with("/PROG  TEST\n/ATTR\n"));
         assert!(text.contains("   2:  J P[1] 50% FINE ;\n"));
-        assert!(text.contains("J3= -44.1810 deg"), "the home J3 as the controller shows it");
+        assert!(
+            text.contains("J3= -44.1810 deg"),
+            "the home J3 as the controller shows it"
+        );
         assert!(text.ends_with("/END\n"));
         let back = parse(&text, "test").unwrap();
         assert_eq!(back.len(), 2);

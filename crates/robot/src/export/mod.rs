@@ -1,5 +1,6 @@
-//! Program files for a controller: the trajectory_msgs/JointTrajectory stream as JSON, the
-//! waypoints as CSV and FANUC `.LS` programs; written all together or not at all.
+//! Program files for a controller: the plan with the `brick_seq` and `press_side` the robot chose
+//! (task JSON), the trajectory_msgs/JointTrajectory stream as JSON, the waypoints as CSV, FANUC
+//! `.LS` programs and the timing; written all together or not at all.
 
 pub mod csv;
 pub mod fanuc_ls;
@@ -11,7 +12,8 @@ use crate::error::RobotError;
 use crate::program::Programs;
 
 /// The files [`files`] makes, by name.
-pub const FILE_NAMES: [&str; 6] = [
+pub const FILE_NAMES: [&str; 7] = [
+    "plan.json",
     "assembly.json",
     "disassembly.json",
     "waypoints.csv",
@@ -34,14 +36,25 @@ pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
         "brick_seq_per_step": programs.plan.bricks.iter()
             .map(|b| b.meta.brick_seq).collect::<Vec<_>>(),
     });
+    let plan = lego::formats::write_string(
+        &programs.plan,
+        lego::formats::Format::TaskJson,
+        &lego::formats::WriteOptions::default(),
+    );
     let contents = [
+        plan,
         joint_trajectory::to_json(&programs.assembly.samples),
         joint_trajectory::to_json(&programs.disassembly.samples),
         csv::waypoints(&[
             ("assembly", &programs.assembly.waypoints),
             ("disassembly", &programs.disassembly.waypoints),
         ]),
-        fanuc_ls::program("ASSEMBLY", "salfd assembly", &programs.assembly.waypoints, percent),
+        fanuc_ls::program(
+            "ASSEMBLY",
+            "salfd assembly",
+            &programs.assembly.waypoints,
+            percent,
+        ),
         fanuc_ls::program(
             "DISASSEMBLY",
             "salfd disassembly",

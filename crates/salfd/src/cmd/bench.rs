@@ -23,12 +23,19 @@ enum Topic {
         #[arg(long, default_value_t = 10_000)]
         bricks: usize,
     },
+    /// The robot's closed-form inverse kinematics on random reachable poses.
+    Ik {
+        /// Number of poses.
+        #[arg(long, default_value_t = 100_000)]
+        poses: usize,
+    },
 }
 
 /// Runs `salfd bench`.
 pub fn run(args: Args) -> Result<ExitCode> {
     match args.topic {
         Topic::Validate { bricks } => bench_validate(bricks),
+        Topic::Ik { poses } => bench_ik(poses),
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -89,5 +96,13 @@ fn bench_validate(bricks: usize) {
         t.as_secs_f64() * 1e3,
         t.as_nanos() as f64 / bricks.max(1) as f64,
         report.is_buildable()
+    );
+}
+
+fn bench_ik(poses: usize) {
+    let f = robot::bench::ik(poses, 7);
+    println!(
+        "ik: {} poses: {:.2} µs a solve (slowest batch of 1000: {:.2} µs), {:.1} solutions within the limits a pose, FK∘IK error at most {:.1e} m",
+        f.poses, f.mean_us, f.worst_batch_us, f.mean_solutions, f.max_position_error
     );
 }

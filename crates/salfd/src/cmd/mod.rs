@@ -6,4 +6,5 @@ pub mod convert;
 pub mod disassemble;
 pub mod info;
 mod plan_args;
+pub mod robot;
 pub mod validate;
