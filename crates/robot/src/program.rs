@@ -208,7 +208,7 @@ pub fn build(
     let assembly = timed(waypoints, &limits, plan.bricks.len());
     let disassembly = timed(back, &limits, plan.bricks.len());
     for program in [&assembly, &disassembly] {
-        check(program, &plan, workcell, &stored, &slots)?;
+        check(program, &limits, &plan, workcell, &stored, &slots)?;
     }
     Ok(Programs {
         plan,
@@ -266,6 +266,7 @@ fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
 /// the one the step handles.
 fn check(
     program: &Program,
+    limits: &Limits,
     plan: &Structure,
     workcell: &Workcell,
     stored: &[Brick],
@@ -299,6 +300,13 @@ fn check(
         };
         if let Some((j, deg)) = limit_violation(&s.positions) {
             return Err(fail(format!("J{} at {deg:.2}° is beyond its limit", j + 1)));
+        }
+        if let Some(j) = (0..6).find(|&j| s.velocities[j].abs() > limits.velocity[j] * (1.0 + 1e-9))
+        {
+            return Err(fail(format!(
+                "J{} moves faster than its speed limit",
+                j + 1
+            )));
         }
         let tip = forward(&s.positions, ToolFrame::Tool);
         let up = -tip.rotation.matrix().column(2).into_owned();

@@ -196,3 +196,17 @@ fn a_stocked_storage_holds_exactly_the_plan_and_builds_it() {
     let programs = build(&plan, &workcell, &Options::default()).unwrap();
     simulate_written_programs(&programs, &plan, &workcell, "stocked wall");
 }
+
+#[test]
+fn the_same_plan_gives_the_same_files() {
+    let workcell = paper_workcell();
+    let a = files(
+        &build(&wall(), &workcell, &Options::default()).unwrap(),
+        0.5,
+    );
+    let b = files(
+        &build(&wall(), &workcell, &Options::default()).unwrap(),
+        0.5,
+    );
+    assert_eq!(a, b);
+}

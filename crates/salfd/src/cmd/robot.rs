@@ -37,8 +37,16 @@ pub struct Args {
     #[arg(long)]
     simulate: bool,
     /// Fraction of the robot's maximum joint speeds to use, 0 < X ≤ 1.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, value_parser = parse_speed_scale)]
     speed_scale: f64,
+}
+
+/// Parses `--speed-scale`.
+fn parse_speed_scale(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x > 0.0 && x <= 1.0 => Ok(x),
+        _ => Err(format!("'{text}' is not a speed scale in (0, 1]")),
+    }
 }
 
 /// Runs `salfd robot`.
