@@ -120,7 +120,7 @@ fn shifts(angle: f64, (lo, hi): (f64, f64)) -> impl Iterator<Item = f64> {
 }
 
 /// The angle wrapped into (−π, π].
-fn wrap(angle: f64) -> f64 {
+pub(crate) fn wrap(angle: f64) -> f64 {
     let a = angle.rem_euclid(TAU);
     if a > PI { a - TAU } else { a }
 }

@@ -13,7 +13,7 @@ use lego::{Brick, PressSide};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
 
 use crate::dh::ToolFrame;
-use crate::ik::solve_nearest;
+use crate::ik::{solve_nearest, wrap};
 use crate::kinematics::{Joints, forward};
 use crate::tool::grab_pose;
 use crate::workcell::PlatePose;
@@ -111,7 +111,17 @@ pub fn transfer(
     let mut out = Vec::with_capacity(16);
     let mut q = *current;
     let mut go = |stage: Stage, pose: IsometryMatrix3<f64>, tool: ToolFrame, what: &str| {
-        let next = solve_nearest(&pose, tool, &q).ok_or_else(|| what.to_string())?;
+        // Crossing is free travel: unwind J4 and J6 towards their middle there, so that the
+        // twists never run into their limits (which would flip the wrist on the brick).
+        let hint = if stage == Stage::Cross {
+            let mut h = q;
+            h[3] = wrap(h[3]);
+            h[5] = wrap(h[5]);
+            h
+        } else {
+            q
+        };
+        let next = solve_nearest(&pose, tool, &hint).ok_or_else(|| what.to_string())?;
         q = next;
         out.push(Waypoint { step, stage, q });
         Ok::<Joints, String>(next)

@@ -128,3 +128,36 @@ fn malformed_workcells_are_refused_naming_the_key() {
         );
     }
 }
+
+#[test]
+fn the_authors_plans_build_and_simulate_on_a_stocked_storage() {
+    use lego::formats::{self, ReadOptions};
+    use robot::program::{Options, build};
+    use robot::simulate::verify;
+    use robot::storage::{paper_workcell, stock, stored_bricks};
+    let Some(dir) = reference("robotic_lego_manipulation") else {
+        return;
+    };
+    // RI winds the wrist far enough that, without unwinding while crossing, a twist would flip it.
+    for name in ["AI", "RI", "chair", "bridge"] {
+        let mut plan =
+            formats::read_path(&dir.join(format!("{name}.json")), &ReadOptions::default()).unwrap();
+        plan.bricks.iter_mut().for_each(|b| b.meta.brick_seq = None);
+        let cell = stock(&plan, &paper_workcell()).unwrap();
+        let programs =
+            build(&plan, &cell, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let stored = stored_bricks(&cell, &programs.plan, &programs.slots);
+        let report = verify(
+            &programs.assembly.waypoints,
+            &programs.disassembly.waypoints,
+            &plan,
+            &cell,
+            &stored,
+        )
+        .unwrap();
+        assert!(
+            report.built_matches_plan && report.storage_restored,
+            "{name}"
+        );
+    }
+}

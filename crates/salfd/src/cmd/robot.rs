@@ -30,7 +30,7 @@ pub struct Args {
     #[arg(long)]
     workcell: Option<PathBuf>,
     /// Lay out a storage holding exactly what the plan needs, write it to this workcell file and
-    /// use it.
+    /// use it (the plan's own `brick_seq`, copies in some other storage, give way to the new ones).
     #[arg(long)]
     stock: Option<PathBuf>,
     /// Run the written programs in the simulated workcell and check the results.
@@ -51,7 +51,7 @@ fn parse_speed_scale(text: &str) -> Result<f64, String> {
 
 /// Runs `salfd robot`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let plan = args.plan.read()?;
+    let mut plan = args.plan.read()?;
     let name = args.plan.plan.display().to_string();
     let mut workcell = match &args.workcell {
         Some(path) => Workcell::read_path(path).context("cannot read the workcell")?,
@@ -59,7 +59,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
     };
     if args.stock.is_some() {
         match stock(&plan, &workcell) {
-            Some(stocked) => workcell = stocked,
+            Some(stocked) => {
+                workcell = stocked;
+                plan.bricks.iter_mut().for_each(|b| b.meta.brick_seq = None);
+            }
             None => {
                 eprintln!("{name}: refused: the plan's bricks do not fit the reachable storage");
                 return Ok(ExitCode::from(1));
