@@ -14,7 +14,7 @@ use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
 
 use crate::dh::ToolFrame;
 use crate::ik::{solve_nearest, wrap};
-use crate::kinematics::{Joints, forward};
+use crate::kinematics::{Joints, LIMITS_DEG, forward};
 use crate::tool::grab_pose;
 use crate::workcell::PlatePose;
 
@@ -111,17 +111,16 @@ pub fn transfer(
     let mut out = Vec::with_capacity(16);
     let mut q = *current;
     let mut go = |stage: Stage, pose: IsometryMatrix3<f64>, tool: ToolFrame, what: &str| {
-        // Crossing is free travel: unwind J4 and J6 towards their middle there, so that the
-        // twists never run into their limits (which would flip the wrist on the brick).
-        let hint = if stage == Stage::Cross {
-            let mut h = q;
-            h[3] = wrap(h[3]);
-            h[5] = wrap(h[5]);
-            h
-        } else {
-            q
-        };
-        let next = solve_nearest(&pose, tool, &hint).ok_or_else(|| what.to_string())?;
+        let mut next = solve_nearest(&pose, tool, &q).ok_or_else(|| what.to_string())?;
+        // Crossing is free travel: where J4 or J6 has wound close to its limit, unwind it
+        // towards its middle there, so that the twists never run into the limit (which would
+        // flip the wrist over the brick).
+        if stage == Stage::Cross && near_wrist_limit(&next) {
+            let mut unwound = q;
+            unwound[3] = wrap(unwound[3]);
+            unwound[5] = wrap(unwound[5]);
+            next = solve_nearest(&pose, tool, &unwound).ok_or_else(|| what.to_string())?;
+        }
         q = next;
         out.push(Waypoint { step, stage, q });
         Ok::<Joints, String>(next)
@@ -177,6 +176,19 @@ pub fn transfer(
         )?;
     }
     Ok(out)
+}
+
+/// How close to its limit J4 or J6 may come at a crossing, degrees (the twists and presses that
+/// follow turn them by less).
+pub const WRIST_MARGIN_DEG: f64 = 45.0;
+
+/// True when J4 or J6 is within [`WRIST_MARGIN_DEG`] of a limit.
+fn near_wrist_limit(q: &Joints) -> bool {
+    [3, 5].into_iter().any(|j| {
+        let (lo, hi) = LIMITS_DEG[j];
+        let deg = q[j].to_degrees();
+        deg < lo + WRIST_MARGIN_DEG || deg > hi - WRIST_MARGIN_DEG
+    })
 }
 
 /// `pose` moved up by `height` along the base frame's z.
