@@ -249,7 +249,11 @@ fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
         .collect();
     let mut step_seconds = vec![0.0; steps];
     for (segment, target) in segments.iter().zip(&waypoints[1..]) {
-        if let Some(t) = step_seconds.get_mut(target.step.wrapping_sub(1)) {
+        if let Some(t) = target
+            .step
+            .checked_sub(1)
+            .and_then(|i| step_seconds.get_mut(i))
+        {
             *t += segment.duration();
         }
     }
@@ -276,11 +280,8 @@ fn check(
     let boxes_of = |plate: &PlatePose, bricks: &mut dyn Iterator<Item = &Brick>| {
         bricks
             .map(|b| {
-                (
-                    plate.brick_frame(b),
-                    *b.kind.size_m().first().unwrap(),
-                    b.kind.size_m()[1],
-                )
+                let [sx, sy, _] = b.kind.size_m();
+                (plate.brick_frame(b), sx, sy)
             })
             .collect::<Vec<_>>()
     };
@@ -314,8 +315,8 @@ fn check(
             let p = Point3::from(tip.translation.vector + along * up);
             if p.z < table_z + CONTACT_TOLERANCE {
                 return Err(fail(format!(
-                    "the tool is {:.1} mm below the table top",
-                    (table_z - p.z) * 1e3
+                    "the tool touches the table ({:+.1} mm from its top)",
+                    (p.z - table_z) * 1e3
                 )));
             }
             // Built bricks are there up to the step's own brick (exclusive).

@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long)]
     simulate: bool,
     /// Fraction of the robot's maximum joint speeds to use, 0 < X ≤ 1.
-    #[arg(long, default_value_t = 0.5, value_parser = parse_speed_scale)]
+    #[arg(long, default_value_t = Options::default().speed_scale, value_parser = parse_speed_scale)]
     speed_scale: f64,
 }
 
