@@ -2,14 +2,14 @@
 //! timed trajectories, and the check of every streamed sample.
 
 use lego::{Brick, Structure};
-use nalgebra::{Point3, Vector3};
+use nalgebra::{IsometryMatrix3, Point3, Vector3};
 
 use crate::dh::ToolFrame;
 use crate::error::RobotError;
 use crate::kinematics::{forward, home, limit_violation};
 use crate::motion::{Site, Stage, Waypoint, transfer};
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
-use crate::tool::{PREFERENCE, obstruction};
+use crate::tool::{PREFERENCE, grab_offset, obstruction};
 use crate::trajectory::{Limits, Sample, Segment, sample};
 use crate::workcell::{PlatePose, Workcell};
 
@@ -266,8 +266,8 @@ fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
     }
 }
 
-/// Checks every sample: joint limits, the tool above the table and outside every brick other than
-/// the one the step handles.
+/// Checks every sample: joint limits and speeds; the tool (tip to flange) and the brick it carries
+/// above the table and outside every brick other than the one the step handles.
 fn check(
     program: &Program,
     limits: &Limits,
@@ -281,12 +281,13 @@ fn check(
         bricks
             .map(|b| {
                 let [sx, sy, _] = b.kind.size_m();
-                (plate.brick_frame(b), sx, sy)
+                (plate.brick_frame(b).inverse(), sx, sy)
             })
             .collect::<Vec<_>>()
     };
     let built = boxes_of(&workcell.assembly, &mut plan.bricks.iter());
     let storage = boxes_of(&workcell.storage, &mut stored.iter());
+    let carrying = carrying_flags(&program.waypoints);
     let in_slot: Vec<Option<usize>> = (0..stored.len())
         .map(|s| slots.iter().position(|&x| x == s))
         .collect();
@@ -311,32 +312,44 @@ fn check(
         }
         let tip = forward(&s.positions, ToolFrame::Tool);
         let up = -tip.rotation.matrix().column(2).into_owned();
-        for along in TOOL_POINTS {
-            let p = Point3::from(tip.translation.vector + along * up);
-            if p.z < table_z + CONTACT_TOLERANCE {
+        let mut points: Vec<(Point3<f64>, &str, f64)> = TOOL_POINTS
+            .iter()
+            .map(|along| {
+                let p = Point3::from(tip.translation.vector + *along * up);
+                (p, "the tool", CONTACT_TOLERANCE)
+            })
+            .collect();
+        // The carried brick hangs below the tip; its bottom may rest on the plate.
+        if carrying[s.segment + 1] {
+            let brick = &plan.bricks[step - 1];
+            let side = brick.meta.press_side.expect("chosen above");
+            let frame = tip * grab_offset(brick, side).inverse();
+            for p in surface_points(brick) {
+                points.push((frame * p, "the carried brick", -CONTACT_TOLERANCE));
+            }
+        }
+        for (p, what, table_margin) in points {
+            if p.z < table_z + table_margin {
                 return Err(fail(format!(
-                    "the tool touches the table ({:+.1} mm from its top)",
+                    "{what} touches the table ({:+.1} mm from its top)",
                     (p.z - table_z) * 1e3
                 )));
             }
             // Built bricks are there up to the step's own brick (exclusive).
-            for (k, (frame, sx, sy)) in built.iter().enumerate().take(step.saturating_sub(1)) {
-                if inside(frame, *sx, *sy, &p) {
-                    return Err(fail(format!(
-                        "the tool enters the built {}",
-                        plan.bricks[k]
-                    )));
+            for (k, (to_local, sx, sy)) in built.iter().enumerate().take(step.saturating_sub(1)) {
+                if inside(to_local, *sx, *sy, &p) {
+                    return Err(fail(format!("{what} enters the built {}", plan.bricks[k])));
                 }
             }
-            for (k, (frame, sx, sy)) in storage.iter().enumerate() {
+            for (k, (to_local, sx, sy)) in storage.iter().enumerate() {
                 // In both programs, while step n runs, storage holds the unused slots and those of
                 // the steps after n (not yet picked, or already returned).
                 let present = match in_slot[k] {
                     None => true,
                     Some(owner) => owner + 1 > step,
                 };
-                if present && inside(frame, *sx, *sy, &p) {
-                    return Err(fail(format!("the tool enters the stored {}", stored[k])));
+                if present && inside(to_local, *sx, *sy, &p) {
+                    return Err(fail(format!("{what} enters the stored {}", stored[k])));
                 }
             }
         }
@@ -344,13 +357,117 @@ fn check(
     Ok(())
 }
 
-/// True when `p` lies inside the brick body of top-face frame `frame` (sides `sx × sy`),
-/// deeper than [`CONTACT_TOLERANCE`].
-fn inside(frame: &nalgebra::IsometryMatrix3<f64>, sx: f64, sy: f64, p: &Point3<f64>) -> bool {
-    let l: Vector3<f64> = (frame.inverse() * p).coords;
+/// For each waypoint, whether the tool carries a brick on the move to it: from the lift after the
+/// pick's twists to the press at the destination, as [`crate::simulate`] runs it (during the
+/// pick's twists the brick pivots on its own bottom edge, inside the room the press side keeps
+/// free).
+fn carrying_flags(waypoints: &[Waypoint]) -> Vec<bool> {
+    let mut holding = false;
+    let mut previous = Stage::Home;
+    waypoints
+        .iter()
+        .map(|w| {
+            if w.stage == Stage::Lift && previous == Stage::Twist {
+                holding = !holding;
+            }
+            previous = w.stage;
+            // At the destination the twists release the brick where it was pressed.
+            holding && w.stage != Stage::Twist
+        })
+        .collect()
+}
+
+/// Points on a brick's top and bottom faces, at most a stud apart, in its brick frame.
+fn surface_points(brick: &Brick) -> Vec<Point3<f64>> {
+    let [sx, sy, h] = brick.kind.size_m();
+    let (nx, ny) = (brick.kind.short() + 1, brick.kind.long() + 1);
+    let mut points = Vec::with_capacity((2 * nx * ny) as usize);
+    for i in 0..nx {
+        for j in 0..ny {
+            let x = -sx / 2.0 + sx * f64::from(i) / f64::from(nx - 1);
+            let y = -sy / 2.0 + sy * f64::from(j) / f64::from(ny - 1);
+            points.push(Point3::new(x, y, 0.0));
+            points.push(Point3::new(x, y, -h));
+        }
+    }
+    points
+}
+
+/// True when `p` lies inside the brick body whose top-face frame `to_local` maps into (sides
+/// `sx × sy`), deeper than [`CONTACT_TOLERANCE`].
+fn inside(to_local: &IsometryMatrix3<f64>, sx: f64, sy: f64, p: &Point3<f64>) -> bool {
+    let l: Vector3<f64> = (to_local * p).coords;
     let t = CONTACT_TOLERANCE;
     l.x.abs() < sx / 2.0 - t
         && l.y.abs() < sy / 2.0 - t
         && l.z < -t
         && l.z > -lego::catalogue::BRICK_HEIGHT + t
+}
+
+#[cfg(test)]
+mod tests {
+    use lego::{BrickKind, Colour, Orientation, Plate};
+
+    use super::*;
+    use crate::storage::paper_workcell;
+
+    /// Checks the assembly after inserting a move to step 1's press pose `drop` metres lower into
+    /// step 2: before its pick (empty tool) or once it has crossed to the build plate (carrying).
+    fn check_with_detour(drop: f64, carrying: bool) -> Result<(), RobotError> {
+        let plan = Structure::new(
+            Plate::STANDARD,
+            vec![
+                Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongX),
+                Brick::new(BrickKind::B2x4, Colour::Red, 20, 30, 1, Orientation::AlongX),
+            ],
+        );
+        let workcell = paper_workcell();
+        let programs = build(&plan, &workcell, &Options::default()).unwrap();
+        let mut waypoints = programs.assembly.waypoints.clone();
+        let press = waypoints
+            .iter()
+            .rposition(|w| w.step == 1 && w.stage == Stage::Press)
+            .unwrap();
+        let mut pose = forward(&waypoints[press].q, ToolFrame::Tool);
+        pose.translation.vector.z -= drop;
+        let q = crate::ik::solve_nearest(&pose, ToolFrame::Tool, &waypoints[press].q).unwrap();
+        let (at, stage) = if carrying {
+            // After crossing to above step 2's target.
+            let cross = waypoints
+                .iter()
+                .rposition(|w| w.step == 2 && w.stage == Stage::Cross);
+            (cross.unwrap() + 1, Stage::Approach)
+        } else {
+            let first = waypoints.iter().position(|w| w.step == 2);
+            (first.unwrap(), Stage::Cross)
+        };
+        waypoints.insert(at, Waypoint { step: 2, stage, q });
+        let program = timed(waypoints, &Limits::scaled(0.5), 2);
+        let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
+        check(
+            &program,
+            &Limits::scaled(0.5),
+            &programs.plan,
+            &workcell,
+            &stored,
+            &programs.slots,
+        )
+    }
+
+    #[test]
+    fn a_move_through_a_built_brick_is_refused() {
+        // At step 1's press pose the tip only touches brick 1's top: fine with an empty tool, but a
+        // carried brick hangs into brick 1.
+        let err = check_with_detour(0.0, true).unwrap_err().to_string();
+        assert!(
+            err.contains("step 2") && err.contains("the carried brick enters the built"),
+            "{err}"
+        );
+        // 3 mm lower the tool itself enters brick 1.
+        let err = check_with_detour(0.003, false).unwrap_err().to_string();
+        assert!(
+            err.contains("the tool enters the built red 2x4 at (20, 20, 1)"),
+            "{err}"
+        );
+    }
 }
