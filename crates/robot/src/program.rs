@@ -19,6 +19,11 @@ pub const CLEARANCE: f64 = 0.04;
 /// How deep a tool point may touch a brick's surface before it counts as inside, metres.
 pub const CONTACT_TOLERANCE: f64 = 0.0005;
 
+/// Bricks whose top-face centre is farther than this from the tool tip cannot meet the tool
+/// (0.11 m to the flange) or the brick it carries (reaching up to 0.07 m from the tip) plus the
+/// brick's own half-diagonal (up to 0.04 m), metres.
+const NEAR: f64 = 0.25;
+
 /// Points checked along the tool, from its tip up to the flange (metres above the tip along the
 /// tool axis).
 pub const TOOL_POINTS: [f64; 4] = [0.0, 0.03, 0.07, 0.1142];
@@ -281,7 +286,8 @@ fn check(
         bricks
             .map(|b| {
                 let [sx, sy, _] = b.kind.size_m();
-                (plate.brick_frame(b).inverse(), sx, sy)
+                let frame = plate.brick_frame(b);
+                (frame.inverse(), sx, sy, frame.translation.vector)
             })
             .collect::<Vec<_>>()
     };
@@ -328,6 +334,18 @@ fn check(
                 points.push((frame * p, "the carried brick", -CONTACT_TOLERANCE));
             }
         }
+        // Only bricks near the tip can meet the tool or what it carries.
+        let tip_at = tip.translation.vector;
+        let near = |centre: &Vector3<f64>| (centre - tip_at).norm() < NEAR;
+        // Built bricks are there up to the step's own brick (exclusive); in both programs, while
+        // step n runs, storage holds the unused slots and those of the steps after n (not yet
+        // picked, or already returned).
+        let near_built: Vec<usize> = (0..step.saturating_sub(1).min(built.len()))
+            .filter(|&k| near(&built[k].3))
+            .collect();
+        let near_stored: Vec<usize> = (0..storage.len())
+            .filter(|&k| in_slot[k].is_none_or(|owner| owner + 1 > step) && near(&storage[k].3))
+            .collect();
         for (p, what, table_margin) in points {
             if p.z < table_z + table_margin {
                 return Err(fail(format!(
@@ -335,20 +353,15 @@ fn check(
                     (p.z - table_z) * 1e3
                 )));
             }
-            // Built bricks are there up to the step's own brick (exclusive).
-            for (k, (to_local, sx, sy)) in built.iter().enumerate().take(step.saturating_sub(1)) {
+            for &k in &near_built {
+                let (to_local, sx, sy, _) = &built[k];
                 if inside(to_local, *sx, *sy, &p) {
                     return Err(fail(format!("{what} enters the built {}", plan.bricks[k])));
                 }
             }
-            for (k, (to_local, sx, sy)) in storage.iter().enumerate() {
-                // In both programs, while step n runs, storage holds the unused slots and those of
-                // the steps after n (not yet picked, or already returned).
-                let present = match in_slot[k] {
-                    None => true,
-                    Some(owner) => owner + 1 > step,
-                };
-                if present && inside(to_local, *sx, *sy, &p) {
+            for &k in &near_stored {
+                let (to_local, sx, sy, _) = &storage[k];
+                if inside(to_local, *sx, *sy, &p) {
                     return Err(fail(format!("{what} enters the stored {}", stored[k])));
                 }
             }
