@@ -210,3 +210,12 @@ fn the_same_plan_gives_the_same_files() {
     );
     assert_eq!(a, b);
 }
+
+#[test]
+fn an_unbuildable_plan_is_refused_naming_the_step() {
+    let mut plan = staircase(3);
+    plan.bricks[2].x += 6; // the top step no longer rests on the one below
+    let err = build(&plan, &paper_workcell(), &Options::default()).unwrap_err();
+    assert!(matches!(err, RobotError::NotBuildable { .. }), "{err}");
+    assert!(err.to_string().contains("step 3"), "{err}");
+}
