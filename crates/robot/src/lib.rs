@@ -5,8 +5,9 @@
 //! step uses (and lays out storage), [`dh`], [`kinematics`] and [`ik`] map joints to tool poses
 //! and back, [`tool`] chooses the edge the tool presses, [`motion`] lays out each step's
 //! waypoints, [`trajectory`] times them under velocity, acceleration and jerk limits,
-//! [`program`] builds and checks the whole assembly and disassembly, [`export`] writes it for a
-//! controller and [`simulate`] runs the written programs in a simulated world.
+//! [`program`] builds the whole assembly and disassembly, [`check`] checks every sample,
+//! [`export`] writes it for a controller and [`simulate`] runs the written programs in a
+//! simulated world.
 //!
 //! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]`
 //! drives it; `salfd bench ik` times the IK.
@@ -18,6 +19,7 @@
 //! 4.0–4.3 s at 1.0 (the paper: within 5 s; the slowest single brick 8.1 s and 5.8 s).
 
 pub mod bench;
+pub mod check;
 pub mod dh;
 pub mod error;
 pub mod export;
