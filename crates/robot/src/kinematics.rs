@@ -57,6 +57,13 @@ pub fn to_controller_degrees(q: &Joints) -> [f64; 6] {
     deg
 }
 
+/// The angle between two rotations, radians: from ‖Ra − Rb‖_F = 2√2·sin(θ/2), which stays
+/// accurate near zero where the acos of the trace does not.
+pub fn angle_between(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
+    let chord = (a.matrix() - b.matrix()).norm() / (2.0 * std::f64::consts::SQRT_2);
+    2.0 * chord.min(1.0).asin()
+}
+
 /// The homogeneous transform of one DH row at joint angle `q`.
 pub fn row_transform(row: &DhRow, q: f64) -> IsometryMatrix3<f64> {
     let (st, ct) = (row.theta_offset + q).sin_cos();

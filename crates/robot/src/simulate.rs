@@ -12,7 +12,7 @@ use nalgebra::IsometryMatrix3;
 
 use crate::dh::ToolFrame;
 use crate::error::RobotError;
-use crate::kinematics::forward;
+use crate::kinematics::{angle_between, forward};
 use crate::motion::{Stage, Waypoint};
 use crate::tool::{grab_offset, grab_pose};
 use crate::workcell::{PlatePose, Workcell};
@@ -173,10 +173,7 @@ fn place(
 /// True when two tool frames agree within the tolerances.
 fn close(a: &IsometryMatrix3<f64>, b: &IsometryMatrix3<f64>) -> bool {
     let dp = (a.translation.vector - b.translation.vector).norm();
-    // ‖Ra − Rb‖_F = 2√2·sin(θ/2), robust where acos of the trace is not.
-    let chord =
-        (a.rotation.matrix() - b.rotation.matrix()).norm() / (2.0 * std::f64::consts::SQRT_2);
-    let angle = 2.0 * chord.min(1.0).asin();
+    let angle = angle_between(&a.rotation, &b.rotation);
     dp <= POSITION_TOLERANCE && angle <= ANGLE_TOLERANCE
 }
 
