@@ -12,11 +12,11 @@
 //! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]`
 //! drives it; `salfd bench ik` times the IK.
 //!
-//! Measured (release build, 2 shared cores at load ≈ 6): an IK solve (all branches, nearest
-//! chosen) takes 1.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
+//! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
+//! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
 //! but the pyramid (refused: a brick dropped into a pocket closed on four sides) builds and
-//! simulates back; a brick takes 5.0–5.5 s on average to assemble at speed scale 0.5 and
-//! 4.0–4.3 s at 1.0 (the paper: within 5 s; the slowest single brick 8.1 s and 5.8 s).
+//! simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
+//! 4.5–5.4 s at 1.0 (the paper: within 5 s).
 
 pub mod bench;
 pub mod check;
