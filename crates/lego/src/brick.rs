@@ -43,45 +43,53 @@ impl Orientation {
     }
 }
 
-/// The brick edge the robot's tool engages (the task JSON's `press_side`).
+/// The brick edge the robot's tool engages (the task JSON's `press_side`), in the brick's own
+/// frame: x along its short side, y along its long side (for `ori = 1` that frame is turned a
+/// quarter turn on the plate).
+///
+/// Codes 2 and 3 are the +y and −y edges. Codes 1 and 4 follow the authors' robot code
+/// (`calc_brick_grab_pose` turns the brick frame half a turn about y before offsetting, so code 1
+/// engages the −x edge and 4 the +x edge), not the reverse reading sometimes quoted; checked
+/// against their own plans, whose press sides are all clear of neighbouring bricks this way and
+/// nine of which would be blocked the other way (see `robot::tool`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum PressSide {
-    /// 1: the +x edge.
+    /// 4: the +x edge.
     PlusX,
     /// 2: the +y edge.
     PlusY,
     /// 3: the −y edge.
     MinusY,
-    /// 4: the −x edge.
+    /// 1: the −x edge.
     MinusX,
 }
 
 impl PressSide {
     /// Every press side, in task JSON code order.
     pub const ALL: [PressSide; 4] = [
-        PressSide::PlusX,
+        PressSide::MinusX,
         PressSide::PlusY,
         PressSide::MinusY,
-        PressSide::MinusX,
+        PressSide::PlusX,
     ];
 
     /// The task JSON code, 1 to 4.
     pub const fn code(self) -> u8 {
         match self {
-            PressSide::PlusX => 1,
+            PressSide::MinusX => 1,
             PressSide::PlusY => 2,
             PressSide::MinusY => 3,
-            PressSide::MinusX => 4,
+            PressSide::PlusX => 4,
         }
     }
 
     /// The press side for a task JSON code.
     pub const fn from_code(code: u64) -> Option<PressSide> {
         match code {
-            1 => Some(PressSide::PlusX),
+            1 => Some(PressSide::MinusX),
             2 => Some(PressSide::PlusY),
             3 => Some(PressSide::MinusY),
-            4 => Some(PressSide::MinusX),
+            4 => Some(PressSide::PlusX),
             _ => None,
         }
     }

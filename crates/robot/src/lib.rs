@@ -14,8 +14,7 @@
 //!
 //! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
 //! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
-//! but the pyramid (refused: a brick dropped into a pocket closed on four sides) builds and
-//! simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
+//! builds and simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
 //! 4.5–5.4 s at 1.0 (the paper: within 5 s).
 
 pub mod bench;

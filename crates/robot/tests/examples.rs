@@ -3,17 +3,12 @@
 //! except those in [`KNOWN_BLOCKED`], which the tool's footprint refuses.
 
 use lego::formats::{self, ReadOptions};
-use robot::RobotError;
 use robot::export::{fanuc_ls, files, write_all};
 use robot::program::{Options, build};
 use robot::simulate::verify;
 use robot::storage::{paper_workcell, stored_bricks};
 
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
-
-/// Examples with a brick dropped into a pocket closed on all four sides at its own layer: no
-/// press side leaves the tool's lip room (see `robot::tool`). Reordering the plan fixes them.
-const KNOWN_BLOCKED: [&str; 1] = ["pyramid"];
 
 #[test]
 fn every_example_builds_simulates_and_comes_apart() {
@@ -30,18 +25,6 @@ fn every_example_builds_simulates_and_comes_apart() {
         let name = path.file_stem().unwrap().to_string_lossy();
         let plan = formats::read_path(path, &ReadOptions::default()).unwrap();
         let built = build(&plan, &workcell, &options);
-        if KNOWN_BLOCKED.contains(&name.as_ref()) {
-            match built {
-                Err(e @ RobotError::Blocked { .. }) => {
-                    println!("{name}: refused: {e}");
-                    continue;
-                }
-                other => panic!(
-                    "{name}: expected the tool to be blocked, got {:?}",
-                    other.err()
-                ),
-            }
-        }
         let programs = built.unwrap_or_else(|e| panic!("{name}: {e}"));
         let dir = tempfile::tempdir().unwrap();
         write_all(dir.path(), &files(&programs, options.speed_scale)).unwrap();

@@ -43,10 +43,25 @@ fn robot_writes_simulates_refuses_and_reports_unreadable_input() {
     let stocked = robot::workcell::Workcell::read_path(&stock).unwrap();
     assert_eq!(stocked.slots.len(), 5);
 
-    let refused = dir.path().join("pyramid");
+    // A ring of four 2x6s around a 4x4 pocket, filled last by two 2x4s: the second is walled in
+    // on all four sides at its own layer, so no press side leaves the tool room.
+    let pocket = dir.path().join("pocket.json");
+    std::fs::write(
+        &pocket,
+        r#"{
+        "1": {"x": 20, "y": 20, "z": 1, "brick_id": 3, "ori": 1},
+        "2": {"x": 26, "y": 20, "z": 1, "brick_id": 3, "ori": 0},
+        "3": {"x": 22, "y": 26, "z": 1, "brick_id": 3, "ori": 1},
+        "4": {"x": 20, "y": 22, "z": 1, "brick_id": 3, "ori": 0},
+        "5": {"x": 22, "y": 22, "z": 1, "brick_id": 2, "ori": 0},
+        "6": {"x": 24, "y": 22, "z": 1, "brick_id": 2, "ori": 0}
+    }"#,
+    )
+    .unwrap();
+    let refused = dir.path().join("pocket");
     let (code, text) = salfd(&[
         "robot",
-        &format!("{EXAMPLES}/pyramid.json"),
+        pocket.to_str().unwrap(),
         "-o",
         refused.to_str().unwrap(),
     ]);

@@ -231,7 +231,7 @@ mod tests {
         assert_eq!(s.len(), 2);
         assert_eq!(s.bricks[0].kind, BrickKind::B2x4);
         assert_eq!(s.bricks[0].meta.brick_seq, Some(3));
-        assert_eq!(s.bricks[0].meta.press_side, Some(PressSide::MinusX));
+        assert_eq!(s.bricks[0].meta.press_side, Some(PressSide::PlusX));
         assert_eq!(s.bricks[0].meta.extra.len(), 2);
         assert_eq!(s.bricks[1].kind, BrickKind::B1x2);
         assert_eq!(s.bricks[1].colour, Colour::Red);
