@@ -1,0 +1,85 @@
+//! An RGB-D frame as a camera delivers it: 8-bit sRGB colour aligned to 16-bit depth.
+
+use image::{ImageBuffer, Luma, RgbImage};
+
+use crate::camera::DEPTH_UNIT_M;
+
+/// A 16-bit depth image.
+pub type DepthImage = ImageBuffer<Luma<u16>, Vec<u16>>;
+
+/// Colour and depth of one instant, pixel-aligned.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct RgbdFrame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Row-major interleaved 8-bit sRGB, 3 bytes per pixel.
+    pub colour: Vec<u8>,
+    /// Row-major depth in counts of [`DEPTH_UNIT_M`]; 0 = no return.
+    pub depth: Vec<u16>,
+}
+
+impl RgbdFrame {
+    /// A black frame with no depth returns.
+    pub fn new(width: u32, height: u32) -> RgbdFrame {
+        let n = width as usize * height as usize;
+        RgbdFrame {
+            width,
+            height,
+            colour: vec![0; 3 * n],
+            depth: vec![0; n],
+        }
+    }
+
+    /// Resizes the frame (contents unspecified until written).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let n = width as usize * height as usize;
+        self.width = width;
+        self.height = height;
+        self.colour.resize(3 * n, 0);
+        self.depth.resize(n, 0);
+    }
+
+    /// The frame made of a colour and a depth image of the same size.
+    pub fn from_images(colour: RgbImage, depth: DepthImage) -> Option<RgbdFrame> {
+        (colour.dimensions() == depth.dimensions()).then(|| RgbdFrame {
+            width: colour.width(),
+            height: colour.height(),
+            colour: colour.into_raw(),
+            depth: depth.into_raw(),
+        })
+    }
+
+    /// The colour at pixel `(x, y)`.
+    pub fn colour_at(&self, x: u32, y: u32) -> [u8; 3] {
+        let i = 3 * (y as usize * self.width as usize + x as usize);
+        [self.colour[i], self.colour[i + 1], self.colour[i + 2]]
+    }
+
+    /// The depth at pixel `(x, y)` in metres; 0 for no return.
+    pub fn depth_m(&self, x: u32, y: u32) -> f64 {
+        f64::from(self.depth[y as usize * self.width as usize + x as usize]) * DEPTH_UNIT_M
+    }
+
+    /// The colour as an image.
+    pub fn colour_image(&self) -> RgbImage {
+        RgbImage::from_raw(self.width, self.height, self.colour.clone())
+            .expect("colour buffer matches the frame size")
+    }
+
+    /// The depth as a 16-bit image.
+    pub fn depth_image(&self) -> DepthImage {
+        DepthImage::from_raw(self.width, self.height, self.depth.clone())
+            .expect("depth buffer matches the frame size")
+    }
+}
+
+/// A depth in metres as 16-bit L515 counts (0 for no return, saturating at the maximum).
+pub fn depth_counts(depth_m: f64) -> u16 {
+    if depth_m <= 0.0 {
+        0
+    } else {
+        (depth_m / DEPTH_UNIT_M).round().min(f64::from(u16::MAX)) as u16
+    }
+}

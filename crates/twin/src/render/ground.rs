@@ -1,0 +1,70 @@
+//! The ground: the baseplate (studs, top face, sides) and the table plane under it, intersected
+//! analytically per pixel. For a fixed camera the ground never changes, so its hits are kept
+//! between frames.
+
+use glam::Vec3;
+
+use crate::geometry::{Hit, Ray};
+use crate::scene::{Baseplate, Scene, Surface};
+
+/// The first ground hit of one pixel's ray (`t` infinite where the ray misses the ground).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct GroundHit {
+    pub(super) hit: Hit,
+    pub(super) surface: u32,
+}
+
+impl GroundHit {
+    pub(super) const MISS: GroundHit = GroundHit {
+        hit: Hit {
+            t: f32::INFINITY,
+            normal: Vec3::Z,
+        },
+        surface: 0,
+    };
+}
+
+/// What the ground looks like to the camera: everything its hits depend on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct GroundKey {
+    pub(super) camera: crate::camera::Camera,
+    pub(super) baseplate: Option<lego::Plate>,
+    pub(super) table_height: f32,
+}
+
+impl GroundKey {
+    pub(super) fn of(scene: &Scene, camera: &crate::camera::Camera) -> GroundKey {
+        GroundKey {
+            camera: *camera,
+            baseplate: scene.baseplate.map(|b| b.plate),
+            table_height: scene.table_height(),
+        }
+    }
+}
+
+/// The nearest hit of a ray on the baseplate or the table.
+#[inline]
+pub(super) fn ground_hit(baseplate: Option<&Baseplate>, table_height: f32, ray: &Ray) -> GroundHit {
+    if let Some(plate) = baseplate {
+        let hit = plate
+            .studs()
+            .intersect(ray, f32::INFINITY)
+            .or_else(|| plate.body().intersect(ray, f32::INFINITY));
+        if let Some(hit) = hit {
+            return GroundHit {
+                hit,
+                surface: Surface::Plate.code(),
+            };
+        }
+    }
+    if ray.dir.z < 0.0 {
+        let t = (table_height - ray.origin.z) * ray.inv_dir.z;
+        if t > 0.0 {
+            return GroundHit {
+                hit: Hit { t, normal: Vec3::Z },
+                surface: Surface::Table.code(),
+            };
+        }
+    }
+    GroundHit::MISS
+}

@@ -1,0 +1,74 @@
+//! The scene flattened into one list of things a ray can hit, each with its bounds and material.
+
+use glam::Vec3;
+
+use crate::geometry::{Aabb, Hit, Ray, Shape, StudGrid};
+use crate::scene::{BrickInstance, Scene, Surface};
+
+/// Something a ray can hit.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Item {
+    /// A brick body with its studs.
+    Brick(BrickInstance, StudGrid),
+    /// A free shape.
+    Shape {
+        shape: Shape,
+        albedo: Vec3,
+        surface: u32,
+    },
+}
+
+impl Item {
+    #[inline]
+    pub(super) fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        match self {
+            Item::Brick(b, studs) => b.intersect_with_studs(studs, ray, t_max),
+            Item::Shape { shape, .. } => shape.intersect(ray, t_max),
+        }
+    }
+
+    pub(super) fn albedo(&self) -> Vec3 {
+        match self {
+            Item::Brick(b, _) => b.albedo,
+            Item::Shape { albedo, .. } => *albedo,
+        }
+    }
+
+    pub(super) fn surface(&self) -> u32 {
+        match self {
+            Item::Brick(b, _) => Surface::Brick(b.id).code(),
+            Item::Shape { surface, .. } => *surface,
+        }
+    }
+}
+
+/// Every brick, hand part and extra shape of a scene with its bounds.
+pub(super) struct Items {
+    pub(super) list: Vec<Item>,
+    pub(super) bounds: Vec<Aabb>,
+}
+
+impl Items {
+    pub(super) fn of(scene: &Scene) -> Items {
+        let bricks = scene.bricks.iter().map(|b| Item::Brick(*b, b.studs()));
+        let hand = scene.hand.iter().map(|p| Item::Shape {
+            shape: p.shape,
+            albedo: p.albedo,
+            surface: Surface::Hand.code(),
+        });
+        let extras = scene.extras.iter().enumerate().map(|(i, p)| Item::Shape {
+            shape: p.shape,
+            albedo: p.albedo,
+            surface: Surface::Extra(i as u32).code(),
+        });
+        let list: Vec<Item> = bricks.chain(hand).chain(extras).collect();
+        let bounds = list
+            .iter()
+            .map(|item| match item {
+                Item::Brick(b, _) => b.bounds(),
+                Item::Shape { shape, .. } => shape.bounds(),
+            })
+            .collect();
+        Items { list, bounds }
+    }
+}

@@ -1,0 +1,92 @@
+//! Tracing one pixel: the nearest hit among the tile's items, the baseplate and the table, then
+//! shading with ambient and directional light and the shadow test.
+
+use glam::Vec3;
+
+use super::gbuffer::Sample;
+use super::ground::{GroundHit, ground_hit};
+use super::items::Items;
+use super::shadow::ShadowGrid;
+use crate::geometry::{Hit, Ray};
+use crate::scene::{Scene, Surface};
+
+/// Luminance weights of linear sRGB.
+const LUMA: Vec3 = Vec3::new(0.2126, 0.7152, 0.0722);
+
+pub(super) struct Tracer<'a> {
+    pub(super) scene: &'a Scene,
+    pub(super) items: &'a Items,
+    pub(super) shadows: Option<&'a ShadowGrid>,
+}
+
+impl Tracer<'_> {
+    /// The shaded sample of the ray from `origin` along `dir`, testing the items in `list`.
+    #[inline]
+    pub(super) fn sample(&self, origin: Vec3, dir: Vec3, list: &[u32], ground: &GroundHit) -> Sample {
+        let nearest = if list.is_empty() {
+            self.ground_only(ground)
+        } else {
+            self.nearest_with_albedo(&Ray::new(origin, dir), list, ground)
+        };
+        let Some((hit, albedo, surface)) = nearest else {
+            return Sample {
+                colour: (self.scene.background * self.scene.lighting.tint).to_array(),
+                ..Sample::default()
+            };
+        };
+        let p = origin + dir * hit.t;
+        let light = &self.scene.lighting;
+        let lambert = hit.normal.dot(light.sun_direction).max(0.0);
+        let lit = lambert > 0.0
+            && !self
+                .shadows
+                .is_some_and(|grid| grid.occluded(self.items, p, hit.normal));
+        let irradiance = light.ambient + if lit { light.sun * lambert } else { 0.0 };
+        let facing = -hit.normal.dot(dir) / dir.length();
+        Sample {
+            colour: (albedo * light.tint * irradiance).to_array(),
+            depth: hit.t,
+            surface,
+            facing,
+            reflectance: albedo.dot(LUMA),
+        }
+    }
+
+    /// The nearest hit among the listed items, the baseplate and the table, with what was hit.
+    pub(super) fn nearest(&self, ray: &Ray, list: &[u32]) -> Option<(Hit, Surface)> {
+        let ground = ground_hit(self.scene.baseplate.as_ref(), self.scene.table_height(), ray);
+        self.nearest_with_albedo(ray, list, &ground)
+            .map(|(hit, _, surface)| (hit, Surface::from_code(surface)))
+    }
+
+    #[inline]
+    fn nearest_with_albedo(
+        &self,
+        ray: &Ray,
+        list: &[u32],
+        ground: &GroundHit,
+    ) -> Option<(Hit, Vec3, u32)> {
+        let mut best: Option<(Hit, Vec3, u32)> = None;
+        let mut limit = ground.hit.t;
+        for &i in list {
+            let item = &self.items.list[i as usize];
+            if let Some(hit) = item.intersect(ray, limit) {
+                limit = hit.t;
+                best = Some((hit, item.albedo(), item.surface()));
+            }
+        }
+        best.or_else(|| self.ground_only(ground))
+    }
+
+    /// The ground hit with its albedo, if the ray meets the ground.
+    #[inline]
+    fn ground_only(&self, ground: &GroundHit) -> Option<(Hit, Vec3, u32)> {
+        ground.hit.t.is_finite().then(|| {
+            let albedo = match Surface::from_code(ground.surface) {
+                Surface::Plate => self.scene.baseplate.map_or(Vec3::ZERO, |p| p.albedo),
+                _ => self.scene.table_albedo,
+            };
+            (ground.hit, albedo, ground.surface)
+        })
+    }
+}
