@@ -17,3 +17,8 @@ pub use camera::{Camera, Intrinsics, Pose};
 pub use frame::RgbdFrame;
 pub use render::{GBuffer, RenderOptions, Renderer, render};
 pub use scene::{BrickInstance, Lighting, Primitive, Scene, Surface};
+pub mod error;
+pub mod sensor;
+
+pub use error::TwinError;
+pub use sensor::{SensorModel, SensorProfile, SimToReal};
