@@ -170,10 +170,17 @@ impl Camera {
     /// An oblique view for people: from the front-left at 40° elevation, framing a box given by
     /// its minimum and maximum corners (plate frame, metres).
     pub fn oblique(min: DVec3, max: DVec3, width: u32, height: u32) -> Camera {
-        let intrinsics = Intrinsics::from_fov(width, height, 40.0, 40.0 * f64::from(height) / f64::from(width));
+        let intrinsics = Intrinsics::from_fov(
+            width,
+            height,
+            40.0,
+            40.0 * f64::from(height) / f64::from(width),
+        );
         let centre = (min + max) / 2.0;
         let radius = ((max - min).length() / 2.0).max(0.02);
-        let half_fov = (20.0_f64).to_radians().min((intrinsics.height as f64 / 2.0 / intrinsics.fy).atan());
+        let half_fov = (20.0_f64)
+            .to_radians()
+            .min((intrinsics.height as f64 / 2.0 / intrinsics.fy).atan());
         let distance = radius / half_fov.sin() * 1.05;
         let (elevation, azimuth) = (40.0_f64.to_radians(), (-125.0_f64).to_radians());
         let dir = DVec3::new(
@@ -239,7 +246,10 @@ mod tests {
         let (_, v_near, _) = cam.project(DVec3::new(0.192, 0.384, 0.0)).unwrap();
         assert!(v_far < v_near);
         let (u_left, _, _) = cam.project(DVec3::new(0.0, 0.192, 0.0)).unwrap();
-        assert!(u_left > cam.intrinsics.cx, "image is mirrored: +x runs to the left from this side");
+        assert!(
+            u_left > cam.intrinsics.cx,
+            "image is mirrored: +x runs to the left from this side"
+        );
         assert!(v_far > 0.0 && v_near < 480.0);
     }
 

@@ -8,10 +8,10 @@
 
 pub mod camera;
 pub mod colour;
-pub mod geometry;
-pub mod scene;
 pub mod frame;
+pub mod geometry;
 pub mod render;
+pub mod scene;
 
 pub use camera::{Camera, Intrinsics, Pose};
 pub use frame::RgbdFrame;
@@ -22,3 +22,9 @@ pub mod sensor;
 
 pub use error::TwinError;
 pub use sensor::{SensorModel, SensorProfile, SimToReal};
+pub mod demo;
+
+pub use demo::{DemoFrame, DemoOptions, Demonstration, FrameLabel};
+pub mod recording;
+
+pub use recording::{Recording, RecordingInfo};

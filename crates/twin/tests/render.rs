@@ -36,7 +36,11 @@ fn depth_at_a_brick_top_between_studs_gives_its_metric_height() {
     let (u, v) = (u.round() as u32, v.round() as u32);
     let depth = frame.depth_m(u, v);
     let p = camera.unproject(f64::from(u), f64::from(v), depth);
-    assert!((p.z - 2.0 * BRICK_HEIGHT).abs() < 0.0005, "top at {} m", p.z);
+    assert!(
+        (p.z - 2.0 * BRICK_HEIGHT).abs() < 0.0005,
+        "top at {} m",
+        p.z
+    );
     assert!((p.x - corner.x).abs() < 0.002 && (p.y - corner.y).abs() < 0.002);
 }
 
@@ -62,7 +66,10 @@ fn a_ray_through_a_stud_stops_1_7_mm_higher_and_one_through_the_gap_reaches_the_
     let (gap, in_gap) = height(5.0 * pitch, 4.5 * pitch);
     assert_eq!((on, on_top), (Surface::Brick(0), Surface::Brick(0)));
     assert_eq!(in_gap, Surface::Plate);
-    assert!((stud - (BRICK_HEIGHT + STUD_HEIGHT)).abs() < 1e-6, "stud top {stud}");
+    assert!(
+        (stud - (BRICK_HEIGHT + STUD_HEIGHT)).abs() < 1e-6,
+        "stud top {stud}"
+    );
     assert!((top - BRICK_HEIGHT).abs() < 1e-6, "brick top {top}");
     assert!(gap.abs() < 1e-6, "gap floor {gap}");
     // A plate stud next to the bricks.

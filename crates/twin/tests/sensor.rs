@@ -3,7 +3,10 @@
 use glam::DVec3;
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
 use twin::camera::DEPTH_UNIT_M;
-use twin::{Camera, GBuffer, Intrinsics, Pose, RgbdFrame, Scene, SensorModel, SensorProfile, SimToReal, Surface, render};
+use twin::{
+    Camera, GBuffer, Intrinsics, Pose, RgbdFrame, Scene, SensorModel, SensorProfile, SimToReal,
+    Surface, render,
+};
 
 fn looking_down(height: f64) -> Camera {
     let target = DVec3::new(0.1, 0.1, 0.0);
@@ -59,7 +62,11 @@ fn two_bricks(a: Colour, b: Colour) -> (Scene, Camera) {
     );
     let camera = looking_down(0.4);
     let mut camera = camera;
-    camera.pose = Pose::look_at(DVec3::new(0.088, 0.088, 0.4), DVec3::new(0.088, 0.088, 0.0), DVec3::Y);
+    camera.pose = Pose::look_at(
+        DVec3::new(0.088, 0.088, 0.4),
+        DVec3::new(0.088, 0.088, 0.0),
+        DVec3::Y,
+    );
     (Scene::of_structure(&s), camera)
 }
 
@@ -90,7 +97,10 @@ fn each_brick_reads_its_own_constant_bias() {
                 .map(|&i| f64::from(frame.depth[i]) * DEPTH_UNIT_M - f64::from(g.samples[i].depth))
                 .collect();
             let (mean, std) = mean_std(&offsets);
-            assert!((mean - model.brick_bias(id)).abs() < 2e-4, "brick {id}: {mean}");
+            assert!(
+                (mean - model.brick_bias(id)).abs() < 2e-4,
+                "brick {id}: {mean}"
+            );
             assert!(std < 2e-4, "brick {id} spread {std}");
         }
         biases.push(model.brick_bias(id));
@@ -115,7 +125,11 @@ fn black_bricks_lose_depth_returns_and_white_ones_do_not() {
     };
     let black = g.samples[pixels_of(&g, 0)[0]].reflectance as f64;
     let want = 0.6 * (1.0 - black / 0.05);
-    assert!((dropped(0) - want).abs() < 0.04, "black {} want {want}", dropped(0));
+    assert!(
+        (dropped(0) - want).abs() < 0.04,
+        "black {} want {want}",
+        dropped(0)
+    );
     assert_eq!(dropped(1), 0.0);
 }
 
@@ -164,7 +178,13 @@ fn the_recording_camera_stays_within_the_calibration_error_bounds() {
         let focal = real.camera.intrinsics.fx / calibration.intrinsics.fx - 1.0;
         assert!(offset <= 0.003 + 1e-12 && angle <= 0.5 + 1e-9 && focal.abs() <= 0.01 + 1e-12);
         moved = moved.max(offset);
-        assert!(real.lighting.sun_direction.angle_between(nominal.sun_direction).to_degrees() <= 12.01);
+        assert!(
+            real.lighting
+                .sun_direction
+                .angle_between(nominal.sun_direction)
+                .to_degrees()
+                <= 12.01
+        );
     }
     assert!(moved > 0.002, "errors should use their range");
     let ideal = SimToReal::sample(&SensorProfile::ideal(), &calibration, &nominal, 4);

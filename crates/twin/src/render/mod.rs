@@ -112,16 +112,28 @@ impl Renderer {
                 .enumerate()
                 .for_each(shade_band);
         } else {
-            out.samples.chunks_mut(band).enumerate().for_each(shade_band);
+            out.samples
+                .chunks_mut(band)
+                .enumerate()
+                .for_each(shade_band);
         }
     }
 
-    fn update_ground(&mut self, scene: &Scene, camera: &Camera, view: &View, options: RenderOptions) {
+    fn update_ground(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        view: &View,
+        options: RenderOptions,
+    ) {
         let key = GroundKey::of(scene, camera);
         if self.ground_key == Some(key) {
             return;
         }
-        let (w, h) = (camera.intrinsics.width as usize, camera.intrinsics.height as usize);
+        let (w, h) = (
+            camera.intrinsics.width as usize,
+            camera.intrinsics.height as usize,
+        );
         self.ground.resize(w * h, GroundHit::MISS);
         let baseplate = scene.baseplate.as_ref();
         let table = scene.table_height();
@@ -183,13 +195,21 @@ impl View {
     /// Pixel coordinates and depth of a plate-frame point.
     fn project(&self, p: Vec3) -> (f32, f32, f32) {
         let c = self.to_camera * (p - self.origin);
-        (self.fx * c.x / c.z + self.cx, self.fy * c.y / c.z + self.cy, c.z)
+        (
+            self.fx * c.x / c.z + self.cx,
+            self.fy * c.y / c.z + self.cy,
+            c.z,
+        )
     }
 }
 
 /// What a single ray from `origin` along `dir` hits first, testing every item (no binning):
 /// for picking and for tests.
-pub fn cast(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<(crate::geometry::Hit, crate::scene::Surface)> {
+pub fn cast(
+    scene: &Scene,
+    origin: Vec3,
+    dir: Vec3,
+) -> Option<(crate::geometry::Hit, crate::scene::Surface)> {
     let items = Items::of(scene);
     let tracer = Tracer {
         scene,

@@ -44,9 +44,9 @@ impl ShadowGrid {
                 [lo, hi]
             })
             .collect();
-        let (min, max) = rects
-            .iter()
-            .fold((Vec2::MAX, Vec2::MIN), |(lo, hi), r| (lo.min(r[0]), hi.max(r[1])));
+        let (min, max) = rects.iter().fold((Vec2::MAX, Vec2::MIN), |(lo, hi), r| {
+            (lo.min(r[0]), hi.max(r[1]))
+        });
         let extent = (max - min).max(Vec2::splat(MIN_CELL));
         let cell = (extent.max_element() / MAX_CELLS).max(MIN_CELL);
         let cells = [
@@ -127,7 +127,10 @@ impl ShadowGrid {
             return false;
         }
         let ray = Ray::new(p + normal * 2e-5 + self.light * 1e-5, self.light);
-        list.iter()
-            .any(|&k| items.list[k as usize].intersect(&ray, f32::INFINITY).is_some())
+        list.iter().any(|&k| {
+            items.list[k as usize]
+                .intersect(&ray, f32::INFINITY)
+                .is_some()
+        })
     }
 }

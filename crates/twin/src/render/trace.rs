@@ -22,7 +22,13 @@ pub(super) struct Tracer<'a> {
 impl Tracer<'_> {
     /// The shaded sample of the ray from `origin` along `dir`, testing the items in `list`.
     #[inline]
-    pub(super) fn sample(&self, origin: Vec3, dir: Vec3, list: &[u32], ground: &GroundHit) -> Sample {
+    pub(super) fn sample(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        list: &[u32],
+        ground: &GroundHit,
+    ) -> Sample {
         let nearest = if list.is_empty() {
             self.ground_only(ground)
         } else {
@@ -54,7 +60,11 @@ impl Tracer<'_> {
 
     /// The nearest hit among the listed items, the baseplate and the table, with what was hit.
     pub(super) fn nearest(&self, ray: &Ray, list: &[u32]) -> Option<(Hit, Surface)> {
-        let ground = ground_hit(self.scene.baseplate.as_ref(), self.scene.table_height(), ray);
+        let ground = ground_hit(
+            self.scene.baseplate.as_ref(),
+            self.scene.table_height(),
+            ray,
+        );
         self.nearest_with_albedo(ray, list, &ground)
             .map(|(hit, _, surface)| (hit, Surface::from_code(surface)))
     }

@@ -64,7 +64,8 @@ impl SimToReal {
         let dir = nominal.sun_direction.as_dvec3();
         let axis = light_axis.cross(dir).normalize_or(DVec3::X);
         let turned = glam::DMat3::from_axis_angle(axis, light_turn) * dir;
-        lighting.sun_direction = Vec3::new(turned.x as f32, turned.y as f32, (turned.z as f32).max(0.2)).normalize();
+        lighting.sun_direction =
+            Vec3::new(turned.x as f32, turned.y as f32, (turned.z as f32).max(0.2)).normalize();
         lighting.sun *= sun as f32;
         lighting.ambient *= ambient as f32;
         lighting.tint = Vec3::from_array(tint);

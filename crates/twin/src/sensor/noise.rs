@@ -79,7 +79,9 @@ impl SensorModel {
                     let s = &g.samples[i];
                     let bits = mix(frame_seed ^ (i as u64).wrapping_mul(0xA24B_AED4_963E_E407));
                     let rgb = &mut colour[3 * x..3 * x + 3];
-                    for (c, ((v, gain), k)) in rgb.iter_mut().zip(s.colour.iter().zip(gains).zip(1u64..)) {
+                    for (c, ((v, gain), k)) in
+                        rgb.iter_mut().zip(s.colour.iter().zip(gains).zip(1u64..))
+                    {
                         let encoded = f32::from(linear_to_srgb(v * gain));
                         let noise = normal(mix(bits ^ k)) * self.profile.colour_noise_sigma as f32;
                         *c = (encoded + noise).round().clamp(0.0, 255.0) as u8;

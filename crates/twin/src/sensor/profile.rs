@@ -181,7 +181,10 @@ mod tests {
         assert!(text.contains("# Standard deviation of depth noise at zero range"));
         let back: SensorProfile = toml::from_str(&text).unwrap();
         assert_eq!(back, SensorProfile::default());
-        assert_eq!(SensorProfile::FIELDS.len(), text.matches(" = ").count());
+        let keys = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && l.contains(" = "));
+        assert_eq!(SensorProfile::FIELDS.len(), keys.count());
     }
 
     #[test]

@@ -1,0 +1,228 @@
+//! The JSON files of a recording.
+
+use std::path::Path;
+
+use glam::{DMat3, DVec3};
+use lego::Plate;
+use lego::catalogue::STUD_PITCH;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::camera::{Camera, DEPTH_UNIT_M, Intrinsics, Pose};
+use crate::demo::FrameLabel;
+use crate::error::TwinError;
+
+/// File names inside a recording directory.
+pub(super) const COLOUR_DIR: &str = "color";
+pub(super) const DEPTH_DIR: &str = "depth";
+pub(super) const INTRINSIC_FILE: &str = "camera_intrinsic.json";
+pub(super) const RECORDING_FILE: &str = "recording.json";
+pub(super) const TRUTH_FILE: &str = "truth.json";
+
+/// The name of frame `index`'s image with extension `ext`.
+pub(super) fn frame_name(index: usize, ext: &str) -> String {
+    format!("{index:06}.{ext}")
+}
+
+/// Open3D's `camera_intrinsic.json`.
+#[derive(Debug, Serialize, Deserialize)]
+pub(super) struct IntrinsicJson {
+    pub(super) width: u32,
+    pub(super) height: u32,
+    pub(super) intrinsic_matrix: [f64; 9],
+}
+
+impl IntrinsicJson {
+    pub(super) fn of(k: &Intrinsics) -> IntrinsicJson {
+        IntrinsicJson {
+            width: k.width,
+            height: k.height,
+            intrinsic_matrix: k.matrix_column_major(),
+        }
+    }
+
+    pub(super) fn intrinsics(&self, path: &Path) -> Result<Intrinsics, TwinError> {
+        let m = self.intrinsic_matrix;
+        let (fx, fy, cx, cy) = (m[0], m[4], m[6], m[7]);
+        if self.width == 0 || self.height == 0 || !(fx > 0.0 && fy > 0.0) || m[8] != 1.0 {
+            return Err(TwinError::malformed(
+                path,
+                "intrinsic_matrix must be [fx, 0, 0, 0, fy, 0, cx, cy, 1] with positive focal \
+                 lengths, and width and height positive",
+            ));
+        }
+        Ok(Intrinsics {
+            width: self.width,
+            height: self.height,
+            fx,
+            fy,
+            cx,
+            cy,
+        })
+    }
+}
+
+/// A pose as JSON: `rotation` rows of the camera → plate rotation and `translation` in metres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseJson {
+    /// Rows of the rotation matrix (camera → plate; its columns are the camera's x, y, z axes).
+    pub rotation: [[f64; 3]; 3],
+    /// The optical centre in the plate frame, metres.
+    pub translation: [f64; 3],
+}
+
+impl PoseJson {
+    /// The JSON form of a pose.
+    pub fn of(pose: &Pose) -> PoseJson {
+        let r = pose.rotation.transpose();
+        PoseJson {
+            rotation: [
+                r.x_axis.to_array(),
+                r.y_axis.to_array(),
+                r.z_axis.to_array(),
+            ],
+            translation: pose.translation.to_array(),
+        }
+    }
+
+    /// The pose, checked to be a rotation.
+    pub fn pose(&self) -> Result<Pose, String> {
+        let rows = self.rotation.map(DVec3::from_array);
+        let rotation = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose();
+        let error = (rotation.transpose() * rotation - DMat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let proper = error < 1e-4 && rotation.determinant() > 0.0;
+        if !proper || self.translation.iter().any(|v| !v.is_finite()) {
+            return Err("camera.rotation must be a proper rotation matrix (rows) and camera.translation finite".into());
+        }
+        Ok(Pose {
+            rotation,
+            translation: DVec3::from_array(self.translation),
+        })
+    }
+}
+
+/// The plate as `recording.json` states it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlateJson {
+    /// Studs along x.
+    pub width_studs: u32,
+    /// Studs along y.
+    pub depth_studs: u32,
+    /// Stud pitch, metres.
+    pub stud_pitch_m: f64,
+    /// The plate frame in the recording's world frame (the identity: the world is the plate
+    /// frame, origin at the minimum corner of stud cell (0, 0) on the plate's top face).
+    pub pose: PoseJson,
+}
+
+/// `recording.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct RecordingJson {
+    pub(super) fps: f64,
+    pub(super) frames: usize,
+    /// Metres per depth count.
+    pub(super) depth_unit_m: f64,
+    /// Open3D's `depth_scale`: counts per metre.
+    pub(super) depth_scale: f64,
+    /// The calibrated camera → plate pose (OpenCV camera axes: x right, y down, z forward).
+    pub(super) camera: PoseJson,
+    pub(super) plate: PlateJson,
+}
+
+/// What a recording states about itself: the calibrated camera and the plate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RecordingInfo {
+    /// Frames per second.
+    pub fps: f64,
+    /// Number of frames.
+    pub frames: usize,
+    /// Metres per depth count.
+    pub depth_unit_m: f64,
+    /// The calibrated camera.
+    pub camera: Camera,
+    /// The plate's size.
+    pub plate: Plate,
+}
+
+impl RecordingInfo {
+    pub(super) fn json(&self) -> RecordingJson {
+        RecordingJson {
+            fps: self.fps,
+            frames: self.frames,
+            depth_unit_m: self.depth_unit_m,
+            depth_scale: 1.0 / self.depth_unit_m,
+            camera: PoseJson::of(&self.camera.pose),
+            plate: PlateJson {
+                width_studs: self.plate.width,
+                depth_studs: self.plate.depth,
+                stud_pitch_m: STUD_PITCH,
+                pose: PoseJson::of(&Pose {
+                    rotation: DMat3::IDENTITY,
+                    translation: DVec3::ZERO,
+                }),
+            },
+        }
+    }
+
+    pub(super) fn from_json(
+        json: RecordingJson,
+        intrinsics: Intrinsics,
+        path: &Path,
+    ) -> Result<RecordingInfo, TwinError> {
+        let bad = |m: String| TwinError::malformed(path, m);
+        if !(json.fps > 0.0 && json.fps.is_finite()) {
+            return Err(bad(format!("fps must be positive, got {}", json.fps)));
+        }
+        if !(json.depth_unit_m > 0.0 && json.depth_unit_m < 1.0) {
+            return Err(bad(format!(
+                "depth_unit_m must be in (0, 1) metres, got {}",
+                json.depth_unit_m
+            )));
+        }
+        if json.plate.width_studs == 0 || json.plate.depth_studs == 0 {
+            return Err(bad(
+                "plate.width_studs and plate.depth_studs must be positive".into(),
+            ));
+        }
+        let pose = json.camera.pose().map_err(bad)?;
+        Ok(RecordingInfo {
+            fps: json.fps,
+            frames: json.frames,
+            depth_unit_m: json.depth_unit_m,
+            camera: Camera { intrinsics, pose },
+            plate: Plate {
+                width: json.plate.width_studs,
+                depth: json.plate.depth_studs,
+            },
+        })
+    }
+
+    /// The metadata of a twin recording with this calibration.
+    pub fn new(camera: Camera, fps: f64, frames: usize, plate: Plate) -> RecordingInfo {
+        RecordingInfo {
+            fps,
+            frames,
+            depth_unit_m: DEPTH_UNIT_M,
+            camera,
+            plate,
+        }
+    }
+}
+
+/// `truth.json` of a synthetic recording.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Truth {
+    /// The seed the demonstration was made with.
+    pub seed: u64,
+    /// The plan as demonstrated, in the authors' task JSON form.
+    pub task: Value,
+    /// The camera that really recorded (the calibration plus its error).
+    pub true_camera: PoseJson,
+    /// The real camera's focal lengths `[fx, fy]`, pixels.
+    pub true_focal: [f64; 2],
+    /// Per-frame labels.
+    pub frames: Vec<FrameLabel>,
+}

@@ -1,0 +1,207 @@
+//! Reading a recording: checked when opened (files present, numbered without gaps, metadata
+//! well-formed), then streamed frame by frame, each checked (sizes, 16-bit depth).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use image::DynamicImage;
+
+use super::layout::{
+    COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
+    RecordingJson, TRUTH_FILE, Truth,
+};
+use crate::error::TwinError;
+use crate::frame::RgbdFrame;
+
+/// An opened recording.
+#[derive(Clone, Debug)]
+pub struct Recording {
+    /// The recording's directory.
+    pub dir: PathBuf,
+    /// What it states about itself.
+    pub info: RecordingInfo,
+    colour: Vec<PathBuf>,
+    depth: Vec<PathBuf>,
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, TwinError> {
+    let text = fs::read_to_string(path).map_err(|e| TwinError::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| TwinError::malformed(path, e.to_string()))
+}
+
+/// The frame images of one folder, in index order: names must be `NNNNNN.ext` with an accepted
+/// extension and the indices 0, 1, 2, … without gaps.
+fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, TwinError> {
+    let entries = fs::read_dir(dir).map_err(|e| TwinError::io(dir, e))?;
+    let mut indexed = Vec::new();
+    for entry in entries {
+        let path = entry.map_err(|e| TwinError::io(dir, e))?.path();
+        let (Some(stem), Some(ext)) = (
+            path.file_stem().and_then(|s| s.to_str()),
+            path.extension().and_then(|s| s.to_str()),
+        ) else {
+            continue;
+        };
+        if !extensions.contains(&ext.to_ascii_lowercase().as_str()) {
+            continue;
+        }
+        let index: usize = stem.parse().map_err(|_| {
+            TwinError::malformed(
+                &path,
+                "frame files must be named by their number, e.g. 000000.png",
+            )
+        })?;
+        indexed.push((index, path));
+    }
+    indexed.sort();
+    for (expected, (index, path)) in indexed.iter().enumerate() {
+        if *index != expected {
+            let missing = dir.join(format!("{expected:06}"));
+            return Err(TwinError::malformed(
+                &missing,
+                format!(
+                    "frame {expected} is missing (the next frame is {})",
+                    path.display()
+                ),
+            ));
+        }
+        if indexed
+            .get(expected + 1)
+            .is_some_and(|(next, _)| next == index)
+        {
+            return Err(TwinError::malformed(
+                path,
+                format!("frame {index} appears twice"),
+            ));
+        }
+    }
+    Ok(indexed.into_iter().map(|(_, p)| p).collect())
+}
+
+impl Recording {
+    /// Opens the recording in `dir`.
+    pub fn open(dir: &Path) -> Result<Recording, TwinError> {
+        if !dir.is_dir() {
+            return Err(TwinError::malformed(dir, "is not a recording directory"));
+        }
+        let intrinsic_path = dir.join(INTRINSIC_FILE);
+        let intrinsics =
+            read_json::<IntrinsicJson>(&intrinsic_path)?.intrinsics(&intrinsic_path)?;
+        let recording_path = dir.join(RECORDING_FILE);
+        let json: RecordingJson = read_json(&recording_path)?;
+        let info = RecordingInfo::from_json(json, intrinsics, &recording_path)?;
+        let colour = frame_files(&dir.join(COLOUR_DIR), &["png", "jpg", "jpeg"])?;
+        let depth = frame_files(&dir.join(DEPTH_DIR), &["png"])?;
+        if colour.len() != depth.len() {
+            let (longer, n) = if colour.len() > depth.len() {
+                (&colour, depth.len())
+            } else {
+                (&depth, colour.len())
+            };
+            return Err(TwinError::malformed(
+                &longer[n],
+                format!(
+                    "has no partner: {} colour frames but {} depth frames",
+                    colour.len(),
+                    depth.len()
+                ),
+            ));
+        }
+        if colour.len() != info.frames {
+            return Err(TwinError::malformed(
+                &recording_path,
+                format!(
+                    "states {} frames but color/ and depth/ hold {}",
+                    info.frames,
+                    colour.len()
+                ),
+            ));
+        }
+        if colour.is_empty() {
+            return Err(TwinError::malformed(
+                &dir.join(COLOUR_DIR),
+                "holds no frames",
+            ));
+        }
+        Ok(Recording {
+            dir: dir.to_path_buf(),
+            info,
+            colour,
+            depth,
+        })
+    }
+
+    /// Number of frames.
+    pub fn len(&self) -> usize {
+        self.colour.len()
+    }
+
+    /// True when there are no frames (never for an opened recording).
+    pub fn is_empty(&self) -> bool {
+        self.colour.is_empty()
+    }
+
+    /// Reads frame `index`.
+    pub fn read_frame(&self, index: usize) -> Result<RgbdFrame, TwinError> {
+        let k = self.info.camera.intrinsics;
+        let colour_path = &self.colour[index];
+        let colour = image::open(colour_path)
+            .map_err(|e| TwinError::malformed(colour_path, e.to_string()))?
+            .into_rgb8();
+        let depth_path = &self.depth[index];
+        let depth = match image::open(depth_path)
+            .map_err(|e| TwinError::malformed(depth_path, e.to_string()))?
+        {
+            DynamicImage::ImageLuma16(d) => d,
+            other => {
+                return Err(TwinError::malformed(
+                    depth_path,
+                    format!(
+                        "depth must be a 16-bit greyscale PNG, this is {:?}",
+                        other.color()
+                    ),
+                ));
+            }
+        };
+        for (path, size) in [
+            (colour_path, colour.dimensions()),
+            (depth_path, depth.dimensions()),
+        ] {
+            if size != (k.width, k.height) {
+                return Err(TwinError::malformed(
+                    path,
+                    format!(
+                        "is {}x{} but camera_intrinsic.json says {}x{}",
+                        size.0, size.1, k.width, k.height
+                    ),
+                ));
+            }
+        }
+        Ok(RgbdFrame::from_images(colour, depth).expect("sizes checked above"))
+    }
+
+    /// Every frame in order, read one at a time.
+    pub fn frames(&self) -> impl Iterator<Item = Result<RgbdFrame, TwinError>> + '_ {
+        (0..self.len()).map(|i| self.read_frame(i))
+    }
+
+    /// The synthetic truth, if the recording has a `truth.json`.
+    pub fn truth(&self) -> Result<Option<Truth>, TwinError> {
+        let path = self.dir.join(TRUTH_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let truth: Truth = read_json(&path)?;
+        if truth.frames.len() != self.len() {
+            return Err(TwinError::malformed(
+                &path,
+                format!(
+                    "labels {} frames, the recording has {}",
+                    truth.frames.len(),
+                    self.len()
+                ),
+            ));
+        }
+        Ok(Some(truth))
+    }
+}
