@@ -30,6 +30,10 @@ enum Command {
     Compare(cmd::compare::Args),
     /// Write the disassembly sequence of a plan, checked feasible.
     Disassemble(cmd::disassemble::Args),
+    /// Record a synthetic demonstration of a person building the plan (RGB-D, L515 model).
+    Demo(cmd::demo::Args),
+    /// Draw a structure as a PNG picture.
+    Render(cmd::render::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
 }
@@ -41,6 +45,8 @@ fn main() -> ExitCode {
         Command::Convert(args) => cmd::convert::run(args),
         Command::Compare(args) => cmd::compare::run(args),
         Command::Disassemble(args) => cmd::disassemble::run(args),
+        Command::Demo(args) => cmd::demo::run(args),
+        Command::Render(args) => cmd::render::run(args),
         Command::Bench(args) => cmd::bench::run(args),
     };
     result.unwrap_or_else(|err| {

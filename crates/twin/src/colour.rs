@@ -42,8 +42,30 @@ static ENCODE: LazyLock<[u8; LUT_SIZE + 1]> = LazyLock::new(|| {
 /// The 8-bit sRGB encoding of a linear value (clamped to `[0, 1]`), by table.
 #[inline]
 pub fn linear_to_srgb(c: f32) -> u8 {
-    let i = (c.clamp(0.0, 1.0) * LUT_SIZE as f32 + 0.5) as usize;
-    ENCODE[i]
+    SrgbEncoder::new().encode(c)
+}
+
+/// The sRGB encoding table, fetched once for a loop over many pixels.
+#[derive(Clone, Copy, Debug)]
+pub struct SrgbEncoder(&'static [u8; LUT_SIZE + 1]);
+
+impl SrgbEncoder {
+    /// The encoder (builds the table on first use).
+    pub fn new() -> SrgbEncoder {
+        SrgbEncoder(&ENCODE)
+    }
+
+    /// The 8-bit sRGB encoding of a linear value (clamped to `[0, 1]`).
+    #[inline]
+    pub fn encode(self, c: f32) -> u8 {
+        self.0[(c.clamp(0.0, 1.0) * LUT_SIZE as f32 + 0.5) as usize]
+    }
+}
+
+impl Default for SrgbEncoder {
+    fn default() -> Self {
+        SrgbEncoder::new()
+    }
 }
 
 #[cfg(test)]

@@ -75,11 +75,9 @@ impl RgbdFrame {
     }
 }
 
-/// A depth in metres as 16-bit L515 counts (0 for no return, saturating at the maximum).
-pub fn depth_counts(depth_m: f64) -> u16 {
-    if depth_m <= 0.0 {
-        0
-    } else {
-        (depth_m / DEPTH_UNIT_M).round().min(f64::from(u16::MAX)) as u16
-    }
+/// A depth in metres as 16-bit L515 counts, rounded (0 for no return, saturating at the
+/// maximum).
+#[inline]
+pub fn depth_counts(depth_m: f32) -> u16 {
+    (depth_m * (1.0 / DEPTH_UNIT_M as f32) + 0.5).clamp(0.0, f32::from(u16::MAX)) as u16
 }

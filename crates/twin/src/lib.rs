@@ -28,3 +28,4 @@ pub use demo::{DemoFrame, DemoOptions, Demonstration, FrameLabel};
 pub mod recording;
 
 pub use recording::{Recording, RecordingInfo};
+pub mod bench;

@@ -18,7 +18,7 @@ fn looking_down(height: f64) -> Camera {
 
 fn recorded(profile: SensorProfile, g: &GBuffer, seed: u64, index: u64) -> RgbdFrame {
     let mut out = RgbdFrame::default();
-    SensorModel::new(profile, seed).apply(g, index, 0.0, &mut out);
+    SensorModel::new(profile, seed).apply(g, index, 0.0, &mut out, Default::default());
     out
 }
 

@@ -23,12 +23,19 @@ enum Topic {
         #[arg(long, default_value_t = 10_000)]
         bricks: usize,
     },
+    /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
+    Render {
+        /// Frames at 640x480 per configuration (twenty times as many at 96x96).
+        #[arg(long, default_value_t = 200)]
+        frames: usize,
+    },
 }
 
 /// Runs `salfd bench`.
 pub fn run(args: Args) -> Result<ExitCode> {
     match args.topic {
         Topic::Validate { bricks } => bench_validate(bricks),
+        Topic::Render { frames } => super::bench_render::run(frames),
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,9 +1,12 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<ExitCode>`.
 
 pub mod bench;
+pub mod bench_render;
 pub mod compare;
 pub mod convert;
+pub mod demo;
 pub mod disassemble;
 pub mod info;
 mod plan_args;
+pub mod render;
 pub mod validate;

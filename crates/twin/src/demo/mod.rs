@@ -196,7 +196,8 @@ impl Demonstration {
         renderer.render_into(&scene, &self.real.camera, g, RenderOptions::default());
         let mut rgbd = RgbdFrame::default();
         let time_s = self.time_of(index);
-        self.sensor.apply(g, index as u64, time_s, &mut rgbd);
+        self.sensor
+            .apply(g, index as u64, time_s, &mut rgbd, RenderOptions::default());
         let moment = self.moment(index);
         let hand_code = Surface::Hand.code();
         DemoFrame {

@@ -3,7 +3,7 @@
 
 use image::RgbImage;
 
-use crate::colour::linear_to_srgb;
+use crate::colour::{SrgbEncoder, linear_to_srgb};
 use crate::frame::{RgbdFrame, depth_counts};
 use crate::scene::Surface;
 
@@ -73,17 +73,7 @@ impl GBuffer {
     /// Writes the noise-free RGB-D frame into `frame` (resized to fit).
     pub fn write_clean(&self, frame: &mut RgbdFrame) {
         frame.resize(self.width, self.height);
-        for ((s, rgb), d) in self
-            .samples
-            .iter()
-            .zip(frame.colour.chunks_exact_mut(3))
-            .zip(frame.depth.iter_mut())
-        {
-            for (c, v) in rgb.iter_mut().zip(s.colour) {
-                *c = linear_to_srgb(v);
-            }
-            *d = depth_counts(f64::from(s.depth));
-        }
+        encode_clean(&self.samples, &mut frame.colour, &mut frame.depth);
     }
 
     /// The colour averaged over `factor` x `factor` blocks (supersampling for pictures people
@@ -104,5 +94,20 @@ impl GBuffer {
             }
             image::Rgb(sum.map(|c| linear_to_srgb(c * norm)))
         })
+    }
+}
+
+/// The noise-free 8-bit sRGB colour and depth counts of a run of samples.
+pub(super) fn encode_clean(samples: &[Sample], colour: &mut [u8], depth: &mut [u16]) {
+    let srgb = SrgbEncoder::new();
+    for ((s, rgb), d) in samples
+        .iter()
+        .zip(colour.chunks_exact_mut(3))
+        .zip(depth.iter_mut())
+    {
+        for (c, v) in rgb.iter_mut().zip(s.colour) {
+            *c = srgb.encode(v);
+        }
+        *d = depth_counts(s.depth);
     }
 }

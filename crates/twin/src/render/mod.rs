@@ -16,10 +16,13 @@ mod trace;
 
 pub use gbuffer::{GBuffer, Sample};
 
+use gbuffer::encode_clean;
+
 use glam::{Mat3, Vec3};
 use rayon::prelude::*;
 
 use crate::camera::Camera;
+use crate::frame::RgbdFrame;
 use crate::geometry::Ray;
 use crate::scene::Scene;
 use ground::{GroundHit, GroundKey, ground_hit};
@@ -72,6 +75,30 @@ impl Renderer {
         out: &mut GBuffer,
         options: RenderOptions,
     ) {
+        self.render_bands(scene, camera, out, None, options);
+    }
+
+    /// Renders into `out` and writes the noise-free RGB-D frame into `frame` in the same pass
+    /// (faster than [`GBuffer::write_clean`] afterwards: each band is encoded while in cache).
+    pub fn render_clean(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        out: &mut GBuffer,
+        frame: &mut RgbdFrame,
+        options: RenderOptions,
+    ) {
+        self.render_bands(scene, camera, out, Some(frame), options);
+    }
+
+    fn render_bands(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        out: &mut GBuffer,
+        frame: Option<&mut RgbdFrame>,
+        options: RenderOptions,
+    ) {
         let k = camera.intrinsics;
         out.resize(k.width, k.height);
         let view = View::of(camera);
@@ -90,7 +117,7 @@ impl Renderer {
         let width = k.width as usize;
         let band = width * bins.tile as usize;
         let ground = &self.ground;
-        let shade_band = |(row, samples): (usize, &mut [Sample])| {
+        let shade_band = |row: usize, samples: &mut [Sample]| {
             let y0 = row * bins.tile as usize;
             for tx in 0..bins.tiles_x {
                 let list = bins.list(tx, row as u32);
@@ -106,16 +133,46 @@ impl Renderer {
                 }
             }
         };
-        if options.parallel {
-            out.samples
+        let samples = &mut out.samples;
+        match (frame, options.parallel) {
+            (None, true) => samples
                 .par_chunks_mut(band)
                 .enumerate()
-                .for_each(shade_band);
-        } else {
-            out.samples
+                .for_each(|(row, s)| shade_band(row, s)),
+            (None, false) => samples
                 .chunks_mut(band)
                 .enumerate()
-                .for_each(shade_band);
+                .for_each(|(row, s)| shade_band(row, s)),
+            (Some(frame), parallel) => {
+                frame.resize(k.width, k.height);
+                let both = |(row, (s, (c, d))): (usize, Band<'_>)| {
+                    shade_band(row, s);
+                    encode_clean(s, c, d);
+                };
+                if parallel {
+                    samples
+                        .par_chunks_mut(band)
+                        .zip(
+                            frame
+                                .colour
+                                .par_chunks_mut(3 * band)
+                                .zip(frame.depth.par_chunks_mut(band)),
+                        )
+                        .enumerate()
+                        .for_each(both);
+                } else {
+                    samples
+                        .chunks_mut(band)
+                        .zip(
+                            frame
+                                .colour
+                                .chunks_mut(3 * band)
+                                .zip(frame.depth.chunks_mut(band)),
+                        )
+                        .enumerate()
+                        .for_each(both);
+                }
+            }
         }
     }
 
@@ -151,6 +208,9 @@ impl Renderer {
         self.ground_key = Some(key);
     }
 }
+
+/// One band of tile rows: its samples, colour bytes and depth counts.
+type Band<'a> = (&'a mut [Sample], (&'a mut [u8], &'a mut [u16]));
 
 /// The camera in single precision: pixel `(u, v)` looks along `d00 + u · du + v · dv`.
 #[derive(Clone, Copy, Debug)]

@@ -1,0 +1,117 @@
+//! `salfd demo PLAN -o DIR`: a synthetic demonstration of a person building the plan, recorded
+//! through the L515 sensor model in the Open3D / RealSense layout.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use twin::recording::{ColourFormat, write_demonstration};
+use twin::{Camera, DemoOptions, Demonstration, SensorProfile};
+
+use super::plan_args::PlanArgs;
+use super::render::parse_size;
+
+/// Arguments of `salfd demo`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// The output directory (must not exist or be empty).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Seed of every random choice (timeline, skin tone, calibration error, light, noise).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// A sensor profile (TOML); see --print-profile for every key.
+    #[arg(long)]
+    profile: Option<PathBuf>,
+    /// Frames per second.
+    #[arg(long, default_value_t = 10.0)]
+    fps: f64,
+    /// Image size, WxH (the L515's field of view at any size).
+    #[arg(long, default_value = "640x480", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Mean time the person takes per brick, seconds.
+    #[arg(long, default_value_t = 5.0)]
+    seconds_per_brick: f64,
+    /// Probability of a hand passing over the plate without placing, before each step.
+    #[arg(long, default_value_t = 0.1)]
+    pass_over: f64,
+    /// Store colour as JPEG (quality 95) instead of PNG.
+    #[arg(long)]
+    jpeg: bool,
+    /// Print the sensor profile (the default, or --profile's) with every key documented, and
+    /// exit.
+    #[arg(long, exclusive = true)]
+    print_profile: bool,
+}
+
+/// Runs `salfd demo`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let profile = match &args.profile {
+        Some(path) => SensorProfile::read(path)?,
+        None => SensorProfile::default(),
+    };
+    if args.print_profile {
+        print!("{}", profile.documented_toml());
+        return Ok(ExitCode::SUCCESS);
+    }
+    anyhow::ensure!(
+        args.fps > 0.0 && args.fps <= 120.0,
+        "--fps must be in (0, 120], got {}",
+        args.fps
+    );
+    anyhow::ensure!(
+        (0.0..=1.0).contains(&args.pass_over),
+        "--pass-over is a probability, got {}",
+        args.pass_over
+    );
+    anyhow::ensure!(
+        args.seconds_per_brick >= 1.0,
+        "--seconds-per-brick must be at least 1, got {}",
+        args.seconds_per_brick
+    );
+    let structure = args.plan.read()?;
+    let mut options = DemoOptions::new(structure.plate);
+    options.seed = args.seed;
+    options.fps = args.fps;
+    options.calibration = Camera::overhead(structure.plate, args.size.0, args.size.1);
+    options.profile = profile;
+    options.behaviour.seconds_per_brick = args.seconds_per_brick;
+    options.behaviour.pass_over_probability = args.pass_over;
+    let demo = Demonstration::new(&structure, options);
+    let bar = ProgressBar::new(demo.len() as u64).with_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {per_sec}, eta {eta}")
+            .expect("template is valid")
+            .progress_chars("=> "),
+    );
+    bar.set_message("rendering");
+    let format = if args.jpeg {
+        ColourFormat::Jpeg
+    } else {
+        ColourFormat::Png
+    };
+    let info = write_demonstration(&demo, &args.output, format, &|n| bar.set_position(n as u64))
+        .context("cannot write the demonstration")?;
+    bar.finish_and_clear();
+    let real = demo.real().camera;
+    let calibration = demo.calibration();
+    println!(
+        "wrote {} frames ({:.1} s at {} fps, {}x{}) of {} bricks to {}",
+        info.frames,
+        info.frames as f64 / info.fps,
+        info.fps,
+        args.size.0,
+        args.size.1,
+        structure.len(),
+        args.output.display()
+    );
+    println!(
+        "calibration error: {:.2} mm, {:.3}°, focal {:+.2}%",
+        (real.pose.translation - calibration.pose.translation).length() * 1e3,
+        real.pose.angle_to(&calibration.pose).to_degrees(),
+        (real.intrinsics.fx / calibration.intrinsics.fx - 1.0) * 100.0
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,104 @@
+//! `salfd render PLAN -o FILE.png`: a picture of a structure for people — an oblique,
+//! supersampled view without sensor noise — or the recording camera's clean view.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+use glam::DVec3;
+use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
+use twin::render::Renderer;
+use twin::{Camera, GBuffer, RenderOptions, Scene};
+
+use super::plan_args::PlanArgs;
+
+/// Which camera draws the picture.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum View {
+    /// From the front-left at 40° elevation, framing the structure.
+    Oblique,
+    /// The recording camera's default set-up (about 0.5 m above, tilted), without noise.
+    Overhead,
+}
+
+/// Arguments of `salfd render`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// The PNG to write.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Which camera draws the picture.
+    #[arg(long, value_enum, default_value_t = View::Oblique)]
+    camera: View,
+    /// Image size, WxH.
+    #[arg(long, default_value = "1024x768", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Draw only the first N steps.
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Samples per pixel along each axis (antialiasing).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
+    supersample: u32,
+}
+
+/// Parses an image size such as `640x480`.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("'{text}' is not an image size such as 640x480");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(8..=8192).contains(&w) || !(8..=8192).contains(&h) {
+        return Err(format!(
+            "image size {text} must be 8 to 8192 pixels each way"
+        ));
+    }
+    Ok((w, h))
+}
+
+/// Runs `salfd render`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let structure = args.plan.read()?;
+    let structure = match args.steps {
+        Some(n) => structure.prefix(n),
+        None => structure,
+    };
+    let (w, h) = args.size;
+    let s = args.supersample;
+    let camera = match args.camera {
+        View::Oblique => {
+            let (x0, y0, x1, y1) =
+                structure
+                    .extent()
+                    .unwrap_or((0, 0, structure.plate.width, structure.plate.depth));
+            let min = DVec3::new(f64::from(x0) * STUD_PITCH, f64::from(y0) * STUD_PITCH, 0.0);
+            let top = f64::from(structure.top_layer()) * BRICK_HEIGHT;
+            let max = DVec3::new(f64::from(x1) * STUD_PITCH, f64::from(y1) * STUD_PITCH, top);
+            Camera::oblique(min, max, w * s, h * s)
+        }
+        View::Overhead => Camera::overhead(structure.plate, w * s, h * s),
+    };
+    let scene = Scene::of_structure(&structure);
+    let mut g = GBuffer::default();
+    Renderer::new().render_into(&scene, &camera, &mut g, RenderOptions::default());
+    let image = g.downsampled(s);
+    lego::atomic::write(&args.output, &png_bytes(&image)?)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    println!(
+        "wrote {} ({w}x{h}, {} bricks)",
+        args.output.display(),
+        structure.len()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn png_bytes(image: &image::RgbImage) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    image.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )?;
+    Ok(bytes)
+}
