@@ -12,14 +12,15 @@ use twin::{Camera, DemoOptions, Demonstration, SensorProfile};
 use super::plan_args::PlanArgs;
 use super::render::parse_size;
 
-/// Arguments of `salfd demo`.
+/// Arguments of `salfd demo`. The plan may be left out with `--print-profile`.
 #[derive(clap::Args)]
+#[command(mut_arg("plan", |a| a.required(false).required_unless_present("print_profile")))]
 pub struct Args {
     #[command(flatten)]
-    plan: PlanArgs,
+    plan: Option<PlanArgs>,
     /// The output directory (must not exist or be empty).
-    #[arg(short, long)]
-    output: PathBuf,
+    #[arg(short, long, required_unless_present = "print_profile")]
+    output: Option<PathBuf>,
     /// Seed of every random choice (timeline, skin tone, calibration error, light, noise).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -43,7 +44,7 @@ pub struct Args {
     jpeg: bool,
     /// Print the sensor profile (the default, or --profile's) with every key documented, and
     /// exit.
-    #[arg(long, exclusive = true)]
+    #[arg(long)]
     print_profile: bool,
 }
 
@@ -72,7 +73,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
         "--seconds-per-brick must be at least 1, got {}",
         args.seconds_per_brick
     );
-    let structure = args.plan.read()?;
+    let (Some(plan), Some(output)) = (&args.plan, &args.output) else {
+        anyhow::bail!("salfd demo needs a PLAN and -o DIR (or --print-profile)");
+    };
+    let structure = plan.read()?;
     let mut options = DemoOptions::new(structure.plate);
     options.seed = args.seed;
     options.fps = args.fps;
@@ -92,7 +96,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     } else {
         ColourFormat::Png
     };
-    let info = write_demonstration(&demo, &args.output, format, &|n| bar.set_position(n as u64))
+    let info = write_demonstration(&demo, output, format, &|n| bar.set_position(n as u64))
         .context("cannot write the demonstration")?;
     bar.finish_and_clear();
     let real = demo.real().camera;
@@ -105,7 +109,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         args.size.0,
         args.size.1,
         structure.len(),
-        args.output.display()
+        output.display()
     );
     println!(
         "calibration error: {:.2} mm, {:.3}°, focal {:+.2}%",

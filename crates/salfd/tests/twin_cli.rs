@@ -1,0 +1,100 @@
+//! `salfd demo` and `salfd render` end to end.
+
+use std::path::Path;
+use std::process::Command;
+
+fn salfd(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_salfd"))
+        .args(args)
+        .output()
+        .expect("salfd runs")
+}
+
+fn plan(dir: &Path) -> String {
+    let path = dir.join("plan.json");
+    std::fs::write(
+        &path,
+        r#"{"1": {"x": 20, "y": 20, "z": 1, "brick_id": 2, "ori": 0, "color": 4},
+            "2": {"x": 20, "y": 21, "z": 2, "brick_id": 12, "ori": 0, "color": 14}}"#,
+    )
+    .unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn demo_writes_a_recording_the_reader_accepts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = plan(tmp.path());
+    let out = tmp.path().join("rec");
+    let run = salfd(&[
+        "demo",
+        &plan,
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "64x48",
+        "--fps",
+        "2",
+        "--seed",
+        "4",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let rec = twin::Recording::open(&out).unwrap();
+    assert_eq!(rec.info.camera.intrinsics.width, 64);
+    assert_eq!(rec.truth().unwrap().unwrap().frames.last().unwrap().step, 2);
+}
+
+#[test]
+fn demo_prints_the_documented_profile_and_rejects_a_bad_one() {
+    let run = salfd(&["demo", "--print-profile"]);
+    assert!(run.status.success());
+    let text = String::from_utf8(run.stdout).unwrap();
+    assert!(
+        text.contains("brick_bias_max_m = 0.004")
+            && text.contains("# Largest constant depth offset")
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("bad.toml");
+    std::fs::write(&bad, "depth_noise = 1\n").unwrap();
+    let plan = plan(tmp.path());
+    let out = tmp.path().join("rec");
+    let run = salfd(&[
+        "demo",
+        &plan,
+        "-o",
+        out.to_str().unwrap(),
+        "--profile",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("bad.toml"));
+    assert!(!out.exists());
+}
+
+#[test]
+fn render_draws_a_png_of_the_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = plan(tmp.path());
+    let png = tmp.path().join("plan.png");
+    let run = salfd(&[
+        "render",
+        &plan,
+        "-o",
+        png.to_str().unwrap(),
+        "--size",
+        "160x120",
+        "--supersample",
+        "2",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (160, 120));
+}
