@@ -5,27 +5,47 @@
 //!
 //! Frames: the plate frame in metres has its origin at the minimum corner of stud cell (0, 0) on
 //! the plate's top face, x and y along the stud indices, z up.
+//!
+//! # Use
+//!
+//! Render what the twin expects a calibrated camera to see (verification of a candidate):
+//!
+//! ```
+//! # use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+//! use twin::{Camera, GBuffer, RenderOptions, Renderer, RgbdFrame, Scene};
+//! let plan = Structure::new(Plate::STANDARD, vec![
+//!     Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongY),
+//! ]);
+//! let camera = Camera::overhead(Plate::STANDARD, 96, 72); // or a recording's `info.camera`
+//! let mut scene = Scene::of_structure(&plan);
+//! scene.bricks[0].set_colour([0, 255, 0]); // per-brick colour override
+//! let mut renderer = Renderer::new(); // keep one per camera stream and thread
+//! let (mut g, mut frame) = (GBuffer::default(), RgbdFrame::default());
+//! renderer.render_clean(&scene, &camera, &mut g, &mut frame, RenderOptions::default());
+//! assert_eq!(frame.depth.len(), 96 * 72);
+//! ```
+//!
+//! Make a demonstration in memory ([`Demonstration::frames`] streams with bounded memory,
+//! [`Demonstration::frame`] makes any frame), or write it with
+//! [`recording::write_demonstration`] and read any recording back with [`Recording::open`].
 
+pub mod bench;
 pub mod camera;
 pub mod colour;
+pub mod demo;
+pub mod error;
 pub mod frame;
 pub mod geometry;
+pub mod recording;
 pub mod render;
 pub mod scene;
-
-pub use camera::{Camera, Intrinsics, Pose};
-pub use frame::RgbdFrame;
-pub use render::{GBuffer, RenderOptions, Renderer, render};
-pub use scene::{BrickInstance, Lighting, Primitive, Scene, Surface};
-pub mod error;
 pub mod sensor;
 
-pub use error::TwinError;
-pub use sensor::{SensorModel, SensorProfile, SimToReal};
-pub mod demo;
-
+pub use camera::{Camera, Intrinsics, Pose};
 pub use demo::{DemoFrame, DemoOptions, Demonstration, FrameLabel};
-pub mod recording;
-
+pub use error::TwinError;
+pub use frame::RgbdFrame;
 pub use recording::{Recording, RecordingInfo};
-pub mod bench;
+pub use render::{GBuffer, RenderOptions, Renderer, render};
+pub use scene::{BrickInstance, Lighting, Primitive, Scene, Surface};
+pub use sensor::{SensorModel, SensorProfile, SimToReal};

@@ -10,7 +10,7 @@ pub const STUD_RADIUS: f32 = (STUD_DIAMETER / 2.0) as f32;
 const HEIGHT: f32 = STUD_HEIGHT as f32;
 const PITCH: f32 = STUD_PITCH as f32;
 
-/// The nearest hit on one stud: a vertical cylinder of radius [`STUD_RADIUS`] around `centre`
+/// The nearest hit on one stud: a vertical cylinder of radius 2.4 mm around `centre`
 /// (x, y) from `base` to `base + STUD_HEIGHT`, closed at the top.
 #[inline]
 pub fn stud_hit(ray: &Ray, centre: Vec2, base: f32, t_max: f32) -> Option<Hit> {

@@ -8,8 +8,8 @@ use crate::scene::{BrickInstance, Scene, Surface};
 /// Something a ray can hit.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Item {
-    /// A brick body with its studs.
-    Brick(BrickInstance, StudGrid),
+    /// A brick body with its studs and the box holding both.
+    Brick(BrickInstance, StudGrid, Aabb),
     /// A free shape.
     Shape {
         shape: Shape,
@@ -22,21 +22,24 @@ impl Item {
     #[inline]
     pub(super) fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         match self {
-            Item::Brick(b, studs) => b.intersect_with_studs(studs, ray, t_max),
+            Item::Brick(b, studs, bounds) => {
+                bounds.span(ray, t_max)?;
+                b.intersect_with_studs(studs, ray, t_max)
+            }
             Item::Shape { shape, .. } => shape.intersect(ray, t_max),
         }
     }
 
     pub(super) fn albedo(&self) -> Vec3 {
         match self {
-            Item::Brick(b, _) => b.albedo,
+            Item::Brick(b, ..) => b.albedo,
             Item::Shape { albedo, .. } => *albedo,
         }
     }
 
     pub(super) fn surface(&self) -> u32 {
         match self {
-            Item::Brick(b, _) => Surface::Brick(b.id).code(),
+            Item::Brick(b, ..) => Surface::Brick(b.id).code(),
             Item::Shape { surface, .. } => *surface,
         }
     }
@@ -50,7 +53,10 @@ pub(super) struct Items {
 
 impl Items {
     pub(super) fn of(scene: &Scene) -> Items {
-        let bricks = scene.bricks.iter().map(|b| Item::Brick(*b, b.studs()));
+        let bricks = scene
+            .bricks
+            .iter()
+            .map(|b| Item::Brick(*b, b.studs(), b.bounds()));
         let hand = scene.hand.iter().map(|p| Item::Shape {
             shape: p.shape,
             albedo: p.albedo,
@@ -65,7 +71,7 @@ impl Items {
         let bounds = list
             .iter()
             .map(|item| match item {
-                Item::Brick(b, _) => b.bounds(),
+                Item::Brick(_, _, bounds) => *bounds,
                 Item::Shape { shape, .. } => shape.bounds(),
             })
             .collect();

@@ -2,10 +2,10 @@
 //! depth in one pass.
 //!
 //! Speed comes from binning: every brick and shape is projected once into screen tiles
-//! ([`tiles`]), so a pixel tests only the few things whose screen bounds cover it; the baseplate
+//! (`tiles`), so a pixel tests only the few things whose screen bounds cover it; the baseplate
 //! (with its 2,304 studs) and the table are intersected analytically per pixel; shadow rays test
 //! only the occluders binned into the light-space cell their receiver projects to
-//! ([`shadow`]). Tiles are shaded in parallel with rayon.
+//! (`shadow`). Tiles are shaded in parallel with rayon.
 
 mod gbuffer;
 mod ground;
