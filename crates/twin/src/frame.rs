@@ -68,6 +68,29 @@ impl RgbdFrame {
             .expect("colour buffer matches the frame size")
     }
 
+    /// A picture of the depth for people: near `near_m` yellow through red and purple to dark
+    /// blue at `far_m`, black where there is no return.
+    pub fn depth_preview(&self, near_m: f64, far_m: f64) -> RgbImage {
+        const STOPS: [[f32; 3]; 4] = [
+            [250.0, 230.0, 60.0],
+            [230.0, 60.0, 50.0],
+            [120.0, 30.0, 140.0],
+            [20.0, 20.0, 90.0],
+        ];
+        let span = (far_m - near_m).max(1e-6);
+        RgbImage::from_fn(self.width, self.height, |x, y| {
+            let d = self.depth_m(x, y);
+            if d <= 0.0 {
+                return image::Rgb([0, 0, 0]);
+            }
+            let s = (((d - near_m) / span).clamp(0.0, 1.0) * 3.0) as f32;
+            let i = (s as usize).min(2);
+            let f = s - i as f32;
+            let (a, b) = (STOPS[i], STOPS[i + 1]);
+            image::Rgb([0, 1, 2].map(|c| (a[c] + (b[c] - a[c]) * f) as u8))
+        })
+    }
+
     /// The depth as a 16-bit image.
     pub fn depth_image(&self) -> DepthImage {
         DepthImage::from_raw(self.width, self.height, self.depth.clone())

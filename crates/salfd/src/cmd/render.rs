@@ -9,7 +9,7 @@ use clap::ValueEnum;
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use twin::render::Renderer;
-use twin::{Camera, GBuffer, RenderOptions, Scene};
+use twin::{Camera, GBuffer, RenderOptions, RgbdFrame, Scene};
 
 use super::plan_args::PlanArgs;
 
@@ -20,6 +20,15 @@ pub enum View {
     Oblique,
     /// The recording camera's default set-up (about 0.5 m above, tilted), without noise.
     Overhead,
+}
+
+/// What the picture shows.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Show {
+    /// The shaded colour.
+    Colour,
+    /// The depth, near yellow to far blue, over the range the view spans.
+    Depth,
 }
 
 /// Arguments of `salfd render`.
@@ -39,7 +48,10 @@ pub struct Args {
     /// Draw only the first N steps.
     #[arg(long)]
     steps: Option<usize>,
-    /// Samples per pixel along each axis (antialiasing).
+    /// What the picture shows.
+    #[arg(long, value_enum, default_value_t = Show::Colour)]
+    show: Show,
+    /// Samples per pixel along each axis (antialiasing; colour only).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
     supersample: u32,
 }
@@ -66,7 +78,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
         None => structure,
     };
     let (w, h) = args.size;
-    let s = args.supersample;
+    let s = match args.show {
+        Show::Colour => args.supersample,
+        Show::Depth => 1,
+    };
     let camera = match args.camera {
         View::Oblique => {
             let (x0, y0, x1, y1) =
@@ -81,9 +96,26 @@ pub fn run(args: Args) -> Result<ExitCode> {
         View::Overhead => Camera::overhead(structure.plate, w * s, h * s),
     };
     let scene = Scene::of_structure(&structure);
-    let mut g = GBuffer::default();
-    Renderer::new().render_into(&scene, &camera, &mut g, RenderOptions::default());
-    let image = g.downsampled(s);
+    let (mut g, mut frame) = (GBuffer::default(), RgbdFrame::default());
+    Renderer::new().render_clean(
+        &scene,
+        &camera,
+        &mut g,
+        &mut frame,
+        RenderOptions::default(),
+    );
+    let image = match args.show {
+        Show::Colour => g.downsampled(s),
+        Show::Depth => {
+            let depths = g
+                .samples
+                .iter()
+                .map(|p| f64::from(p.depth))
+                .filter(|&d| d > 0.0);
+            let (near, far) = depths.fold((f64::MAX, 0.0f64), |(lo, hi), d| (lo.min(d), hi.max(d)));
+            frame.depth_preview(near, far)
+        }
+    };
     lego::atomic::write(&args.output, &png_bytes(&image)?)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     println!(
