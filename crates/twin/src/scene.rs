@@ -18,8 +18,10 @@ pub enum Surface {
     Nothing,
     /// The table under the plate.
     Table,
-    /// The baseplate (its top, studs or sides).
+    /// The build plate (its top, studs or sides).
     Plate,
+    /// The storage plate.
+    Storage,
     /// The brick with this id ([`BrickInstance::id`]: its step index in the plan).
     Brick(u32),
     /// The person's hand or forearm.
@@ -39,6 +41,7 @@ impl Surface {
             Surface::Table => 1,
             Surface::Plate => 2,
             Surface::Hand => 3,
+            Surface::Storage => 4,
             Surface::Brick(i) => BRICK_BASE + i,
             Surface::Extra(i) => EXTRA_BASE + i,
         }
@@ -51,6 +54,7 @@ impl Surface {
             1 => Surface::Table,
             2 => Surface::Plate,
             3 => Surface::Hand,
+            4 => Surface::Storage,
             c if c >= EXTRA_BASE => Surface::Extra(c - EXTRA_BASE),
             c if c >= BRICK_BASE => Surface::Brick(c - BRICK_BASE),
             _ => Surface::Nothing,
@@ -74,12 +78,18 @@ pub struct BrickInstance {
 }
 
 impl BrickInstance {
-    /// The brick placed on the plate as the plan says.
+    /// The brick placed on the build plate as the plan says.
     pub fn placed(brick: &Brick, id: u32) -> BrickInstance {
+        BrickInstance::placed_on(brick, Vec2::ZERO, id)
+    }
+
+    /// The brick placed on a plate whose cell (0, 0) has its minimum corner at `origin` (e.g.
+    /// a [`Baseplate::origin`]), with the brick's stud position and layer.
+    pub fn placed_on(brick: &Brick, origin: Vec2, id: u32) -> BrickInstance {
         let corner = Vec3::new(
-            (f64::from(brick.x) * STUD_PITCH) as f32,
-            (f64::from(brick.y) * STUD_PITCH) as f32,
-            (f64::from(brick.z - 1) * BRICK_HEIGHT) as f32,
+            origin.x + (f64::from(brick.x) * STUD_PITCH) as f32,
+            origin.y + (f64::from(brick.y) * STUD_PITCH) as f32,
+            (f64::from(brick.z.saturating_sub(1)) * BRICK_HEIGHT) as f32,
         );
         BrickInstance::at_cell_corner(brick.kind, brick.ori, brick.colour, corner, id)
     }
@@ -161,20 +171,23 @@ pub struct Primitive {
     pub albedo: Vec3,
 }
 
-/// The baseplate the bricks stand on: studs on every cell, top face at z = 0.
+/// A baseplate: studs on every cell, top face at z = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Baseplate {
     /// Its size in studs.
     pub plate: Plate,
+    /// The minimum corner (x, y) of its cell (0, 0) in the plate frame: zero for the build plate.
+    pub origin: Vec2,
     /// Linear albedo.
     pub albedo: Vec3,
 }
 
 impl Baseplate {
-    /// A dark bluish grey baseplate of the given size.
-    pub fn dark_grey(plate: Plate) -> Baseplate {
+    /// A dark bluish grey baseplate of the given size with its cell (0, 0) at `origin`.
+    pub fn dark_grey(plate: Plate, origin: Vec2) -> Baseplate {
         Baseplate {
             plate,
+            origin,
             albedo: srgb_to_linear_rgb(Colour::DarkBluishGrey.rgb()),
         }
     }
@@ -182,29 +195,20 @@ impl Baseplate {
     /// The plate body below the top face.
     pub fn body(&self) -> Aabb {
         let pitch = STUD_PITCH as f32;
+        let size = Vec2::new(self.plate.width as f32, self.plate.depth as f32) * pitch;
         Aabb::new(
-            Vec3::new(0.0, 0.0, -BASEPLATE_THICKNESS),
-            Vec3::new(
-                self.plate.width as f32 * pitch,
-                self.plate.depth as f32 * pitch,
-                0.0,
-            ),
+            self.origin.extend(-BASEPLATE_THICKNESS),
+            (self.origin + size).extend(0.0),
         )
     }
 
     /// The studs on its top.
     pub fn studs(&self) -> StudGrid {
         StudGrid {
-            origin: Vec2::ZERO,
+            origin: self.origin,
             cells: [self.plate.width, self.plate.depth],
             base: 0.0,
         }
-    }
-
-    /// The plate's centre on its top face.
-    pub fn centre(&self) -> Vec3 {
-        let b = self.body();
-        Vec3::new((b.min.x + b.max.x) / 2.0, (b.min.y + b.max.y) / 2.0, 0.0)
     }
 }
 
@@ -242,8 +246,10 @@ impl Lighting {
 /// Everything the renderer draws.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
-    /// The baseplate, if any.
+    /// The build plate, if any (its origin is the plate frame's).
     pub baseplate: Option<Baseplate>,
+    /// The storage plate the robot picks from, if drawn (reported as [`Surface::Storage`]).
+    pub storage: Option<Baseplate>,
     /// The table's linear albedo (an infinite plane under the plate).
     pub table_albedo: Vec3,
     /// Linear colour of the background where rays leave the scene.
@@ -262,7 +268,8 @@ impl Scene {
     /// An empty dark grey baseplate of the given size on a light table, under nominal light.
     pub fn empty(plate: Plate) -> Scene {
         Scene {
-            baseplate: Some(Baseplate::dark_grey(plate)),
+            baseplate: Some(Baseplate::dark_grey(plate, Vec2::ZERO)),
+            storage: None,
             table_albedo: srgb_to_linear_rgb([0xC8, 0xB4, 0x96]),
             background: srgb_to_linear_rgb([0x50, 0x50, 0x50]),
             bricks: Vec::new(),
@@ -315,6 +322,7 @@ mod tests {
             Surface::Table,
             Surface::Plate,
             Surface::Hand,
+            Surface::Storage,
             Surface::Brick(0),
             Surface::Brick(1234),
             Surface::Extra(5),

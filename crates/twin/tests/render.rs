@@ -123,3 +123,31 @@ fn shadows_darken_the_plate_beside_a_tower_on_the_side_away_from_the_light() {
     let without = render(&scene, &camera).at(u, v).colour[1];
     assert!(with_shadow < 0.6 * without, "{with_shadow} vs {without}");
 }
+
+#[test]
+fn the_storage_plate_and_its_bricks_are_drawn_where_placed() {
+    use glam::Vec2;
+    use twin::BrickInstance;
+    use twin::scene::Baseplate;
+    let mut scene = Scene::empty(Plate::STANDARD);
+    let origin = Vec2::new(0.4, 0.0);
+    scene.storage = Some(Baseplate::dark_grey(Plate::STANDARD, origin));
+    let stored = brick(BrickKind::B2x2, Colour::Green, 3, 3, 1);
+    scene
+        .bricks
+        .push(BrickInstance::placed_on(&stored, origin, 0));
+    let down = Vec3::new(0.0, 0.0, -1.0);
+    let height = |x: f32, y: f32| {
+        let (hit, surface) = cast(&scene, Vec3::new(x, y, 0.5), down).unwrap();
+        (0.5 - hit.t, surface)
+    };
+    let pitch = STUD_PITCH as f32;
+    let (h, s) = height(0.4 + 0.5 * pitch, 0.5 * pitch);
+    assert_eq!(s, Surface::Storage);
+    assert!((f64::from(h) - STUD_HEIGHT).abs() < 1e-6);
+    let (h, s) = height(0.4 + 4.0 * pitch, 4.0 * pitch);
+    assert_eq!(s, Surface::Brick(0));
+    assert!((f64::from(h) - BRICK_HEIGHT).abs() < 1e-6);
+    let (_, s) = height(0.39, 0.1);
+    assert_eq!(s, Surface::Table);
+}

@@ -28,7 +28,8 @@ impl GroundHit {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct GroundKey {
     pub(super) camera: crate::camera::Camera,
-    pub(super) baseplate: Option<lego::Plate>,
+    pub(super) baseplate: Option<(lego::Plate, glam::Vec2)>,
+    pub(super) storage: Option<(lego::Plate, glam::Vec2)>,
     pub(super) table_height: f32,
 }
 
@@ -36,29 +37,34 @@ impl GroundKey {
     pub(super) fn of(scene: &Scene, camera: &crate::camera::Camera) -> GroundKey {
         GroundKey {
             camera: *camera,
-            baseplate: scene.baseplate.map(|b| b.plate),
+            baseplate: scene.baseplate.map(|b| (b.plate, b.origin)),
+            storage: scene.storage.map(|b| (b.plate, b.origin)),
             table_height: scene.table_height(),
         }
     }
 }
 
-/// The nearest hit of a ray on the baseplate or the table.
+/// The nearest hit of a ray on the plates or the table.
 #[inline]
-pub(super) fn ground_hit(baseplate: Option<&Baseplate>, table_height: f32, ray: &Ray) -> GroundHit {
-    if let Some(plate) = baseplate {
-        let hit = plate
-            .studs()
-            .intersect(ray, f32::INFINITY)
-            .or_else(|| plate.body().intersect(ray, f32::INFINITY));
-        if let Some(hit) = hit {
-            return GroundHit {
+pub(super) fn ground_hit(scene: &Scene, ray: &Ray) -> GroundHit {
+    let plates = [
+        (scene.baseplate.as_ref(), Surface::Plate),
+        (scene.storage.as_ref(), Surface::Storage),
+    ];
+    let mut best = GroundHit::MISS;
+    for (plate, surface) in plates {
+        if let Some(hit) = plate.and_then(|p| plate_hit(p, ray, best.hit.t)) {
+            best = GroundHit {
                 hit,
-                surface: Surface::Plate.code(),
+                surface: surface.code(),
             };
         }
     }
+    if best.hit.t.is_finite() {
+        return best;
+    }
     if ray.dir.z < 0.0 {
-        let t = (table_height - ray.origin.z) * ray.inv_dir.z;
+        let t = (scene.table_height() - ray.origin.z) * ray.inv_dir.z;
         if t > 0.0 {
             return GroundHit {
                 hit: Hit { t, normal: Vec3::Z },
@@ -67,4 +73,11 @@ pub(super) fn ground_hit(baseplate: Option<&Baseplate>, table_height: f32, ray: 
         }
     }
     GroundHit::MISS
+}
+
+fn plate_hit(plate: &Baseplate, ray: &Ray, t_max: f32) -> Option<Hit> {
+    plate
+        .studs()
+        .intersect(ray, t_max)
+        .or_else(|| plate.body().intersect(ray, t_max))
 }

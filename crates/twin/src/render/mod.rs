@@ -192,12 +192,10 @@ impl Renderer {
             camera.intrinsics.height as usize,
         );
         self.ground.resize(w * h, GroundHit::MISS);
-        let baseplate = scene.baseplate.as_ref();
-        let table = scene.table_height();
         let row = |(y, line): (usize, &mut [GroundHit])| {
             for (x, g) in line.iter_mut().enumerate() {
                 let ray = Ray::new(view.origin, view.direction(x as f32, y as f32));
-                *g = ground_hit(baseplate, table, &ray);
+                *g = ground_hit(scene, &ray);
             }
         };
         if options.parallel {

@@ -60,11 +60,7 @@ impl Tracer<'_> {
 
     /// The nearest hit among the listed items, the baseplate and the table, with what was hit.
     pub(super) fn nearest(&self, ray: &Ray, list: &[u32]) -> Option<(Hit, Surface)> {
-        let ground = ground_hit(
-            self.scene.baseplate.as_ref(),
-            self.scene.table_height(),
-            ray,
-        );
+        let ground = ground_hit(self.scene, ray);
         self.nearest_with_albedo(ray, list, &ground)
             .map(|(hit, _, surface)| (hit, Surface::from_code(surface)))
     }
@@ -94,6 +90,7 @@ impl Tracer<'_> {
         ground.hit.t.is_finite().then(|| {
             let albedo = match Surface::from_code(ground.surface) {
                 Surface::Plate => self.scene.baseplate.map_or(Vec3::ZERO, |p| p.albedo),
+                Surface::Storage => self.scene.storage.map_or(Vec3::ZERO, |p| p.albedo),
                 _ => self.scene.table_albedo,
             };
             (ground.hit, albedo, ground.surface)
