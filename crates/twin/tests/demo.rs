@@ -88,5 +88,8 @@ fn same_seed_same_frames_other_seed_other_frames() {
     }
     let streamed: Vec<_> = a.frames().take(3).collect();
     assert_eq!(streamed[2], a.frame(2));
+    let (mut renderer, mut g) = (twin::Renderer::new(), twin::GBuffer::default());
+    let serial = twin::RenderOptions { parallel: false };
+    assert_eq!(a.frame_with(2, &mut renderer, &mut g, serial), a.frame(2));
     assert_ne!(a.frame(0).rgbd, c.frame(0).rgbd);
 }

@@ -177,27 +177,38 @@ impl Demonstration {
         scene
     }
 
-    /// Renders frame `index` (a fresh renderer: for many frames use [`Demonstration::frames`]).
+    /// Renders frame `index` (with a fresh renderer: for many frames use
+    /// [`Demonstration::frames`], or [`Demonstration::frame_with`] with one renderer per thread).
     pub fn frame(&self, index: usize) -> DemoFrame {
         let mut renderer = Renderer::new();
         let mut g = GBuffer::default();
-        self.render_frame(index, &mut renderer, &mut g)
+        self.frame_with(index, &mut renderer, &mut g, RenderOptions::default())
     }
 
     /// Every frame in order, rendered one at a time.
     pub fn frames(&self) -> impl Iterator<Item = DemoFrame> + '_ {
         let mut renderer = Renderer::new();
         let mut g = GBuffer::default();
-        (0..self.frames).map(move |i| self.render_frame(i, &mut renderer, &mut g))
+        (0..self.frames)
+            .map(move |i| self.frame_with(i, &mut renderer, &mut g, RenderOptions::default()))
     }
 
-    fn render_frame(&self, index: usize, renderer: &mut Renderer, g: &mut GBuffer) -> DemoFrame {
+    /// Renders frame `index` reusing `renderer` (which keeps the fixed camera's ground between
+    /// frames) and the buffer `g`; with `options.parallel` off, the calling thread does all the
+    /// work, for callers that make frames in parallel.
+    pub fn frame_with(
+        &self,
+        index: usize,
+        renderer: &mut Renderer,
+        g: &mut GBuffer,
+        options: RenderOptions,
+    ) -> DemoFrame {
         let scene = self.scene(index);
-        renderer.render_into(&scene, &self.real.camera, g, RenderOptions::default());
+        renderer.render_into(&scene, &self.real.camera, g, options);
         let mut rgbd = RgbdFrame::default();
         let time_s = self.time_of(index);
         self.sensor
-            .apply(g, index as u64, time_s, &mut rgbd, RenderOptions::default());
+            .apply(g, index as u64, time_s, &mut rgbd, options);
         let moment = self.moment(index);
         let hand_code = Surface::Hand.code();
         DemoFrame {
