@@ -163,7 +163,7 @@ impl Script {
             let corner = Vec3::new(
                 brick.x as f32 * pitch,
                 brick.y as f32 * pitch,
-                (brick.z - 1) as f32 * BRICK_HEIGHT as f32,
+                brick.z.saturating_sub(1) as f32 * BRICK_HEIGHT as f32,
             );
             let (entry_z, exit_z) = (
                 0.18 + rng.random_range(0.0..0.06),
