@@ -137,3 +137,24 @@ fn writing_refuses_a_non_empty_directory_and_leaves_it_alone() {
     assert!(err.to_string().contains("not empty"));
     assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 1);
 }
+
+#[test]
+fn a_jpeg_recording_reads_back_with_exact_depth_and_close_colour() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rec");
+    let d = demo();
+    write_demonstration(&d, &dir, ColourFormat::Jpeg, &|_| {}).unwrap();
+    assert!(dir.join("color/000000.jpg").exists());
+    let rec = Recording::open(&dir).unwrap();
+    let read = rec.read_frame(0).unwrap();
+    let made = d.frame(0).rgbd;
+    assert_eq!(read.depth, made.depth);
+    let mean_error = read
+        .colour
+        .iter()
+        .zip(&made.colour)
+        .map(|(&a, &b)| f64::from(a.abs_diff(b)))
+        .sum::<f64>()
+        / read.colour.len() as f64;
+    assert!(mean_error < 4.0, "mean colour error {mean_error}");
+}
