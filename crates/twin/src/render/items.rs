@@ -30,6 +30,20 @@ impl Item {
         }
     }
 
+    /// True when the ray meets the item anywhere along it (shadow rays: the first hit does not
+    /// matter, so a brick body hit spares the stud test).
+    #[inline]
+    pub(super) fn occludes(&self, ray: &Ray) -> bool {
+        match self {
+            Item::Brick(b, studs, bounds) => {
+                bounds.span(ray, f32::INFINITY).is_some()
+                    && (b.body.span(ray, f32::INFINITY).is_some()
+                        || studs.intersect(ray, f32::INFINITY).is_some())
+            }
+            Item::Shape { shape, .. } => shape.intersect(ray, f32::INFINITY).is_some(),
+        }
+    }
+
     pub(super) fn albedo(&self) -> Vec3 {
         match self {
             Item::Brick(b, ..) => b.albedo,

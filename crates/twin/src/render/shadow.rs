@@ -127,10 +127,6 @@ impl ShadowGrid {
             return false;
         }
         let ray = Ray::new(p + normal * 2e-5 + self.light * 1e-5, self.light);
-        list.iter().any(|&k| {
-            items.list[k as usize]
-                .intersect(&ray, f32::INFINITY)
-                .is_some()
-        })
+        list.iter().any(|&k| items.list[k as usize].occludes(&ray))
     }
 }
