@@ -58,8 +58,11 @@ pub struct RenderBench {
     /// CPU seconds this process spent meanwhile (all threads), where the system tells
     /// (Linux): on a shared machine, frames per CPU second is the steadier figure.
     pub cpu_seconds: Option<f64>,
-    /// Distinct bricks visible in the first frame.
+    /// Bricks whose every corner projects into the image.
     pub bricks_in_view: usize,
+    /// Distinct bricks with at least one pixel in the first frame (the others are hidden behind
+    /// bricks or the hand).
+    pub bricks_visible: usize,
     /// Whether the sensor model was applied.
     pub sensor: bool,
     /// Whether frames were made in parallel (one per thread) rather than each frame's tiles.
@@ -130,7 +133,18 @@ pub fn bench_render(
     let (mut renderer, mut g, mut out) =
         (Renderer::new(), GBuffer::default(), RgbdFrame::default());
     one(0, &mut renderer, &mut g, &mut out, true);
-    let bricks_in_view = g
+    let bricks_in_view = Scene::of_structure(&structure)
+        .bricks
+        .iter()
+        .filter(|b| {
+            b.bounds().corners().iter().all(|c| {
+                camera.project(c.as_dvec3()).is_some_and(|(u, v, _)| {
+                    (0.0..f64::from(width)).contains(&u) && (0.0..f64::from(height)).contains(&v)
+                })
+            })
+        })
+        .count();
+    let bricks_visible = g
         .samples
         .iter()
         .filter_map(|s| match s.surface() {
@@ -162,6 +176,7 @@ pub fn bench_render(
         seconds: start.elapsed().as_secs_f64(),
         cpu_seconds: cpu_time().zip(cpu_start).map(|(end, start)| end - start),
         bricks_in_view,
+        bricks_visible,
         sensor,
         frame_parallel,
     }

@@ -25,7 +25,7 @@ pub fn run(frames: usize) {
 
 fn print_run(run: &RenderBench) {
     println!(
-        "  {:>3}x{:<3} {:5} {:>14}: {:7.1} frames/s ({:.2} ms/frame), {:7.1} frames per CPU second ({} frames, {} bricks in view)",
+        "  {:>3}x{:<3} {:5} {:>14}: {:7.1} frames/s ({:.2} ms/frame), {:7.1} frames per CPU second ({} frames, {} bricks in view, {} visible)",
         run.width,
         run.height,
         if run.sensor { "noisy" } else { "clean" },
@@ -38,6 +38,7 @@ fn print_run(run: &RenderBench) {
         1e3 / run.fps(),
         run.fps_per_cpu().unwrap_or(f64::NAN),
         run.frames,
-        run.bricks_in_view
+        run.bricks_in_view,
+        run.bricks_visible
     );
 }
