@@ -95,22 +95,22 @@ impl SensorModel {
         let srgb = SrgbEncoder::new();
         let constants = DepthConstants::of(&self.profile);
         let row = |(y, (colour, depth)): (usize, (&mut [u8], &mut [u16]))| {
-            for x in 0..width {
-                let i = y * width + x;
-                let s = &g.samples[i];
-                let pixel = frame_seed ^ (i as u64).wrapping_mul(0xA24B_AED4_963E_E407);
-                let a = mix(pixel);
+            let samples = &g.samples[y * width..(y + 1) * width];
+            let pixels = samples
+                .iter()
+                .zip(colour.chunks_exact_mut(3))
+                .zip(depth.iter_mut());
+            for (x, ((s, rgb), d)) in pixels.enumerate() {
+                let i = (y * width + x) as u64;
+                let a = mix(frame_seed ^ i.wrapping_mul(0xA24B_AED4_963E_E407));
                 let b = mix(a);
                 let normals = [a as u32, (a >> 32) as u32, b as u32];
-                let rgb = &mut colour[3 * x..3 * x + 3];
-                for ((c, &v), (gain, n)) in
-                    rgb.iter_mut().zip(&s.colour).zip(gains.iter().zip(normals))
-                {
+                for (((c, &v), gain), n) in rgb.iter_mut().zip(&s.colour).zip(gains).zip(normals) {
                     let encoded = f32::from(srgb.encode(v * gain));
                     *c = (encoded + normal(n) * colour_sigma + 0.5).clamp(0.0, 255.0) as u8;
                 }
                 let z = self.depth(&constants, g, (x, y), s, normal((b >> 32) as u32), mix(b));
-                depth[x] = depth_counts(z);
+                *d = depth_counts(z);
             }
         };
         if options.parallel {
