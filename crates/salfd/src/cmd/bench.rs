@@ -36,6 +36,12 @@ enum Topic {
         #[arg(long, default_value_t = 100_000)]
         poses: usize,
     },
+    /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
+    Render {
+        /// Frames at 640x480 per configuration (twenty times as many at 96x96).
+        #[arg(long, default_value_t = 200)]
+        frames: usize,
+    },
 }
 
 /// Runs `salfd bench`.
@@ -44,6 +50,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Topic::Validate { bricks } => bench_validate(bricks),
         Topic::Formats { bricks } => bench_formats(bricks)?,
         Topic::Ik { poses } => bench_ik(poses),
+        Topic::Render { frames } => super::bench_render::run(frames),
     }
     Ok(ExitCode::SUCCESS)
 }
