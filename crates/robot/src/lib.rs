@@ -1,1 +1,35 @@
-//! The robot workcell (see issue 7).
+//! The robot workcell (see issue 7): the FANUC LR Mate 200iD/7L that assembles a plan from a
+//! storage plate and takes it apart again.
+//!
+//! [`workcell`] reads the plates and storage slots, [`storage`] decides which stored brick each
+//! step uses (and lays out storage), [`dh`], [`kinematics`] and [`ik`] map joints to tool poses
+//! and back, [`tool`] chooses the edge the tool presses, [`motion`] lays out each step's
+//! waypoints, [`trajectory`] times them under velocity, acceleration and jerk limits,
+//! [`program`] builds the whole assembly and disassembly, [`check`] checks every sample,
+//! [`export`] writes it for a controller and [`simulate`] runs the written programs in a
+//! simulated world.
+//!
+//! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]`
+//! drives it; `salfd bench ik` times the IK.
+//!
+//! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
+//! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
+//! builds and simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
+//! 4.5–5.4 s at 1.0 (the paper: within 5 s).
+
+pub mod bench;
+pub mod check;
+pub mod dh;
+pub mod error;
+pub mod export;
+pub mod ik;
+pub mod kinematics;
+pub mod motion;
+pub mod program;
+pub mod simulate;
+pub mod storage;
+pub mod tool;
+pub mod trajectory;
+pub mod workcell;
+
+pub use error::RobotError;

@@ -32,6 +32,12 @@ enum Command {
     Disassemble(cmd::disassemble::Args),
     /// Check that every state of building the plan, and of taking it apart, stands.
     Stability(cmd::stability::Args),
+    /// Write the robot's assembly and disassembly programs for a plan, checked and simulated.
+    Robot(cmd::robot::Args),
+    /// Record a synthetic demonstration of a person building the plan (RGB-D, L515 model).
+    Demo(cmd::demo::Args),
+    /// Draw a structure as a PNG picture.
+    Render(cmd::render::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
 }
@@ -44,6 +50,9 @@ fn main() -> ExitCode {
         Command::Compare(args) => cmd::compare::run(args),
         Command::Disassemble(args) => cmd::disassemble::run(args),
         Command::Stability(args) => cmd::stability::run(args),
+        Command::Robot(args) => cmd::robot::run(args),
+        Command::Demo(args) => cmd::demo::run(args),
+        Command::Render(args) => cmd::render::run(args),
         Command::Bench(args) => cmd::bench::run(args),
     };
     result.unwrap_or_else(|err| {

@@ -32,6 +32,18 @@ enum Topic {
     },
     /// Stability analysis of 50- and 250-brick structures and of every state of 50-brick plans.
     Stability,
+    /// The robot's closed-form inverse kinematics on random reachable poses.
+    Ik {
+        /// Number of poses.
+        #[arg(long, default_value_t = 100_000)]
+        poses: usize,
+    },
+    /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
+    Render {
+        /// Frames at 640x480 per configuration (twenty times as many at 96x96).
+        #[arg(long, default_value_t = 200)]
+        frames: usize,
+    },
 }
 
 /// Runs `salfd bench`.
@@ -40,6 +52,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Topic::Validate { bricks } => bench_validate(bricks),
         Topic::Formats { bricks } => bench_formats(bricks)?,
         Topic::Stability => super::bench_stability::run()?,
+        Topic::Ik { poses } => bench_ik(poses),
+        Topic::Render { frames } => super::bench_render::run(frames),
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -130,4 +144,12 @@ fn bench_formats(bricks: usize) -> Result<()> {
         );
     }
     Ok(())
+}
+
+fn bench_ik(poses: usize) {
+    let f = robot::bench::ik(poses, 7);
+    println!(
+        "ik: {} poses: {:.2} µs a solve (slowest batch of 1000: {:.2} µs), {:.1} solutions within the limits a pose, FK∘IK error at most {:.1e} m",
+        f.poses, f.mean_us, f.worst_batch_us, f.mean_solutions, f.max_position_error
+    );
 }

@@ -1,0 +1,259 @@
+//! The assembly and disassembly programs of a plan: storage allocation, press sides, waypoints,
+//! timed trajectories, each checked sample by sample ([`crate::check`]).
+
+use lego::{Brick, Structure};
+
+use crate::check::check;
+use crate::error::RobotError;
+use crate::kinematics::home;
+use crate::motion::{Site, Stage, Waypoint, transfer};
+use crate::storage::{allocate, stored_bricks, with_brick_seq};
+use crate::tool::{PREFERENCE, obstruction};
+use crate::trajectory::{Limits, Sample, Segment, sample};
+use crate::workcell::{PlatePose, Workcell};
+
+/// How far above the highest brick (built or stored) the tool tip crosses, metres.
+pub const CLEARANCE: f64 = 0.04;
+
+/// Options for building programs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Fraction of the data sheet's joint speeds used (0 < scale ≤ 1).
+    pub speed_scale: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { speed_scale: 0.5 }
+    }
+}
+
+/// One timed program (assembly or disassembly).
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// The joint targets, in order, starting and ending at home.
+    pub waypoints: Vec<Waypoint>,
+    /// The moves between consecutive waypoints.
+    pub segments: Vec<Segment>,
+    /// The 125 Hz stream.
+    pub samples: Vec<Sample>,
+    /// Seconds spent on each plan step, indexed by step − 1 (the opening and closing moves home
+    /// count to the first and last brick handled).
+    pub step_seconds: Vec<f64>,
+}
+
+impl Program {
+    /// Total duration, seconds.
+    pub fn duration(&self) -> f64 {
+        self.segments.iter().map(Segment::duration).sum()
+    }
+}
+
+/// Both programs of a plan.
+#[derive(Clone, Debug)]
+pub struct Programs {
+    /// The plan with each step's `brick_seq` and `press_side` filled in.
+    pub plan: Structure,
+    /// Workcell slot of each step.
+    pub slots: Vec<usize>,
+    /// Builds the plan from storage.
+    pub assembly: Program,
+    /// Takes it apart, last brick first, back to the slots.
+    pub disassembly: Program,
+}
+
+/// Builds and checks both programs, or refuses the plan with the step and the reason.
+pub fn build(
+    plan: &Structure,
+    workcell: &Workcell,
+    options: &Options,
+) -> Result<Programs, RobotError> {
+    if !(options.speed_scale > 0.0 && options.speed_scale <= 1.0) {
+        return Err(RobotError::Parse {
+            source_name: "options".into(),
+            reason: format!("speed scale {} is not in (0, 1]", options.speed_scale),
+        });
+    }
+    let report = lego::buildability::check(plan);
+    if let Some(finding) = report.findings.first() {
+        return Err(RobotError::NotBuildable {
+            step: finding.step(),
+            reason: finding.to_string(),
+        });
+    }
+    let slots = allocate(plan, workcell)?;
+    let mut plan = with_brick_seq(plan, workcell, &slots);
+    let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);
+    let clearance_z = clearance_height(workcell, &plan, &stored);
+
+    // Assembly: choose each step's press side and its waypoints.
+    let start = home();
+    let mut waypoints = vec![Waypoint {
+        step: 1,
+        stage: Stage::Home,
+        q: start,
+    }];
+    let mut sides = Vec::with_capacity(plan.bricks.len());
+    for i in 0..plan.bricks.len() {
+        let step = i + 1;
+        let target = &plan.bricks[i];
+        let in_storage = present_in_storage(workcell, &stored, &slots, i);
+        let slot_brick = &stored[slots[i]];
+        let mut blocked = Vec::new();
+        let mut unreachable = Vec::new();
+        let mut found = None;
+        let given = target.meta.press_side;
+        let candidates = given
+            .into_iter()
+            .chain(PREFERENCE.into_iter().filter(|s| Some(*s) != given));
+        for side in candidates {
+            if let Some(b) = obstruction(target, side, &plan.bricks[..i]) {
+                blocked.push(format!("side {}: the tool would hit {b}", side.code()));
+                continue;
+            }
+            if let Some(b) = obstruction(slot_brick, side, in_storage.iter().copied()) {
+                blocked.push(format!(
+                    "side {}: in storage the tool would hit {b}",
+                    side.code()
+                ));
+                continue;
+            }
+            let q = waypoints.last().expect("starts at home").q;
+            let from = Site {
+                plate: &workcell.storage,
+                brick: slot_brick,
+            };
+            let to = Site {
+                plate: &workcell.assembly,
+                brick: target,
+            };
+            match transfer(step, from, to, side, clearance_z, &q) {
+                Ok(w) => {
+                    found = Some((side, w));
+                    break;
+                }
+                Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
+            }
+        }
+        let Some((side, w)) = found else {
+            let slot = &workcell.slots[slots[i]].name;
+            return Err(if unreachable.is_empty() {
+                RobotError::Blocked {
+                    step,
+                    reason: format!("no press side leaves the tool room: {}", blocked.join("; ")),
+                }
+            } else {
+                unreachable.extend(blocked);
+                RobotError::Unreachable {
+                    step,
+                    what: format!(
+                        "{target} from storage slot {slot}: {}",
+                        unreachable.join("; ")
+                    ),
+                }
+            });
+        };
+        sides.push(side);
+        waypoints.extend(w);
+    }
+    let last_step = plan.bricks.len().max(1);
+    waypoints.push(Waypoint {
+        step: last_step,
+        stage: Stage::Home,
+        q: start,
+    });
+    for (brick, side) in plan.bricks.iter_mut().zip(&sides) {
+        brick.meta.press_side = Some(*side);
+    }
+
+    // Disassembly: the same steps in reverse, each brick back to its slot.
+    let mut back = vec![Waypoint {
+        step: last_step,
+        stage: Stage::Home,
+        q: start,
+    }];
+    for i in (0..plan.bricks.len()).rev() {
+        let q = back.last().expect("starts at home").q;
+        let from = Site {
+            plate: &workcell.assembly,
+            brick: &plan.bricks[i],
+        };
+        let to = Site {
+            plate: &workcell.storage,
+            brick: &stored[slots[i]],
+        };
+        let w = transfer(i + 1, from, to, sides[i], clearance_z, &q).map_err(|what| {
+            RobotError::Unreachable {
+                step: i + 1,
+                what: format!("taking {} apart: {what}", plan.bricks[i]),
+            }
+        })?;
+        back.extend(w);
+    }
+    back.push(Waypoint {
+        step: 1,
+        stage: Stage::Home,
+        q: start,
+    });
+
+    let limits = Limits::scaled(options.speed_scale);
+    let assembly = timed(waypoints, &limits, plan.bricks.len());
+    let disassembly = timed(back, &limits, plan.bricks.len());
+    for program in [&assembly, &disassembly] {
+        check(program, &limits, &plan, workcell, &stored, &slots)?;
+    }
+    Ok(Programs {
+        plan,
+        slots,
+        assembly,
+        disassembly,
+    })
+}
+
+/// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.
+fn present_in_storage<'a>(
+    workcell: &Workcell,
+    stored: &'a [Brick],
+    slots: &[usize],
+    i: usize,
+) -> Vec<&'a Brick> {
+    (0..workcell.slots.len())
+        .filter(|s| !slots[..=i].contains(s))
+        .map(|s| &stored[s])
+        .collect()
+}
+
+/// The tool tip's crossing height: [`CLEARANCE`] above the highest brick top on either plate.
+fn clearance_height(workcell: &Workcell, plan: &Structure, stored: &[Brick]) -> f64 {
+    let h = lego::catalogue::BRICK_HEIGHT;
+    let top = |plate: &PlatePose, bricks: &mut dyn Iterator<Item = &Brick>| {
+        plate.centre[2] + f64::from(bricks.map(|b| b.z).max().unwrap_or(0)) * h
+    };
+    top(&workcell.assembly, &mut plan.bricks.iter()).max(top(&workcell.storage, &mut stored.iter()))
+        + CLEARANCE
+}
+
+/// Times the waypoints and splits the duration by step.
+pub(crate) fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
+    let segments: Vec<Segment> = waypoints
+        .windows(2)
+        .map(|w| Segment::new(w[0].q, w[1].q, limits))
+        .collect();
+    let mut step_seconds = vec![0.0; steps];
+    for (segment, target) in segments.iter().zip(&waypoints[1..]) {
+        if let Some(t) = target
+            .step
+            .checked_sub(1)
+            .and_then(|i| step_seconds.get_mut(i))
+        {
+            *t += segment.duration();
+        }
+    }
+    let samples = sample(&segments);
+    Program {
+        waypoints,
+        segments,
+        samples,
+        step_seconds,
+    }
+}
