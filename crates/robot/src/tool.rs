@@ -18,8 +18,13 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 
 use crate::workcell::{POSITION_OFFSET, PlatePose};
 
-/// The press sides in the order they are tried.
-pub const PREFERENCE: [PressSide; 4] = PressSide::ALL;
+/// The press sides in the order they are tried (after the plan's own, if it gives one).
+pub const PREFERENCE: [PressSide; 4] = [
+    PressSide::PlusX,
+    PressSide::PlusY,
+    PressSide::MinusY,
+    PressSide::MinusX,
+];
 
 /// The engaged edge in the brick's own frame: `(edge point, inward unit normal, edge studs)`.
 fn edge(brick: &Brick, side: PressSide) -> (Vector3<f64>, Vector3<f64>, u32) {
