@@ -67,6 +67,14 @@ pub enum RobotError {
         /// The finding, with its step.
         reason: String,
     },
+    /// A state of building or taking apart the plan would fall (from `lego::stability`).
+    #[error("unstable: {reason}")]
+    Unstable {
+        /// 1-based plan step whose state falls (in disassembly: the step being lifted off).
+        step: usize,
+        /// Which state falls and why.
+        reason: String,
+    },
     /// Simulated execution went wrong.
     #[error("simulation, step {step}: {reason}")]
     Simulation {

@@ -62,6 +62,22 @@ pub struct Programs {
     pub disassembly: Program,
 }
 
+/// Refuses a plan any of whose states would fall. Taking the plan apart in reverse passes
+/// through the same states as building it, so the assembly states cover both.
+fn refuse_unstable(plan: &Structure) -> Result<(), RobotError> {
+    let sequence = lego::stability::analyse_sequence(plan).map_err(|e| RobotError::Unstable {
+        step: 0,
+        reason: format!("the stability analysis failed: {e}"),
+    })?;
+    match sequence.first_assembly_fall() {
+        Some(step) => Err(RobotError::Unstable {
+            step,
+            reason: format!("step {step}: the structure would fall once this brick is placed"),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Builds and checks both programs, or refuses the plan with the step and the reason.
 pub fn build(
     plan: &Structure,
@@ -81,6 +97,7 @@ pub fn build(
             reason: finding.to_string(),
         });
     }
+    refuse_unstable(plan)?;
     let slots = allocate(plan, workcell)?;
     let mut plan = with_brick_seq(plan, workcell, &slots);
     let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);

@@ -219,3 +219,19 @@ fn an_unbuildable_plan_is_refused_naming_the_step() {
     assert!(matches!(err, RobotError::NotBuildable { .. }), "{err}");
     assert!(err.to_string().contains("step 3"), "{err}");
 }
+
+#[test]
+fn a_plan_that_would_fall_is_refused_before_any_motion() {
+    // The published 2x4 staircase: 20 levels stepped two studs along x fall (FACTS.md).
+    let mut plan = staircase(20);
+    for brick in &mut plan.bricks {
+        brick.x -= 18;
+    }
+    assert!(lego::buildability::check(&plan).is_buildable());
+    let err = build(&plan, &paper_workcell(), &Options::default()).unwrap_err();
+    assert!(
+        matches!(err, RobotError::Unstable { step: 20, .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("would fall"), "{err}");
+}

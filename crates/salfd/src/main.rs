@@ -42,7 +42,18 @@ enum Command {
     Bench(cmd::bench::Args),
 }
 
+/// Lets a closed pipe (`salfd info plan.json | head`) end the process quietly, as it does for
+/// other command-line tools, instead of failing the next write.
+fn quiet_on_broken_pipe() {
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_on_broken_pipe();
     let result = match Cli::parse().command {
         Command::Validate(args) => cmd::validate::run(args),
         Command::Info(args) => cmd::info::run(args),

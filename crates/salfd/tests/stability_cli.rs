@@ -74,3 +74,35 @@ fn an_unreadable_plan_exits_2_naming_the_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("broken.json"));
 }
+
+#[test]
+fn render_stability_colours_the_loaded_step_red_and_the_free_top_green() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), "stairs.json", &plan(&staircase(19)));
+    let png = dir.path().join("stairs.png");
+    let out = salfd(&[
+        "render",
+        &path,
+        "--stability",
+        "--supersample",
+        "1",
+        "--size",
+        "320x240",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(text.contains("stability: stands"), "{text}");
+    let image = image::open(&png).unwrap().to_rgb8();
+    let is = |want: [u8; 3]| {
+        image.pixels().any(|p| {
+            p.0.iter()
+                .zip(want)
+                .all(|(&a, b)| (i32::from(a) - i32::from(b)).abs() < 60)
+        })
+    };
+    let [hot, cool] = [0.95, 0.0].map(lego::stability::score_colour);
+    assert!(is(hot), "no brick near capacity drawn");
+    assert!(is(cool), "no relaxed brick drawn");
+}

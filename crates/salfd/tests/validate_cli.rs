@@ -32,7 +32,12 @@ fn validate(plan: &str) -> Verdict {
 fn a_stable_stack_is_buildable() {
     let v = validate("2x4 (0,0,0)\n4x2 (0,0,1)\n2x2 (1,1,2)\n");
     assert_eq!(v.code, Some(0), "{}", v.stdout);
-    assert!(v.stdout.contains("buildable (3 bricks)"), "{}", v.stdout);
+    assert!(
+        v.stdout
+            .contains("buildable and stable in every state (3 bricks)"),
+        "{}",
+        v.stdout
+    );
 }
 
 #[test]
@@ -60,7 +65,7 @@ fn bricks_linked_only_to_each_other_are_not_connected() {
     assert_eq!(v.code, Some(1), "{}", v.stdout);
     assert!(v.stdout.contains("step 2: not connected"), "{}", v.stdout);
     assert!(v.stdout.contains("step 3: not connected"), "{}", v.stdout);
-    assert!(!v.stdout.contains("floating"), "{}", v.stdout);
+    assert!(!v.stdout.contains(": floating:"), "{}", v.stdout);
 }
 
 #[test]
@@ -93,4 +98,31 @@ fn an_unreadable_plan_exits_2_naming_the_line() {
         "{}",
         String::from_utf8_lossy(&missing.stderr)
     );
+}
+
+#[test]
+fn a_staircase_that_falls_is_refused_as_unstable() {
+    // FACTS.md: 2x4 bricks stepped two studs along x, one per layer: 19 levels stand, 20 fall.
+    let dir = tempfile::tempdir().unwrap();
+    let run = |levels: u32| {
+        let plan: String = (0..levels)
+            .map(|i| format!("4x2 ({},0,{i})\n", 2 * i))
+            .collect();
+        let path = dir.path().join(format!("stairs{levels}.txt"));
+        std::fs::write(&path, plan).unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_salfd"))
+            .arg("validate")
+            .arg(&path)
+            .output()
+            .expect("salfd runs");
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
+    };
+    let (code, stdout) = run(19);
+    assert_eq!(code, Some(0), "{stdout}");
+    let (code, stdout) = run(20);
+    assert_eq!(code, Some(1), "{stdout}");
+    assert!(stdout.contains("step 20: unstable"), "{stdout}");
 }

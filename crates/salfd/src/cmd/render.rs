@@ -51,6 +51,10 @@ pub struct Args {
     /// What the picture shows.
     #[arg(long, value_enum, default_value_t = Show::Colour)]
     show: Show,
+    /// Colour each brick by its stability score (green relaxed, yellow, red at capacity), like
+    /// the StableLego figures.
+    #[arg(long)]
+    stability: bool,
     /// Samples per pixel along each axis (antialiasing; colour only).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
     supersample: u32,
@@ -95,7 +99,19 @@ pub fn run(args: Args) -> Result<ExitCode> {
         }
         View::Overhead => Camera::overhead(structure.plate, w * s, h * s),
     };
-    let scene = Scene::of_structure(&structure);
+    let mut scene = Scene::of_structure(&structure);
+    if args.stability {
+        let analysis = lego::stability::analyse(&structure)
+            .context("cannot analyse the structure's stability")?;
+        for (brick, stability) in scene.bricks.iter_mut().zip(&analysis.bricks) {
+            brick.set_colour(lego::stability::score_colour(stability.score));
+        }
+        println!(
+            "stability: {} (peak utilisation {:.3})",
+            if analysis.stands() { "stands" } else { "falls" },
+            analysis.peak_utilisation
+        );
+    }
     let (mut g, mut frame) = (GBuffer::default(), RgbdFrame::default());
     Renderer::new().render_clean(
         &scene,

@@ -51,7 +51,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
 }
 
 /// The weakest brick of a state in words: `step 7 (2x4 red at (3, 4, 2)) score 0.82, breaks`.
-fn weakest_words(structure: &Structure, state: &Analysis) -> String {
+pub(super) fn weakest_words(structure: &Structure, state: &Analysis) -> String {
     let Some(i) = state.weakest() else {
         return "no bricks".to_string();
     };
