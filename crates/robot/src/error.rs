@@ -67,6 +67,12 @@ pub enum RobotError {
         /// The finding, with its step.
         reason: String,
     },
+    /// The twin cannot draw the workcell, or a picture cannot be made.
+    #[error("cannot draw the workcell: {reason}")]
+    Picture {
+        /// Why.
+        reason: String,
+    },
     /// Simulated execution went wrong.
     #[error("simulation, step {step}: {reason}")]
     Simulation {

@@ -7,7 +7,9 @@
 //! waypoints, [`trajectory`] times them under velocity, acceleration and jerk limits,
 //! [`program`] builds the whole assembly and disassembly, [`check`] checks every sample,
 //! [`export`] writes it for a controller and [`simulate`] runs the written programs in a
-//! simulated world.
+//! simulated world. [`timeline`] replays a program in time, [`scene`] draws the workcell as a
+//! twin scene (the arm as simple links) and [`picture`] renders the stocked storage and frames of
+//! the arm at work.
 //!
 //! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]`
 //! drives it; `salfd bench ik` times the IK.
@@ -25,9 +27,12 @@ pub mod export;
 pub mod ik;
 pub mod kinematics;
 pub mod motion;
+pub mod picture;
 pub mod program;
+pub mod scene;
 pub mod simulate;
 pub mod storage;
+pub mod timeline;
 pub mod tool;
 pub mod trajectory;
 pub mod workcell;

@@ -6,6 +6,9 @@
 //! free brick's grab pose on some side), and a loaded tool places its brick where forward
 //! kinematics puts it, snapped to the stud grid of the plate under it; a place more than the
 //! tolerance off the grid, into another brick, or onto nothing is refused.
+//!
+//! [`run`] logs every pick and place as an [`Event`] with the world after it, so that a moment of
+//! the program can be shown as it was ([`crate::timeline`]).
 
 use lego::{Brick, BrickKind, Colour, Orientation, PressSide, Structure};
 use nalgebra::IsometryMatrix3;
@@ -57,45 +60,86 @@ impl World {
     }
 }
 
-/// Runs one program's waypoints on `world`.
+/// The brick in the tool: its type, colour and the edge the tool holds it by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Held {
+    /// The brick type.
+    pub kind: BrickKind,
+    /// Its colour.
+    pub colour: Colour,
+    /// The edge the tool engaged.
+    pub side: PressSide,
+}
+
+impl Held {
+    /// The held brick's frame (top-face centre, x along its short side) for a tool frame `tool`:
+    /// rigid with the tool from the press that engages it to the press that sets it down.
+    pub fn brick_frame(&self, tool: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
+        let probe = Brick::new(self.kind, self.colour, 0, 0, 1, Orientation::AlongY);
+        tool * grab_offset(&probe, self.side).inverse()
+    }
+}
+
+/// A pick or a place, as [`run`] carried it out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// The index of the press waypoint where the tool engaged the brick: from there a picked brick
+    /// moves with the tool and a placed one stays on its plate.
+    pub press: usize,
+    /// The brick in the tool afterwards (`None` after a place).
+    pub holding: Option<Held>,
+    /// Both plates afterwards.
+    pub world: World,
+}
+
+/// Runs one program's waypoints on `world`, returning every pick and place in order.
 pub fn run(
     waypoints: &[Waypoint],
     workcell: &Workcell,
     world: &mut World,
-) -> Result<(), RobotError> {
+) -> Result<Vec<Event>, RobotError> {
     let plates = [
         (Place::Assembly, &workcell.assembly),
         (Place::Storage, &workcell.storage),
     ];
-    let mut press: Option<IsometryMatrix3<f64>> = None;
-    let mut holding: Option<(BrickKind, Colour, PressSide)> = None;
+    let mut press: Option<(usize, IsometryMatrix3<f64>)> = None;
+    let mut holding: Option<Held> = None;
     let mut previous = Stage::Home;
-    for w in waypoints {
+    let mut events = Vec::new();
+    for (i, w) in waypoints.iter().enumerate() {
         let fail = |reason: String| RobotError::Simulation {
             step: w.step,
             reason,
         };
         match w.stage {
-            Stage::Press => press = Some(forward(&w.q, ToolFrame::Tool)),
+            Stage::Press => press = Some((i, forward(&w.q, ToolFrame::Tool))),
             Stage::Lift if previous == Stage::Twist => {
-                let pose = press
+                let (at, pose) = press
                     .take()
                     .ok_or_else(|| fail("a twist without a press".into()))?;
-                match holding.take() {
-                    None => holding = Some(pick(&pose, &plates, world).map_err(fail)?),
-                    Some(carried) => place(&pose, carried, &plates, world).map_err(fail)?,
-                }
+                holding = match holding.take() {
+                    None => Some(pick(&pose, &plates, world).map_err(fail)?),
+                    Some(carried) => {
+                        place(&pose, carried, &plates, world).map_err(fail)?;
+                        None
+                    }
+                };
+                events.push(Event {
+                    press: at,
+                    holding,
+                    world: world.clone(),
+                });
             }
             _ => {}
         }
         previous = w.stage;
     }
     match holding {
-        Some((kind, colour, _)) => Err(RobotError::Simulation {
+        Some(Held { kind, colour, .. }) => Err(RobotError::Simulation {
             step: waypoints.last().map_or(0, |w| w.step),
             reason: format!("the program ends with a {colour} {kind} still in the tool"),
         }),
-        None => Ok(()),
+        None => Ok(events),
     }
 }
 
@@ -104,7 +148,7 @@ fn pick(
     pose: &IsometryMatrix3<f64>,
     plates: &[(Place, &PlatePose)],
     world: &mut World,
-) -> Result<(BrickKind, Colour, PressSide), String> {
+) -> Result<Held, String> {
     for &(place, plate) in plates {
         let bricks = world.bricks(place);
         let found = bricks.iter().enumerate().find_map(|(i, b)| {
@@ -121,7 +165,11 @@ fn pick(
         });
         if let Some((i, side)) = found {
             let brick = world.bricks_mut(place).remove(i);
-            return Ok((brick.kind, brick.colour, side));
+            return Ok(Held {
+                kind: brick.kind,
+                colour: brick.colour,
+                side,
+            });
         }
     }
     let t = pose.translation.vector;
@@ -134,12 +182,12 @@ fn pick(
 /// Puts the carried brick where the tool holds it, snapped to the grid.
 fn place(
     pose: &IsometryMatrix3<f64>,
-    (kind, colour, side): (BrickKind, Colour, PressSide),
+    held: Held,
     plates: &[(Place, &PlatePose)],
     world: &mut World,
 ) -> Result<(), String> {
-    let probe = Brick::new(kind, colour, 0, 0, 1, Orientation::AlongY);
-    let frame = pose * grab_offset(&probe, side).inverse();
+    let Held { kind, colour, .. } = held;
+    let frame = held.brick_frame(pose);
     let best = plates
         .iter()
         .filter_map(|&(place, plate)| plate.snap(kind, &frame).map(|s| (place, s)))

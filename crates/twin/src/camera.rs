@@ -194,6 +194,96 @@ impl Camera {
         }
     }
 
+    /// A view for people with a 40° horizontal field of view, looking from `elevation_deg` above
+    /// the plate and from the direction `azimuth_deg` (0 looks from +x towards −x, 90 from +y)
+    /// at the centre of `points` (plate frame, metres), as close as keeps every point inside the
+    /// image with a margin of 3% of its width.
+    pub fn fitting(
+        points: &[DVec3],
+        width: u32,
+        height: u32,
+        elevation_deg: f64,
+        azimuth_deg: f64,
+    ) -> Camera {
+        let intrinsics = Intrinsics::from_fov(
+            width,
+            height,
+            40.0,
+            40.0 * f64::from(height) / f64::from(width),
+        );
+        let (min, max) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let centre = if points.is_empty() {
+            DVec3::ZERO
+        } else {
+            (min + max) / 2.0
+        };
+        let (elevation, azimuth) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+        let dir = DVec3::new(
+            elevation.cos() * azimuth.cos(),
+            elevation.cos() * azimuth.sin(),
+            elevation.sin(),
+        );
+        let margin = 0.03 * f64::from(width);
+        let (w, h) = (f64::from(width), f64::from(height));
+        let radius = points
+            .iter()
+            .map(|p| (*p - centre).length())
+            .fold(0.02, f64::max);
+        // Fit the distance, then move the principal point so that the points' image is centred,
+        // and fit again (a shifted principal point is an off-centre crop of a wider view).
+        let mut intrinsics = intrinsics;
+        let mut camera = Camera {
+            intrinsics,
+            pose: Pose::look_at(centre + dir * radius, centre, DVec3::Z),
+        };
+        for _ in 0..3 {
+            let at = |distance: f64| Camera {
+                intrinsics,
+                pose: Pose::look_at(centre + dir * distance, centre, DVec3::Z),
+            };
+            let fits = |camera: &Camera| {
+                points.iter().all(|p| {
+                    camera.project(*p).is_some_and(|(u, v, _)| {
+                        (margin..=w - 1.0 - margin).contains(&u)
+                            && (margin..=h - 1.0 - margin).contains(&v)
+                    })
+                })
+            };
+            // Farther always fits better: bisect between a distance that fits and one that
+            // does not.
+            let (mut near, mut far) = (0.0, radius);
+            while !fits(&at(far)) && far < 1e6 {
+                (near, far) = (far, far * 2.0);
+            }
+            for _ in 0..40 {
+                let mid = (near + far) / 2.0;
+                if fits(&at(mid)) {
+                    far = mid;
+                } else {
+                    near = mid;
+                }
+            }
+            camera = at(far);
+            let projected = points.iter().filter_map(|p| camera.project(*p));
+            let (lo, hi) = projected.fold(
+                (
+                    (f64::INFINITY, f64::INFINITY),
+                    (f64::NEG_INFINITY, f64::NEG_INFINITY),
+                ),
+                |(lo, hi), (u, v, _)| ((lo.0.min(u), lo.1.min(v)), (hi.0.max(u), hi.1.max(v))),
+            );
+            if !(lo.0.is_finite() && hi.0.is_finite()) {
+                break;
+            }
+            intrinsics.cx += (w - 1.0) / 2.0 - (lo.0 + hi.0) / 2.0;
+            intrinsics.cy += (h - 1.0) / 2.0 - (lo.1 + hi.1) / 2.0;
+        }
+        camera
+    }
+
     /// The direction (plate frame) of the ray through pixel `(u, v)`, scaled so that its
     /// optical-axis component is 1: a point at parameter `t` along it has depth `t`.
     pub fn ray_direction(&self, u: f64, v: f64) -> DVec3 {

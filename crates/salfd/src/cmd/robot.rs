@@ -1,22 +1,34 @@
 //! `salfd robot PLAN -o DIR`: the FANUC programs that assemble the plan from storage and take it
 //! apart again, checked sample by sample, optionally run in the simulated workcell.
 //!
+//! Pictures (rendered with the twin, [`robot::picture`]): `--stock FILE` also writes a picture of
+//! the stocked storage plate to FILE with the extension `.png` (or `--stock-picture PATH`);
+//! `--frames DIR` writes frames of the arm at work during the assembly: `pick.png`, `carry.png`,
+//! `place.png` and `built.png` of step `--frame-step K` (the middle step by default), or, with
+//! `--frame-count N`, `frame_0001.png`… at N moments evenly spaced in time.
+//!
 //! Exit codes: 0 written (and, with `--simulate`, simulated to the plan and back); 1 refused (not
 //! buildable, out of reach, tool blocked, brick missing from storage) or simulated wrong;
 //! 2 unreadable input.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
 use robot::RobotError;
 use robot::export::{FILE_NAMES, fanuc_ls, files, write_all};
+use robot::picture::{evenly, moment_picture, png_bytes, storage_picture, story, workcell_camera};
+use robot::program::Programs;
 use robot::program::{Options, build};
+use robot::simulate::World;
 use robot::simulate::verify;
 use robot::storage::{paper_workcell, stock, stored_bricks};
+use robot::timeline::{Moment, Timeline};
 use robot::workcell::Workcell;
 
 use super::plan_args::PlanArgs;
+use super::render::parse_size;
 
 /// Arguments of `salfd robot`.
 #[derive(clap::Args)]
@@ -33,6 +45,22 @@ pub struct Args {
     /// use it (the plan's own `brick_seq`, copies in some other storage, give way to the new ones).
     #[arg(long)]
     stock: Option<PathBuf>,
+    /// Where to write the picture of the stocked storage plate (default: the `--stock` file with
+    /// the extension `.png`).
+    #[arg(long, requires = "stock")]
+    stock_picture: Option<PathBuf>,
+    /// Write frames of the arm at work during the assembly to this folder (created if missing).
+    #[arg(long)]
+    frames: Option<PathBuf>,
+    /// The step whose pick, carry and place the frames show (default: the middle step).
+    #[arg(long, requires = "frames", conflicts_with = "frame_count")]
+    frame_step: Option<usize>,
+    /// Instead of one step's moments, N frames evenly spaced over the whole assembly.
+    #[arg(long, requires = "frames", value_parser = clap::value_parser!(u32).range(1..=10000))]
+    frame_count: Option<u32>,
+    /// Size of the pictures, WxH.
+    #[arg(long, default_value = "960x540", value_parser = parse_size)]
+    picture_size: (u32, u32),
     /// Run the written programs in the simulated workcell and check the results.
     #[arg(long)]
     simulate: bool,
@@ -80,16 +108,34 @@ pub fn run(args: Args) -> Result<ExitCode> {
             return Ok(ExitCode::from(1));
         }
     };
-    if let Some(path) = &args.stock {
+    let stock_picture = args.stock.as_ref().map(|path| {
+        args.stock_picture
+            .clone()
+            .unwrap_or_else(|| path.with_extension("png"))
+    });
+    if let (Some(path), Some(picture)) = (&args.stock, &stock_picture) {
+        anyhow::ensure!(
+            path != picture,
+            "the stock picture would overwrite the workcell file {}",
+            path.display()
+        );
+        let (w, h) = args.picture_size;
+        let png = png_bytes(&storage_picture(&workcell, w, h)?)?;
         lego::atomic::write(path, workcell.to_json().as_bytes())
             .with_context(|| format!("cannot write the workcell {}", path.display()))?;
+        lego::atomic::write(picture, &png)
+            .with_context(|| format!("cannot write {}", picture.display()))?;
         println!(
-            "{name}: storage for {} bricks written to {} (a picture of it needs the twin's renderer)",
+            "{name}: storage for {} bricks written to {}, its picture to {}",
             workcell.slots.len(),
-            path.display()
+            path.display(),
+            picture.display()
         );
     }
     write_all(&args.output, &files(&programs, options.speed_scale))?;
+    if let Some(dir) = &args.frames {
+        write_frames(&args, dir, &programs, &workcell)?;
+    }
     let n = plan.len().max(1) as f64;
     println!(
         "{name}: {} bricks; assembly {:.1} s ({:.2} s a brick, slowest {:.2} s), disassembly {:.1} s ({:.2} s a brick) at speed scale {}",
@@ -146,4 +192,52 @@ pub fn run(args: Args) -> Result<ExitCode> {
             Ok(ExitCode::from(1))
         }
     }
+}
+
+/// Writes the frames of the arm at work (see the module notes).
+fn write_frames(args: &Args, dir: &Path, programs: &Programs, workcell: &Workcell) -> Result<()> {
+    let start = World {
+        built: Vec::new(),
+        stored: stored_bricks(workcell, &programs.plan, &programs.slots),
+    };
+    let timeline = Timeline::new(&programs.assembly, workcell, start)?;
+    let moments: Vec<(String, Moment)> = match args.frame_count {
+        Some(n) => evenly(&timeline, n as usize)
+            .into_iter()
+            .enumerate()
+            .map(|(i, m)| (format!("frame_{:04}", i + 1), m))
+            .collect(),
+        None => {
+            let steps = programs.plan.len();
+            let step = args.frame_step.unwrap_or(steps.div_ceil(2));
+            story(&timeline, step)
+                .with_context(|| format!("--frame-step {step}: the plan has steps 1 to {steps}"))?
+                .into_iter()
+                .map(|(name, m)| (name.to_string(), m))
+                .collect()
+        }
+    };
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let (w, h) = args.picture_size;
+    let camera = workcell_camera(workcell, w, h);
+    let bar = ProgressBar::new(moments.len() as u64).with_style(
+        ProgressStyle::with_template("frames [{bar:40}] {pos}/{len}, eta {eta}")
+            .expect("template is valid")
+            .progress_chars("=> "),
+    );
+    for (name, moment) in &moments {
+        let path = dir.join(format!("{name}.png"));
+        let png = png_bytes(&moment_picture(workcell, moment, &camera)?)?;
+        lego::atomic::write(&path, &png)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    println!(
+        "{}: {} frames of the assembly written to {}",
+        args.plan.plan.display(),
+        moments.len(),
+        dir.display()
+    );
+    Ok(())
 }
