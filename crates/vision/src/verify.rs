@@ -1,0 +1,90 @@
+//! Stage 3's network: does the twin's rendering of a candidate look like what the camera saw?
+//!
+//! As in the paper: four towers of three convolutions (observed colour, observed depth, twin
+//! colour, twin depth of the candidate's end state), their features concatenated, then three fully
+//! connected layers with ReLU between them. The output is a similarity s in [0, 1]; the pipeline
+//! accepts a candidate when s ≥ δ_s.
+//!
+//! # Input
+//! Four patches of [`PATCH_SIZE`] x [`PATCH_SIZE`] pixels cut around the same plate cell (see
+//! [`crate::patch`]): colours in [0, 1], depths as height above the plate in layers.
+
+use burn::config::Config;
+use burn::module::Module;
+use burn::tensor::activation::sigmoid;
+use burn::tensor::{Device, Tensor};
+
+use crate::patch::PATCH_SIZE;
+use crate::tower::{ConvTower, ConvTowerConfig, Mlp, MlpConfig};
+
+/// Configuration of a [`Verifier`].
+#[derive(Config, Debug)]
+pub struct VerifierConfig {
+    /// Output channels of each tower's three convolutions.
+    #[config(default = "[8, 16, 32]")]
+    pub channels: [usize; 3],
+    /// Widths of the two hidden fully connected layers.
+    #[config(default = "[128, 32]")]
+    pub hidden: [usize; 2],
+}
+
+/// The verifier.
+#[derive(Module, Debug)]
+pub struct Verifier {
+    observed_colour: ConvTower,
+    observed_depth: ConvTower,
+    twin_colour: ConvTower,
+    twin_depth: ConvTower,
+    head: Mlp,
+}
+
+/// One batch of the verifier's four inputs.
+#[derive(Debug, Clone)]
+pub struct VerifierInput {
+    /// Observed colour `[n, 3, PATCH_SIZE, PATCH_SIZE]`.
+    pub observed_colour: Tensor<4>,
+    /// Observed height above the plate in layers, `[n, 1, PATCH_SIZE, PATCH_SIZE]`.
+    pub observed_depth: Tensor<4>,
+    /// The twin's colour rendering of the candidate's end state.
+    pub twin_colour: Tensor<4>,
+    /// The twin's height rendering of the candidate's end state.
+    pub twin_depth: Tensor<4>,
+}
+
+impl VerifierConfig {
+    /// A network with freshly initialised weights.
+    pub fn init(&self, device: &Device) -> Verifier {
+        let colour = ConvTowerConfig::new(3, self.channels);
+        let depth = ConvTowerConfig::new(1, self.channels);
+        let features = 4 * colour.features(PATCH_SIZE, PATCH_SIZE);
+        let [a, b] = self.hidden;
+        Verifier {
+            observed_colour: colour.init(device),
+            observed_depth: depth.init(device),
+            twin_colour: colour.init(device),
+            twin_depth: depth.init(device),
+            head: MlpConfig::new(vec![features, a, b, 1]).init(device),
+        }
+    }
+}
+
+impl Verifier {
+    /// The similarity logits `[n]` (positive: the candidate matches the observation).
+    pub fn forward(&self, input: VerifierInput) -> Tensor<1> {
+        let features = Tensor::cat(
+            vec![
+                self.observed_colour.forward(input.observed_colour),
+                self.observed_depth.forward(input.observed_depth),
+                self.twin_colour.forward(input.twin_colour),
+                self.twin_depth.forward(input.twin_depth),
+            ],
+            1,
+        );
+        self.head.forward(features).flatten(0, 1)
+    }
+
+    /// The similarity s in [0, 1] of each pair, `[n]`.
+    pub fn similarity(&self, input: VerifierInput) -> Tensor<1> {
+        sigmoid(self.forward(input))
+    }
+}
