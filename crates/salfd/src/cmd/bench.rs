@@ -30,6 +30,21 @@ enum Topic {
         #[arg(long, default_value_t = 10_000)]
         bricks: usize,
     },
+    /// Inference of the three networks: keyframe frames/s, extraction and verification per brick.
+    Vision {
+        /// Frames for the keyframe network.
+        #[arg(long, default_value_t = 3000)]
+        frames: usize,
+        /// Frames per keyframe batch.
+        #[arg(long, default_value_t = 30)]
+        batch: usize,
+        /// Bricks to extract and verify.
+        #[arg(long, default_value_t = 50)]
+        bricks: usize,
+        /// Candidates verified per brick.
+        #[arg(long, default_value_t = 5)]
+        candidates: usize,
+    },
 }
 
 /// Runs `salfd bench`.
@@ -37,6 +52,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
     match args.topic {
         Topic::Validate { bricks } => bench_validate(bricks),
         Topic::Formats { bricks } => bench_formats(bricks)?,
+        Topic::Vision {
+            frames,
+            batch,
+            bricks,
+            candidates,
+        } => bench_vision(frames, batch, bricks, candidates),
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -127,4 +148,25 @@ fn bench_formats(bricks: usize) -> Result<()> {
         );
     }
     Ok(())
+}
+
+fn bench_vision(frames: usize, batch: usize, bricks: usize, candidates: usize) {
+    let keyframe = vision::bench::keyframe(frames, batch);
+    println!(
+        "keyframe: {} frames in batches of {}: {:.0} frames/s ({:.3} ms/frame)",
+        keyframe.frames,
+        keyframe.batch,
+        keyframe.frames_per_s(),
+        keyframe.elapsed.as_secs_f64() * 1e3 / keyframe.frames.max(1) as f64
+    );
+    let brick = vision::bench::brick(bricks, candidates);
+    println!(
+        "brick: {} bricks: extraction + ranking {:.2} ms, verification of {} candidates {:.2} ms, \
+         together {:.2} ms per brick (twin rendering not included)",
+        brick.bricks,
+        brick.extract.as_secs_f64() * 1e3,
+        brick.candidates,
+        brick.verify.as_secs_f64() * 1e3,
+        (brick.extract + brick.verify).as_secs_f64() * 1e3
+    );
 }
