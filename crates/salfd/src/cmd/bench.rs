@@ -45,6 +45,12 @@ enum Topic {
         #[arg(long, default_value_t = 5)]
         candidates: usize,
     },
+    /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
+    Render {
+        /// Frames at 640x480 per configuration (twenty times as many at 96x96).
+        #[arg(long, default_value_t = 200)]
+        frames: usize,
+    },
 }
 
 /// Runs `salfd bench`.
@@ -58,6 +64,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             bricks,
             candidates,
         } => bench_vision(frames, batch, bricks, candidates),
+        Topic::Render { frames } => super::bench_render::run(frames),
     }
     Ok(ExitCode::SUCCESS)
 }
