@@ -36,6 +36,8 @@ enum Command {
     Render(cmd::render::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
+    /// Make training data with the twin and train the networks from scratch.
+    Train(cmd::train::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
         Command::Demo(args) => cmd::demo::run(args),
         Command::Render(args) => cmd::render::run(args),
         Command::Bench(args) => cmd::bench::run(args),
+        Command::Train(args) => cmd::train::run(args),
     };
     result.unwrap_or_else(|err| {
         eprintln!("error: {err:#}");

@@ -9,6 +9,7 @@
 //! The networks run on burn's Flex CPU backend ([`device`]).
 
 pub mod bench;
+pub mod dataset;
 pub mod extract;
 pub mod keyframe;
 pub mod metrics;

@@ -9,4 +9,5 @@ pub mod disassemble;
 pub mod info;
 mod plan_args;
 pub mod render;
+pub mod train;
 pub mod validate;
