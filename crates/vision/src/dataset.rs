@@ -288,3 +288,89 @@ pub fn pair_samples(config: &DataConfig, count: usize) -> (Vec<PairSamples>, usi
     }
     (samples, missed)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small() -> DataConfig {
+        DataConfig {
+            seed: 5,
+            max_bricks: 6,
+            width: 320,
+            ..DataConfig::default()
+        }
+    }
+
+    #[test]
+    fn random_structures_are_buildable_and_in_the_region() {
+        let config = DataConfig::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for _ in 0..50 {
+            let structure = config.structure(&mut rng);
+            let report = lego::buildability::check(&structure);
+            assert!(report.is_buildable(), "{:?}", report.findings);
+            let (x0, y0, x1, y1) = structure.extent().unwrap();
+            assert!(
+                x0 >= 12 && y0 >= 12 && x1 <= 36 && y1 <= 36,
+                "{:?}",
+                structure.extent()
+            );
+        }
+    }
+
+    #[test]
+    fn pair_samples_are_labelled_with_the_placed_brick_inside_the_patch() {
+        let (pairs, _missed) = pair_samples(&small(), 3);
+        assert_eq!(pairs.len(), 3);
+        for pair in &pairs {
+            let [x, y, z] = pair.extract.position;
+            let kind = BrickKind::ALL[pair.extract.kind];
+            assert!(
+                x >= 0.0 && y >= 0.0 && z >= 1.0,
+                "{:?}",
+                pair.extract.position
+            );
+            assert!(x + kind.short() as f32 <= PATCH_STUDS as f32 + 1.0);
+            assert!(
+                y + kind.short() as f32 <= PATCH_STUDS as f32 + 1.0,
+                "{:?} {kind:?}",
+                pair.extract.position
+            );
+            assert!(pair.verify[0].matches && !pair.verify[1].matches);
+            let (positive, negative) = (&pair.verify[0], &pair.verify[1]);
+            assert!(
+                positive.twin_depth != negative.twin_depth
+                    || positive.twin_colour != negative.twin_colour,
+                "the negative renders like the truth"
+            );
+        }
+        assert_eq!(
+            pair_samples(&small(), 3).0,
+            pairs,
+            "same seed, different data"
+        );
+    }
+
+    #[test]
+    fn demonstration_frames_hold_both_labels() {
+        let config = DataConfig {
+            width: 160,
+            ..small()
+        };
+        let samples = keyframe_samples(&config, 40, 3);
+        assert_eq!(samples.len(), 40);
+        assert!(samples.iter().any(|s| s.operating) && samples.iter().any(|s| !s.operating));
+    }
+
+    #[test]
+    fn hard_negatives_differ_from_the_truth() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let truth = Brick::new(BrickKind::B2x2, Colour::Red, 0, 0, 1, Orientation::AlongY);
+        for _ in 0..100 {
+            let negative = hard_negative(&truth, Plate::STANDARD, &mut rng);
+            assert!(!negative.same_placement(&truth));
+            assert!(Plate::STANDARD.contains(&negative));
+        }
+    }
+}

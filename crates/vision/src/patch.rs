@@ -51,8 +51,8 @@ pub fn keyframe_input(frame: &RgbdFrame) -> Vec<f32> {
             for y in y0..y1.min(h) {
                 for x in x0..x1.min(w) {
                     let i = 3 * (y * w + x);
-                    for c in 0..3 {
-                        sum[c] += u32::from(frame.colour[i + c]);
+                    for (total, &value) in sum.iter_mut().zip(&frame.colour[i..i + 3]) {
+                        *total += u32::from(value);
                     }
                 }
             }
@@ -132,6 +132,27 @@ impl PlateView {
         }
     }
 
+    /// The mean red, green, blue and height of every stud cell, row by row.
+    fn cell_means(&self) -> Vec<[f32; 4]> {
+        let (n, k) = (self.size(), self.pixels_per_stud);
+        let mut means = vec![[0.0; 4]; self.studs * self.studs];
+        for y in 0..n {
+            for x in 0..n {
+                let (i, cell) = (y * n + x, (y / k) * self.studs + x / k);
+                let mean = &mut means[cell];
+                for (c, value) in mean.iter_mut().take(3).enumerate() {
+                    *value += self.colour[c * n * n + i];
+                }
+                mean[3] += self.height[i];
+            }
+        }
+        let per_cell = (k * k) as f32;
+        for mean in &mut means {
+            mean.iter_mut().for_each(|v| *v /= per_cell);
+        }
+        means
+    }
+
     /// The view as an RGB-D patch `[4, n, n]`.
     pub fn rgbd(&self) -> Vec<f32> {
         let mut out = self.colour.clone();
@@ -183,10 +204,8 @@ fn fill_holes(height: &mut [f32], colour: &mut [f32], n: usize) {
             break;
         }
     }
-    for i in 0..n * n {
-        if height[i] == f32::NEG_INFINITY {
-            height[i] = 0.0;
-        }
+    for h in height.iter_mut().filter(|h| **h == f32::NEG_INFINITY) {
+        *h = 0.0;
     }
 }
 
@@ -196,11 +215,11 @@ const CHANGE_PIXELS_PER_STUD: usize = 2;
 /// The origin of the patch around what changed between two keyframes, or `None` when nothing
 /// did.
 ///
-/// Both keyframes are rectified over the whole plate at 2 pixels per stud; a pixel changed
-/// when its height moved by more than half a layer or its colour by more than 0.25 (summed over
-/// the channels); a stud cell changed when at least half its pixels did (which ignores flying
-/// pixels and noise along edges). The patch is centred on the changed cells' centroid and kept
-/// on the plate.
+/// Both keyframes are rectified over the whole plate at 2 pixels per stud and averaged per stud
+/// cell; a cell changed when its mean height moved by more than half a layer or its mean colour
+/// by more than 0.3 (summed over the channels). Noise leaves scattered changed cells; the brick
+/// is the largest 8-connected group of them, and the patch is centred on that group's centroid
+/// and kept on the plate.
 pub fn change_origin(
     before: &RgbdFrame,
     after: &RgbdFrame,
@@ -208,42 +227,74 @@ pub fn change_origin(
     plate: Plate,
 ) -> Option<[u32; 2]> {
     let studs = plate.width.max(plate.depth) as usize;
-    let k = CHANGE_PIXELS_PER_STUD;
-    let a = PlateView::of(before, camera, [0, 0], studs, k);
-    let b = PlateView::of(after, camera, [0, 0], studs, k);
-    let n = a.size();
-    let changed_pixel = |i: usize| {
-        let colour: f32 = (0..3)
-            .map(|c| (a.colour[c * n * n + i] - b.colour[c * n * n + i]).abs())
-            .sum();
-        (a.height[i] - b.height[i]).abs() > 0.5 || colour > 0.25
+    let cells = |frame: &RgbdFrame| {
+        PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD).cell_means()
     };
-    let (mut sx, mut sy, mut count) = (0.0f64, 0.0f64, 0usize);
-    for cy in 0..studs {
-        for cx in 0..studs {
-            let hits = (0..k * k)
-                .filter(|&j| changed_pixel((cy * k + j / k) * n + cx * k + j % k))
-                .count();
-            if 2 * hits >= k * k {
-                sx += cx as f64 + 0.5;
-                sy += cy as f64 + 0.5;
-                count += 1;
-            }
-        }
-    }
-    if count == 0 {
+    let (a, b) = (cells(before), cells(after));
+    let changed: Vec<bool> = a
+        .iter()
+        .zip(&b)
+        .map(|(a, b)| {
+            let colour: f32 = (0..3).map(|c| (a[c] - b[c]).abs()).sum();
+            (a[3] - b[3]).abs() > 0.5 || colour > 0.3
+        })
+        .collect();
+    let group = largest_group(&changed, studs);
+    if group.is_empty() {
         return None;
     }
+    let centroid = |axis: &dyn Fn(usize) -> usize| {
+        group.iter().map(|&i| axis(i) as f64 + 0.5).sum::<f64>() / group.len() as f64
+    };
+    let (cx, cy) = (centroid(&|i| i % studs), centroid(&|i| i / studs));
     let half = PATCH_STUDS as f64 / 2.0;
     let clamp = |centre: f64, size: u32| {
-        (centre - half)
-            .round()
-            .clamp(0.0, f64::from(size.saturating_sub(PATCH_STUDS as u32))) as u32
+        let last = f64::from(size.saturating_sub(PATCH_STUDS as u32));
+        (centre - half).round().clamp(0.0, last) as u32
     };
-    Some([
-        clamp(sx / count as f64, plate.width),
-        clamp(sy / count as f64, plate.depth),
-    ])
+    Some([clamp(cx, plate.width), clamp(cy, plate.depth)])
+}
+
+/// The cells of the largest 8-connected group of `set` cells in a `side` x `side` grid.
+fn largest_group(set: &[bool], side: usize) -> Vec<usize> {
+    let mut seen = vec![false; set.len()];
+    let mut best = Vec::new();
+    for start in 0..set.len() {
+        if !set[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut group = vec![start];
+        let mut next = 0;
+        while next < group.len() {
+            let (x, y) = ((group[next] % side) as i64, (group[next] / side) as i64);
+            next += 1;
+            for (dx, dy) in [
+                (-1, -1),
+                (0, -1),
+                (1, -1),
+                (-1, 0),
+                (1, 0),
+                (-1, 1),
+                (0, 1),
+                (1, 1),
+            ] {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= side as i64 || ny >= side as i64 {
+                    continue;
+                }
+                let j = ny as usize * side + nx as usize;
+                if set[j] && !seen[j] {
+                    seen[j] = true;
+                    group.push(j);
+                }
+            }
+        }
+        if group.len() > best.len() {
+            best = group;
+        }
+    }
+    best
 }
 
 #[cfg(test)]
