@@ -6,7 +6,10 @@
 //!   ranked candidate bricks (stage 2).
 //! - [`verify`]: does the twin's rendering of a candidate match the observation? (stage 3).
 //!
-//! The networks run on burn's Flex CPU backend ([`device`]).
+//! [`patch`] cuts what the networks read from camera frames with the calibration, [`dataset`]
+//! makes training data with the digital twin, [`train`] trains from a seed, [`weights`] saves and
+//! loads safetensors files and [`bench`] times inference. The networks run on burn's Flex CPU
+//! backend ([`device`]).
 
 pub mod bench;
 pub mod dataset;

@@ -175,7 +175,7 @@ fn fit<O: Objective>(
                 }
                 Progress::Epoch(report) => {
                     bar.set_prefix(format!("{}", report.epoch + 1));
-                    bar.println(describe(&report));
+                    bar.suspend(|| println!("{}", describe(&report)));
                 }
             },
         );
