@@ -38,6 +38,21 @@ enum Topic {
         #[arg(long, default_value_t = 100_000)]
         poses: usize,
     },
+    /// Inference of the three networks: keyframe frames/s, extraction and verification per brick.
+    Vision {
+        /// Frames for the keyframe network.
+        #[arg(long, default_value_t = 3000)]
+        frames: usize,
+        /// Frames per keyframe batch.
+        #[arg(long, default_value_t = 30)]
+        batch: usize,
+        /// Bricks to extract and verify.
+        #[arg(long, default_value_t = 50)]
+        bricks: usize,
+        /// Candidates verified per brick.
+        #[arg(long, default_value_t = 5)]
+        candidates: usize,
+    },
     /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
     Render {
         /// Frames at 640x480 per configuration (twenty times as many at 96x96).
@@ -53,6 +68,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Topic::Formats { bricks } => bench_formats(bricks)?,
         Topic::Stability => super::bench_stability::run()?,
         Topic::Ik { poses } => bench_ik(poses),
+        Topic::Vision {
+            frames,
+            batch,
+            bricks,
+            candidates,
+        } => bench_vision(frames, batch, bricks, candidates),
         Topic::Render { frames } => super::bench_render::run(frames),
     }
     Ok(ExitCode::SUCCESS)
@@ -151,5 +172,26 @@ fn bench_ik(poses: usize) {
     println!(
         "ik: {} poses: {:.2} µs a solve (slowest batch of 1000: {:.2} µs), {:.1} solutions within the limits a pose, FK∘IK error at most {:.1e} m",
         f.poses, f.mean_us, f.worst_batch_us, f.mean_solutions, f.max_position_error
+    );
+}
+
+fn bench_vision(frames: usize, batch: usize, bricks: usize, candidates: usize) {
+    let keyframe = vision::bench::keyframe(frames, batch);
+    println!(
+        "keyframe: {} frames in batches of {}: {:.0} frames/s ({:.3} ms/frame)",
+        keyframe.frames,
+        keyframe.batch,
+        keyframe.frames_per_s(),
+        keyframe.elapsed.as_secs_f64() * 1e3 / keyframe.frames.max(1) as f64
+    );
+    let brick = vision::bench::brick(bricks, candidates);
+    println!(
+        "brick: {} bricks: extraction + ranking {:.2} ms, verification of {} candidates {:.2} ms, \
+         together {:.2} ms per brick (twin rendering not included)",
+        brick.bricks,
+        brick.extract.as_secs_f64() * 1e3,
+        brick.candidates,
+        brick.verify.as_secs_f64() * 1e3,
+        (brick.extract + brick.verify).as_secs_f64() * 1e3
     );
 }

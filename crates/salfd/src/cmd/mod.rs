@@ -12,4 +12,5 @@ mod plan_args;
 pub mod render;
 pub mod robot;
 pub mod stability;
+pub mod train;
 pub mod validate;
