@@ -98,3 +98,108 @@ fn robot_writes_simulates_refuses_and_reports_unreadable_input() {
     ]);
     assert_eq!(code, 2);
 }
+
+/// Decodes a PNG and checks its size and that it is not blank (the luminance varies).
+fn assert_picture(path: &Path, size: (u32, u32)) {
+    let image = image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8();
+    assert_eq!(image.dimensions(), size, "{}", path.display());
+    let luma: Vec<f64> = image
+        .pixels()
+        .map(|p| p.0.iter().map(|&c| f64::from(c)).sum::<f64>() / 3.0)
+        .collect();
+    let mean = luma.iter().sum::<f64>() / luma.len() as f64;
+    let variance = luma.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / luma.len() as f64;
+    assert!(variance > 100.0, "{}: variance {variance}", path.display());
+}
+
+/// The names in a folder, sorted (temporary files of atomic writes would show here).
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn robot_draws_the_stocked_storage_and_frames_of_the_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = format!("{EXAMPLES}/spiral.json");
+    let stock = dir.path().join("stock.json");
+    let frames = dir.path().join("frames");
+    let out = dir.path().join("programs");
+    let (code, text) = salfd(&[
+        "robot",
+        &plan,
+        "-o",
+        out.to_str().unwrap(),
+        "--stock",
+        stock.to_str().unwrap(),
+        "--frames",
+        frames.to_str().unwrap(),
+        "--picture-size",
+        "320x180",
+    ]);
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("its picture to"), "{text}");
+    assert_eq!(
+        names(dir.path()),
+        ["frames", "programs", "stock.json", "stock.png"]
+    );
+    assert_picture(&dir.path().join("stock.png"), (320, 180));
+    assert_eq!(
+        names(&frames),
+        ["built.png", "carry.png", "pick.png", "place.png"]
+    );
+    for name in names(&frames) {
+        assert_picture(&frames.join(name), (320, 180));
+    }
+
+    // N frames evenly spaced; the stock picture where asked.
+    let film = dir.path().join("film");
+    let picture = dir.path().join("storage.png");
+    let (code, text) = salfd(&[
+        "robot",
+        &plan,
+        "-o",
+        out.to_str().unwrap(),
+        "--stock",
+        stock.to_str().unwrap(),
+        "--stock-picture",
+        picture.to_str().unwrap(),
+        "--frames",
+        film.to_str().unwrap(),
+        "--frame-count",
+        "3",
+        "--picture-size",
+        "64x48",
+    ]);
+    assert_eq!(code, 0, "{text}");
+    assert_eq!(
+        names(&film),
+        ["frame_0001.png", "frame_0002.png", "frame_0003.png"]
+    );
+    assert_picture(&picture, (64, 48));
+
+    // A step the plan lacks is refused by name, and nothing is written.
+    let nothing = dir.path().join("nothing");
+    let (code, text) = salfd(&[
+        "robot",
+        &plan,
+        "-o",
+        nothing.to_str().unwrap(),
+        "--frames",
+        film.to_str().unwrap(),
+        "--frame-step",
+        "99",
+    ]);
+    assert_eq!(code, 2, "{text}");
+    assert!(
+        text.contains("--frame-step 99: the plan has steps 1 to 5"),
+        "{text}"
+    );
+    assert!(!nothing.exists());
+}

@@ -344,6 +344,30 @@ mod tests {
     }
 
     #[test]
+    fn a_fitting_view_holds_every_point_tightly() {
+        let points = [
+            DVec3::new(-0.3, 0.0, 0.0),
+            DVec3::new(0.8, 0.4, 0.0),
+            DVec3::new(-0.3, 0.2, 0.8),
+            DVec3::new(0.5, 0.1, 0.05),
+        ];
+        let cam = Camera::fitting(&points, 320, 180, 35.0, -60.0);
+        let (mut lo, mut hi) = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
+        for p in points {
+            let (u, v, _) = cam.project(p).unwrap();
+            assert!(
+                (9.0..=311.0).contains(&u) && (5.0..=175.0).contains(&v),
+                "{u} {v}"
+            );
+            (lo, hi) = ((lo.0.min(u), lo.1.min(v)), (hi.0.max(u), hi.1.max(v)));
+        }
+        // Tight along one axis and centred on both.
+        assert!(hi.0 - lo.0 > 290.0 || hi.1 - lo.1 > 155.0, "{lo:?} {hi:?}");
+        assert!(((lo.0 + hi.0) / 2.0 - 159.5).abs() < 5.0, "{lo:?} {hi:?}");
+        assert!(((lo.1 + hi.1) / 2.0 - 89.5).abs() < 5.0, "{lo:?} {hi:?}");
+    }
+
+    #[test]
     fn l515_intrinsics_have_the_stated_field_of_view() {
         let k = Intrinsics::l515(640, 480);
         let hfov = 2.0 * (320.0 / k.fx).atan();

@@ -19,7 +19,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use robot::RobotError;
 use robot::export::{FILE_NAMES, fanuc_ls, files, write_all};
 use robot::picture::{evenly, moment_picture, png_bytes, storage_picture, story, workcell_camera};
-use robot::program::Programs;
 use robot::program::{Options, build};
 use robot::simulate::World;
 use robot::simulate::verify;
@@ -108,6 +107,19 @@ pub fn run(args: Args) -> Result<ExitCode> {
             return Ok(ExitCode::from(1));
         }
     };
+    let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
+    // The frames' moments are chosen before anything is written: a bad --frame-step writes nothing.
+    let moments = match &args.frames {
+        Some(_) => {
+            let start = World {
+                built: Vec::new(),
+                stored: stored.clone(),
+            };
+            let timeline = Timeline::new(&programs.assembly, &workcell, start)?;
+            Some(frame_moments(&args, &timeline, programs.plan.len())?)
+        }
+        None => None,
+    };
     let stock_picture = args.stock.as_ref().map(|path| {
         args.stock_picture
             .clone()
@@ -133,8 +145,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         );
     }
     write_all(&args.output, &files(&programs, options.speed_scale))?;
-    if let Some(dir) = &args.frames {
-        write_frames(&args, dir, &programs, &workcell)?;
+    if let (Some(dir), Some(moments)) = (&args.frames, &moments) {
+        write_frames(&args, dir, moments, &workcell)?;
     }
     let n = plan.len().max(1) as f64;
     println!(
@@ -166,7 +178,6 @@ pub fn run(args: Args) -> Result<ExitCode> {
             .with_context(|| format!("cannot read {}", path.display()))?;
         Ok(fanuc_ls::parse(&text, &path.display().to_string())?)
     };
-    let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
     match verify(
         &read("ASSEMBLY.LS")?,
         &read("DISASSEMBLY.LS")?,
@@ -194,29 +205,36 @@ pub fn run(args: Args) -> Result<ExitCode> {
     }
 }
 
-/// Writes the frames of the arm at work (see the module notes).
-fn write_frames(args: &Args, dir: &Path, programs: &Programs, workcell: &Workcell) -> Result<()> {
-    let start = World {
-        built: Vec::new(),
-        stored: stored_bricks(workcell, &programs.plan, &programs.slots),
-    };
-    let timeline = Timeline::new(&programs.assembly, workcell, start)?;
-    let moments: Vec<(String, Moment)> = match args.frame_count {
-        Some(n) => evenly(&timeline, n as usize)
+/// The moments the frames show (see the module notes), named.
+fn frame_moments(
+    args: &Args,
+    timeline: &Timeline<'_>,
+    steps: usize,
+) -> Result<Vec<(String, Moment)>> {
+    Ok(match args.frame_count {
+        Some(n) => evenly(timeline, n as usize)
             .into_iter()
             .enumerate()
             .map(|(i, m)| (format!("frame_{:04}", i + 1), m))
             .collect(),
         None => {
-            let steps = programs.plan.len();
             let step = args.frame_step.unwrap_or(steps.div_ceil(2));
-            story(&timeline, step)
+            story(timeline, step)
                 .with_context(|| format!("--frame-step {step}: the plan has steps 1 to {steps}"))?
                 .into_iter()
                 .map(|(name, m)| (name.to_string(), m))
                 .collect()
         }
-    };
+    })
+}
+
+/// Renders and writes the frames of the arm at work, `NAME.png` in `dir`.
+fn write_frames(
+    args: &Args,
+    dir: &Path,
+    moments: &[(String, Moment)],
+    workcell: &Workcell,
+) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let (w, h) = args.picture_size;
     let camera = workcell_camera(workcell, w, h);
@@ -225,7 +243,7 @@ fn write_frames(args: &Args, dir: &Path, programs: &Programs, workcell: &Workcel
             .expect("template is valid")
             .progress_chars("=> "),
     );
-    for (name, moment) in &moments {
+    for (name, moment) in moments {
         let path = dir.join(format!("{name}.png"));
         let png = png_bytes(&moment_picture(workcell, moment, &camera)?)?;
         lego::atomic::write(&path, &png)
