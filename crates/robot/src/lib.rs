@@ -11,8 +11,8 @@
 //! twin scene (the arm as simple links) and [`picture`] renders the stocked storage and frames of
 //! the arm at work.
 //!
-//! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]`
-//! drives it; `salfd bench ik` times the IK.
+//! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]
+//! [--frames DIR]` drives it; `salfd bench ik` times the IK.
 //!
 //! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
 //! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example

@@ -14,12 +14,13 @@
 //!
 //! **The arm.** [`scene`] puts the arm into [`Scene::extras`] in a fixed order ([`ArmPart`]): a
 //! box for the base, capsules between consecutive joint origins of
-//! [`link_points`](crate::kinematics::link_points) up to the flange, the tool as a box from the
-//! flange to its tip, and the held brick as an oriented box (without studs) rigid with the tool.
+//! [`link_points`](crate::kinematics::link_points) up to the flange, the tool as a wide box below
+//! the flange and a narrow finger down to its tip, and the held brick rigid with the tool (an
+//! oriented box, with a capsule for each stud).
 
 use glam::{DVec3, Mat3, Vec2, Vec3};
 use lego::Plate;
-use lego::catalogue::STUD_PITCH;
+use lego::catalogue::{STUD_DIAMETER, STUD_HEIGHT, STUD_PITCH};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
 use twin::colour::srgb_to_linear_rgb;
 use twin::geometry::{Capsule, OrientedBox, Shape};
@@ -245,20 +246,54 @@ pub fn arm_parts(frame: &TwinFrame, table_z: f32, arm: Option<&Arm>) -> Vec<(Arm
         ));
     }
     if let Some(held) = &arm.held {
-        let brick = held.brick_frame(&tool);
-        let [sx, sy, h] = held.kind.size_m();
-        let centre = brick * nalgebra::Point3::new(0.0, 0.0, -h / 2.0);
-        parts.push((
-            ArmPart::Held,
-            Primitive {
-                shape: Shape::Box(OrientedBox {
-                    centre: v(frame.point(&centre.coords)),
-                    rotation: frame.rotation(&brick.rotation),
-                    half: Vec3::new(sx as f32, sy as f32, h as f32) / 2.0,
-                }),
-                albedo: srgb_to_linear_rgb(held.colour.rgb()),
-            },
-        ));
+        parts.extend(held_brick(frame, held, &held.brick_frame(&tool)));
+    }
+    parts
+}
+
+/// The held brick at `brick` (its frame in the base frame): its body as an oriented box and each
+/// stud as a capsule standing on its top, whose rounded end rises the stud's height above it.
+fn held_brick(
+    frame: &TwinFrame,
+    held: &Held,
+    brick: &IsometryMatrix3<f64>,
+) -> Vec<(ArmPart, Primitive)> {
+    let albedo = srgb_to_linear_rgb(held.colour.rgb());
+    let at = |x: f64, y: f64, z: f64| {
+        frame
+            .point(&(brick * nalgebra::Point3::new(x, y, z)).coords)
+            .as_vec3()
+    };
+    let [sx, sy, h] = held.kind.size_m();
+    let mut parts = vec![(
+        ArmPart::Held,
+        Primitive {
+            shape: Shape::Box(OrientedBox {
+                centre: at(0.0, 0.0, -h / 2.0),
+                rotation: frame.rotation(&brick.rotation),
+                half: Vec3::new(sx as f32, sy as f32, h as f32) / 2.0,
+            }),
+            albedo,
+        },
+    )];
+    let r = STUD_DIAMETER / 2.0;
+    let (nx, ny) = (held.kind.short(), held.kind.long());
+    for i in 0..nx {
+        for j in 0..ny {
+            let x = (f64::from(i) + 0.5 - f64::from(nx) / 2.0) * STUD_PITCH;
+            let y = (f64::from(j) + 0.5 - f64::from(ny) / 2.0) * STUD_PITCH;
+            parts.push((
+                ArmPart::Held,
+                Primitive {
+                    shape: Shape::Capsule(Capsule {
+                        a: at(x, y, -r),
+                        b: at(x, y, STUD_HEIGHT - r),
+                        radius: r as f32,
+                    }),
+                    albedo,
+                },
+            ));
+        }
     }
     parts
 }
