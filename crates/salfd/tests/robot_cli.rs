@@ -198,7 +198,7 @@ fn robot_draws_the_stocked_storage_and_frames_of_the_arm() {
     ]);
     assert_eq!(code, 2, "{text}");
     assert!(
-        text.contains("--frame-step 99: the plan has steps 1 to 5"),
+        text.contains("--frame-step 99: the plan has 5 steps"),
         "{text}"
     );
     assert!(!nothing.exists());

@@ -220,7 +220,7 @@ fn frame_moments(
         None => {
             let step = args.frame_step.unwrap_or(steps.div_ceil(2));
             story(timeline, step)
-                .with_context(|| format!("--frame-step {step}: the plan has steps 1 to {steps}"))?
+                .with_context(|| format!("--frame-step {step}: the plan has {steps} steps"))?
                 .into_iter()
                 .map(|(name, m)| (name.to_string(), m))
                 .collect()
