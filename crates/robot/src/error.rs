@@ -67,6 +67,14 @@ pub enum RobotError {
         /// The finding, with its step.
         reason: String,
     },
+    /// A state of building the plan would fall (from `lego::stability`).
+    #[error("unstable: {reason}")]
+    Unstable {
+        /// 1-based plan step whose state falls.
+        step: usize,
+        /// Which state falls and why.
+        reason: String,
+    },
     /// The twin cannot draw the workcell, or a picture cannot be made.
     #[error("cannot draw the workcell: {reason}")]
     Picture {
