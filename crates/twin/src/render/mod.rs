@@ -2,10 +2,10 @@
 //! depth in one pass.
 //!
 //! Speed comes from binning: every brick and shape is projected once into screen tiles
-//! ([`tiles`]), so a pixel tests only the few things whose screen bounds cover it; the baseplate
+//! (`tiles`), so a pixel tests only the few things whose screen bounds cover it; the baseplate
 //! (with its 2,304 studs) and the table are intersected analytically per pixel; shadow rays test
 //! only the occluders binned into the light-space cell their receiver projects to
-//! ([`shadow`]). Tiles are shaded in parallel with rayon.
+//! (`shadow`). Tiles are shaded in parallel with rayon.
 
 mod gbuffer;
 mod ground;
@@ -192,12 +192,10 @@ impl Renderer {
             camera.intrinsics.height as usize,
         );
         self.ground.resize(w * h, GroundHit::MISS);
-        let baseplate = scene.baseplate.as_ref();
-        let table = scene.table_height();
         let row = |(y, line): (usize, &mut [GroundHit])| {
             for (x, g) in line.iter_mut().enumerate() {
                 let ray = Ray::new(view.origin, view.direction(x as f32, y as f32));
-                *g = ground_hit(baseplate, table, &ray);
+                *g = ground_hit(scene, &ray);
             }
         };
         if options.parallel {
