@@ -34,6 +34,10 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Draw a structure as a PNG picture.
     Render(cmd::render::Args),
+    /// Learn the construction plan from a recording directory.
+    Learn(cmd::learn::Args),
+    /// Evaluate the methods on fresh demonstrations of every task (the paper's Tables I and II).
+    Eval(cmd::eval::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
 }
@@ -47,6 +51,8 @@ fn main() -> ExitCode {
         Command::Disassemble(args) => cmd::disassemble::run(args),
         Command::Demo(args) => cmd::demo::run(args),
         Command::Render(args) => cmd::render::run(args),
+        Command::Learn(args) => cmd::learn::run(args),
+        Command::Eval(args) => cmd::eval::run(args),
         Command::Bench(args) => cmd::bench::run(args),
     };
     result.unwrap_or_else(|err| {

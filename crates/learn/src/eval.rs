@@ -1,0 +1,329 @@
+//! The evaluation behind the paper's tables: for every task and trial a fresh demonstration made
+//! by the twin in memory with its own seed (hand paths, timing, skin, calibration error, light,
+//! noise), learned by each method and compared with the truth.
+//!
+//! Table I: the success rate per task and method (a success is a plan identical to the truth step
+//! by step, as `lego::compare` decides). Table II: per task the bricks, the demonstration time per
+//! brick and each method's compute time per brick.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use lego::Structure;
+use lego::compare::compare;
+use lego::formats::{ReadOptions, read_path};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+use twin::{DemoOptions, Demonstration, RecordingInfo, SensorProfile};
+
+use crate::candidates::Networks;
+use crate::pipeline::{LearnOptions, Learner, Method};
+
+/// A plan to demonstrate.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// Its name (the file stem).
+    pub name: String,
+    /// The plan.
+    pub structure: Structure,
+}
+
+/// The task files named by `paths`: files as they are, directories by their `.json` files in
+/// name order.
+pub fn read_tasks(paths: &[PathBuf]) -> Result<Vec<Task>, String> {
+    let mut files = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            let entries =
+                std::fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let mut found: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "json"))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                return Err(format!("{}: holds no .json task files", path.display()));
+            }
+            files.extend(found);
+        } else {
+            files.push(path.clone());
+        }
+    }
+    files
+        .iter()
+        .map(|file| {
+            let structure = read_path(file, &ReadOptions::default()).map_err(|e| e.to_string())?;
+            if structure.is_empty() {
+                return Err(format!("{}: the plan has no bricks", file.display()));
+            }
+            Ok(Task {
+                name: task_name(file),
+                structure,
+            })
+        })
+        .collect()
+}
+
+fn task_name(file: &Path) -> String {
+    file.file_stem().map_or_else(
+        || file.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
+}
+
+/// How to evaluate.
+#[derive(Clone, Debug)]
+pub struct EvalOptions {
+    /// Trials per task.
+    pub trials: usize,
+    /// The methods, in table order.
+    pub methods: Vec<Method>,
+    /// The sensor and room profile of the demonstrations.
+    pub profile: SensorProfile,
+    /// The seed every trial's seed is drawn from.
+    pub seed: u64,
+    /// Learning options besides the method.
+    pub learn: LearnOptions,
+}
+
+/// One method on one trial.
+#[derive(Clone, Debug, Serialize)]
+pub struct MethodResult {
+    /// The method's name.
+    pub method: &'static str,
+    /// The learned plan equals the truth step by step.
+    pub success: bool,
+    /// Why nothing (or only part) was learned, if so.
+    pub error: Option<String>,
+    /// Steps learned.
+    pub learned_steps: usize,
+    /// Steps that differ from the truth.
+    pub differing_steps: usize,
+    /// The plan loss L(Bᵗ, B): position, type and orientation terms, and colour errors.
+    pub loss: [f64; 4],
+    /// Steps no candidate passed δ_s for.
+    pub unsure_steps: usize,
+    /// Seconds spent learning (frames in to plan out; rendering the demonstration excluded).
+    pub compute_s: f64,
+}
+
+/// One trial of one task.
+#[derive(Clone, Debug, Serialize)]
+pub struct Trial {
+    /// The task.
+    pub task: String,
+    /// The trial number.
+    pub trial: usize,
+    /// The demonstration's seed.
+    pub seed: u64,
+    /// Bricks in the plan.
+    pub bricks: usize,
+    /// Frames in the demonstration.
+    pub frames: usize,
+    /// The demonstration's length, seconds.
+    pub demo_s: f64,
+    /// Every method's result.
+    pub methods: Vec<MethodResult>,
+}
+
+/// The seed of trial `trial` of task number `task`.
+pub fn trial_seed(seed: u64, task: usize, trial: usize) -> u64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ ((task as u64) << 32) ^ trial as u64);
+    rng.random()
+}
+
+/// Runs one trial: the demonstration is rendered once, frame by frame, and every method's
+/// learner takes each frame as it comes.
+pub fn run_trial(
+    task: &Task,
+    task_index: usize,
+    trial: usize,
+    options: &EvalOptions,
+    nets: Option<&Networks>,
+) -> Trial {
+    let seed = trial_seed(options.seed, task_index, trial);
+    let plate = task.structure.plate;
+    let demo = Demonstration::new(
+        &task.structure,
+        DemoOptions {
+            seed,
+            profile: options.profile.clone(),
+            ..DemoOptions::new(plate)
+        },
+    );
+    let info = RecordingInfo::new(*demo.calibration(), demo.options().fps, demo.len(), plate);
+    let mut learners: Vec<(Method, Result<Learner, String>, f64)> = options
+        .methods
+        .iter()
+        .map(|&method| {
+            let learn = LearnOptions {
+                method,
+                ..options.learn
+            };
+            let learner = match (method.uses_networks(), nets) {
+                (false, _) => Learner::baseline(&info, learn).map_err(|e| e.to_string()),
+                (true, Some(nets)) => {
+                    Learner::for_method(&info, learn, nets).map_err(|e| e.to_string())
+                }
+                (true, None) => Err("no network weights".to_string()),
+            };
+            (method, learner, 0.0)
+        })
+        .collect();
+    for frame in demo.frames() {
+        for (_, learner, seconds) in &mut learners {
+            if let Ok(l) = learner {
+                let start = Instant::now();
+                if let Err(e) = l.push(frame.label.index, frame.rgbd.clone()) {
+                    *learner = Err(e.to_string());
+                }
+                *seconds += start.elapsed().as_secs_f64();
+            }
+        }
+    }
+    let methods = learners
+        .into_iter()
+        .map(|(method, learner, mut seconds)| {
+            let start = Instant::now();
+            let learned = learner.and_then(|l| l.finish().map_err(|e| e.to_string()));
+            seconds += start.elapsed().as_secs_f64();
+            let mut result = MethodResult {
+                method: method.name(),
+                success: false,
+                error: None,
+                learned_steps: 0,
+                differing_steps: task.structure.len(),
+                loss: [0.0; 4],
+                unsure_steps: 0,
+                compute_s: seconds,
+            };
+            match learned {
+                Ok(learned) => {
+                    let comparison = compare(&learned.structure, &task.structure);
+                    let loss = comparison.loss;
+                    result.success = comparison.identical() && learned.unlearned.is_empty();
+                    result.error = learned.plan().err().map(|e| e.to_string());
+                    result.learned_steps = learned.structure.len();
+                    result.differing_steps = comparison.differences.len();
+                    result.loss = [loss.position, loss.kind, loss.orientation, loss.colour];
+                    result.unsure_steps = learned.steps.iter().filter(|s| s.unsure).count();
+                }
+                Err(e) => result.error = Some(e),
+            }
+            result
+        })
+        .collect();
+    Trial {
+        task: task.name.clone(),
+        trial,
+        seed,
+        bricks: task.structure.len(),
+        frames: demo.len(),
+        demo_s: demo.len() as f64 / demo.options().fps,
+        methods,
+    }
+}
+
+/// Every trial of every task, in parallel; `progress` hears of each finished trial.
+pub fn evaluate(
+    tasks: &[Task],
+    options: &EvalOptions,
+    nets: Option<&Networks>,
+    progress: impl Fn(&Trial) + Sync,
+) -> Vec<Trial> {
+    let jobs: Vec<(usize, usize)> = (0..tasks.len())
+        .flat_map(|t| (0..options.trials).map(move |k| (t, k)))
+        .collect();
+    jobs.par_iter()
+        .map(|&(t, k)| {
+            let trial = run_trial(&tasks[t], t, k, options, nets);
+            progress(&trial);
+            trial
+        })
+        .collect()
+}
+
+/// One row of the tables.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    /// The task.
+    pub task: String,
+    /// Bricks in it.
+    pub bricks: usize,
+    /// Trials run.
+    pub trials: usize,
+    /// Mean demonstration time per brick, seconds.
+    pub demo_s_per_brick: f64,
+    /// Per method (in the options' order): its name, success rate in [0, 1] and mean compute
+    /// time per brick in seconds.
+    pub methods: Vec<(String, f64, f64)>,
+}
+
+/// The rows of Tables I and II, one per task, in task order.
+pub fn summarise(tasks: &[Task], trials: &[Trial], methods: &[Method]) -> Vec<Row> {
+    tasks
+        .iter()
+        .map(|task| {
+            let of_task: Vec<&Trial> = trials.iter().filter(|t| t.task == task.name).collect();
+            let n = of_task.len().max(1) as f64;
+            let bricks = task.structure.len();
+            let per_brick = |s: f64| s / n / bricks as f64;
+            Row {
+                task: task.name.clone(),
+                bricks,
+                trials: of_task.len(),
+                demo_s_per_brick: per_brick(of_task.iter().map(|t| t.demo_s).sum()),
+                methods: methods
+                    .iter()
+                    .map(|m| {
+                        let results: Vec<&MethodResult> = of_task
+                            .iter()
+                            .flat_map(|t| t.methods.iter().filter(|r| r.method == m.name()))
+                            .collect();
+                        let successes = results.iter().filter(|r| r.success).count() as f64;
+                        let compute: f64 = results.iter().map(|r| r.compute_s).sum();
+                        (m.name().to_string(), successes / n, per_brick(compute))
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// Tables I and II as markdown.
+pub fn markdown(rows: &[Row], methods: &[Method]) -> String {
+    let mut out = String::from("Table I: learning success rate\n\n| task (bricks) | trials |");
+    for m in methods {
+        out += &format!(" {} |", m.name());
+    }
+    out += "\n|---|---|";
+    out += &"---|".repeat(methods.len());
+    out += "\n";
+    for row in rows {
+        out += &format!("| {} ({}) | {} |", row.task, row.bricks, row.trials);
+        for (_, rate, _) in &row.methods {
+            out += &format!(" {:.1}% |", rate * 100.0);
+        }
+        out += "\n";
+    }
+    out += "\nTable II: time per brick\n\n| task | bricks | demonstration s/brick |";
+    for m in methods {
+        out += &format!(" {} compute s/brick |", m.name());
+    }
+    out += "\n|---|---|---|";
+    out += &"---|".repeat(methods.len());
+    out += "\n";
+    for row in rows {
+        out += &format!(
+            "| {} | {} | {:.2} |",
+            row.task, row.bricks, row.demo_s_per_brick
+        );
+        for (_, _, seconds) in &row.methods {
+            out += &format!(" {seconds:.3} |");
+        }
+        out += "\n";
+    }
+    out
+}

@@ -1,0 +1,372 @@
+//! Stage 1, streaming: frames in, keyframes out, in bounded memory.
+//!
+//! Each frame gets a probability that a person is operating ([`OperatingScore`]); the
+//! [`KeyframeStream`] applies vision's [`SlidingFilter`] rule (a majority vote over a centred
+//! window, then still stretches of at least `min_still` frames, each represented by its most
+//! confidently still frame) as frames arrive. It holds only the window's frames and the best frame
+//! of the still stretch in progress, and gives out a keyframe as soon as its stretch has ended.
+//! Its keyframes equal [`SlidingFilter::keyframes`] on the whole recording (tested).
+
+use std::collections::VecDeque;
+use std::ops::Range;
+
+use burn::tensor::{Tensor, TensorData};
+use twin::RgbdFrame;
+use vision::KeyframeNet;
+use vision::keyframe::{KEYFRAME_HEIGHT, KEYFRAME_WIDTH};
+use vision::sliding::SlidingFilter;
+
+use crate::observe::Small;
+
+/// A per-frame judge: how likely a person is operating in this frame.
+pub trait OperatingScore {
+    /// The probability in [0, 1] that a person is operating in `frame` (frames come in order).
+    fn operating(&mut self, frame: &RgbdFrame) -> f32;
+}
+
+impl<T: OperatingScore + ?Sized> OperatingScore for Box<T> {
+    fn operating(&mut self, frame: &RgbdFrame) -> f32 {
+        (**self).operating(frame)
+    }
+}
+
+/// The rule-based judge of the authors' earlier method, on colour only: a frame is operating
+/// when it moved since the previous frame, or when it differs from the last still frame over
+/// more area than a brick covers (a hand or forearm in view).
+#[derive(Clone, Debug)]
+pub struct ChangeScore {
+    /// Pixels are averaged over blocks of this many pixels on a side first.
+    pub factor: usize,
+    /// A pixel changed when a channel differs by more than this (0–255).
+    pub pixel_threshold: f32,
+    /// Moving: at least this fraction of pixels changed since the previous frame.
+    pub motion_fraction: f32,
+    /// Something large in view: at least this fraction differs from the last still frame.
+    pub change_fraction: f32,
+    previous: Option<Small>,
+    reference: Option<Small>,
+}
+
+impl Default for ChangeScore {
+    /// 4x4 blocks, 12 levels, 0.05 % moving (sensor noise moves none), 0.6 % changed (a 2x4
+    /// brick changes about 0.2 % of the default view, a hand or its shadow several per cent).
+    fn default() -> Self {
+        ChangeScore {
+            factor: 4,
+            pixel_threshold: 12.0,
+            motion_fraction: 0.0005,
+            change_fraction: 0.006,
+            previous: None,
+            reference: None,
+        }
+    }
+}
+
+impl OperatingScore for ChangeScore {
+    fn operating(&mut self, frame: &RgbdFrame) -> f32 {
+        let small = Small::of(frame, self.factor);
+        let moving = self.previous.as_ref().is_some_and(|p| {
+            small.changed_fraction(p, self.pixel_threshold) >= self.motion_fraction
+        });
+        let covered = self.reference.as_ref().is_some_and(|r| {
+            small.changed_fraction(r, self.pixel_threshold) >= self.change_fraction
+        });
+        let operating = moving || covered;
+        if !operating {
+            self.reference = Some(small.clone());
+        }
+        self.previous = Some(small);
+        if operating { 1.0 } else { 0.0 }
+    }
+}
+
+/// The keyframe network as a judge, on each frame shrunk to its input size.
+pub struct NetScore {
+    net: KeyframeNet,
+}
+
+impl NetScore {
+    /// Judges with `net`.
+    pub fn new(net: KeyframeNet) -> NetScore {
+        NetScore { net }
+    }
+}
+
+/// `frame` as the keyframe network's input: area-averaged to
+/// [`KEYFRAME_WIDTH`] x [`KEYFRAME_HEIGHT`], channels first, in [0, 1].
+pub fn keyframe_input(frame: &RgbdFrame) -> Vec<f32> {
+    let factor = (frame.width as usize / KEYFRAME_WIDTH).max(1);
+    let small = Small::of(frame, factor);
+    let mut out = vec![0.0; 3 * KEYFRAME_WIDTH * KEYFRAME_HEIGHT];
+    for y in 0..KEYFRAME_HEIGHT {
+        for x in 0..KEYFRAME_WIDTH {
+            let sx = (x * small.width / KEYFRAME_WIDTH).min(small.width.saturating_sub(1));
+            let sy = (y * small.height / KEYFRAME_HEIGHT).min(small.height.saturating_sub(1));
+            for c in 0..3 {
+                out[(c * KEYFRAME_HEIGHT + y) * KEYFRAME_WIDTH + x] =
+                    small.rgb[3 * (sy * small.width + sx) + c] / 255.0;
+            }
+        }
+    }
+    out
+}
+
+impl OperatingScore for NetScore {
+    fn operating(&mut self, frame: &RgbdFrame) -> f32 {
+        let input = Tensor::from_data(
+            TensorData::new(
+                keyframe_input(frame),
+                [1, 3, KEYFRAME_HEIGHT, KEYFRAME_WIDTH],
+            ),
+            &vision::device(),
+        );
+        let p: Vec<f32> = self
+            .net
+            .probability(input)
+            .into_data()
+            .try_into_vec::<f32>()
+            .expect("f32 output");
+        p[0]
+    }
+}
+
+/// A keyframe with its frame.
+#[derive(Clone, Debug)]
+pub struct Keyframe {
+    /// Index of the chosen frame.
+    pub frame: usize,
+    /// The still stretch it represents.
+    pub stretch: Range<usize>,
+    /// How sure the judge is that it is still: 1 − its probability of operating.
+    pub confidence: f32,
+    /// The frame itself.
+    pub rgbd: RgbdFrame,
+}
+
+/// The sliding filter applied as frames arrive.
+pub struct KeyframeStream<S> {
+    filter: SlidingFilter,
+    score: S,
+    /// Frames not yet labelled, with their probability and raw label (at most half a window).
+    pending: VecDeque<(usize, f32, RgbdFrame)>,
+    /// Raw labels of the last `window` frames, the newest last, with their indices.
+    raw: VecDeque<(usize, bool)>,
+    /// The still stretch in progress: its start and its best frame so far.
+    stretch: Option<Stretch>,
+    next: usize,
+    operating_frames: usize,
+}
+
+impl<S: OperatingScore> KeyframeStream<S> {
+    /// A stream judging frames with `score` and filtering with `filter`.
+    pub fn new(filter: SlidingFilter, score: S) -> KeyframeStream<S> {
+        KeyframeStream {
+            filter,
+            score,
+            pending: VecDeque::new(),
+            raw: VecDeque::new(),
+            stretch: None,
+            next: 0,
+            operating_frames: 0,
+        }
+    }
+
+    /// The filter's parameters.
+    pub fn filter(&self) -> &SlidingFilter {
+        &self.filter
+    }
+
+    /// Frames judged operating after smoothing, so far.
+    pub fn operating_frames(&self) -> usize {
+        self.operating_frames
+    }
+
+    /// Takes the next frame; returns its probability of operating and the keyframe whose still
+    /// stretch it ended, if any.
+    pub fn push(&mut self, frame: RgbdFrame) -> (f32, Option<Keyframe>) {
+        let p = self.score.operating(&frame);
+        let index = self.next;
+        self.next += 1;
+        self.raw.push_back((index, p >= self.filter.threshold));
+        self.pending.push_back((index, p, frame));
+        let half = self.filter.window / 2;
+        let mut done = None;
+        if self.pending.len() > half {
+            done = self.label_oldest();
+        }
+        (p, done)
+    }
+
+    /// Ends the stream: labels the last frames and gives out the keyframes still open (the
+    /// stream is then empty, as if new).
+    pub fn finish(&mut self) -> Vec<Keyframe> {
+        let mut out = Vec::new();
+        while !self.pending.is_empty() {
+            out.extend(self.label_oldest());
+        }
+        out.extend(self.close());
+        out
+    }
+
+    /// Labels the oldest pending frame: the majority of the raw labels within half a window of it
+    /// (of those that exist).
+    fn label_oldest(&mut self) -> Option<Keyframe> {
+        let (index, p, frame) = self.pending.pop_front().expect("a pending frame");
+        let half = self.filter.window / 2;
+        let (mut votes, mut operating) = (0, 0);
+        for &(i, label) in &self.raw {
+            if i + half >= index && i <= index + half {
+                votes += 1;
+                operating += usize::from(label);
+            }
+        }
+        while self.raw.front().is_some_and(|&(i, _)| i + half <= index) {
+            self.raw.pop_front();
+        }
+        if 2 * operating > votes {
+            self.operating_frames += 1;
+            return self.close();
+        }
+        match &mut self.stretch {
+            Some(stretch) => {
+                stretch.last = index;
+                if p < stretch.best_p {
+                    (stretch.best, stretch.best_p, stretch.frame) = (index, p, frame);
+                }
+            }
+            None => {
+                self.stretch = Some(Stretch {
+                    start: index,
+                    last: index,
+                    best: index,
+                    best_p: p,
+                    frame,
+                })
+            }
+        }
+        None
+    }
+
+    /// Closes the still stretch in progress: its keyframe when it is long enough.
+    fn close(&mut self) -> Option<Keyframe> {
+        let s = self.stretch.take()?;
+        (s.last + 1 - s.start >= self.filter.min_still.max(1)).then(|| Keyframe {
+            frame: s.best,
+            stretch: s.start..s.last + 1,
+            confidence: 1.0 - s.best_p,
+            rgbd: s.frame,
+        })
+    }
+}
+
+/// A still stretch in progress.
+struct Stretch {
+    start: usize,
+    last: usize,
+    best: usize,
+    best_p: f32,
+    frame: RgbdFrame,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Replays fixed probabilities.
+    struct Replay(std::vec::IntoIter<f32>);
+
+    impl OperatingScore for Replay {
+        fn operating(&mut self, _: &RgbdFrame) -> f32 {
+            self.0.next().expect("one probability per frame")
+        }
+    }
+
+    fn streamed(filter: SlidingFilter, p: &[f32]) -> Vec<(usize, Range<usize>)> {
+        let mut stream = KeyframeStream::new(filter, Replay(p.to_vec().into_iter()));
+        let mut out = Vec::new();
+        for _ in p {
+            out.extend(stream.push(RgbdFrame::new(1, 1)).1);
+        }
+        out.extend(stream.finish());
+        out.into_iter().map(|k| (k.frame, k.stretch)).collect()
+    }
+
+    #[test]
+    fn streaming_gives_the_sliding_filters_keyframes() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for case in 0..300 {
+            let n = case % 70;
+            let p: Vec<f32> = (0..n)
+                .map(|i| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    let phase = ((i / (3 + case % 9)) % 2) as f32;
+                    (phase * 0.7 + (state % 1000) as f32 / 1000.0 * 0.5).min(1.0)
+                })
+                .collect();
+            let filter = SlidingFilter {
+                threshold: 0.5,
+                window: 1 + 2 * (case % 4),
+                min_still: 1 + case % 6,
+            };
+            let whole: Vec<(usize, Range<usize>)> = filter
+                .keyframes(&p)
+                .into_iter()
+                .map(|k| (k.frame, k.stretch))
+                .collect();
+            assert_eq!(streamed(filter, &p), whole, "case {case}: {p:?}");
+        }
+    }
+
+    #[test]
+    fn a_keyframe_comes_out_as_soon_as_its_stretch_has_ended() {
+        let filter = SlidingFilter::default();
+        let p: Vec<f32> = [0.1; 10].into_iter().chain([0.9; 10]).collect();
+        let mut stream = KeyframeStream::new(filter, Replay(p.clone().into_iter()));
+        let out: Vec<Option<usize>> = p
+            .iter()
+            .map(|_| stream.push(RgbdFrame::new(1, 1)).1.map(|k| k.frame))
+            .collect();
+        let first = out.iter().position(Option::is_some).expect("a keyframe");
+        assert!(first <= 10 + filter.window / 2 + 1, "{out:?}");
+    }
+
+    #[test]
+    fn the_change_judge_sees_a_hand_but_not_a_brick() {
+        let mut judge = ChangeScore::default();
+        let plate = RgbdFrame::new(160, 120);
+        assert_eq!(judge.operating(&plate), 0.0);
+        assert_eq!(judge.operating(&plate), 0.0);
+        let mut with_hand = plate.clone();
+        for y in 0..40 {
+            for x in 0..60 {
+                let i = 3 * (y * 160 + x);
+                with_hand.colour[i..i + 3].copy_from_slice(&[200, 150, 120]);
+            }
+        }
+        assert_eq!(judge.operating(&with_hand), 1.0, "a large change");
+        assert_eq!(
+            judge.operating(&with_hand),
+            1.0,
+            "still there, not yet gone"
+        );
+        let mut with_brick = plate.clone();
+        for y in 50..54 {
+            for x in 80..88 {
+                let i = 3 * (y * 160 + x);
+                with_brick.colour[i..i + 3].copy_from_slice(&[200, 0, 0]);
+            }
+        }
+        assert_eq!(
+            judge.operating(&with_brick),
+            1.0,
+            "it moved since the last frame"
+        );
+        assert_eq!(
+            judge.operating(&with_brick),
+            0.0,
+            "a brick's worth of change"
+        );
+    }
+}

@@ -1,0 +1,420 @@
+//! The pipeline: frames in recording order → keyframes → one step per pair of consecutive
+//! keyframes that differ → the plan.
+
+use lego::{Brick, Occupancy, Plate, Structure};
+use twin::{Recording, RecordingInfo, RgbdFrame};
+use vision::sliding::SlidingFilter;
+
+use crate::baseline::brick_from_change;
+use crate::change::{Change, ChangeOptions, plate_pixels};
+use crate::error::LearnError;
+use crate::keyframes::{ChangeScore, Keyframe, KeyframeStream, NetScore, OperatingScore};
+use crate::observe::Small;
+
+/// How a plan is learned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Keyframes, candidates and simulation verification (the paper's method).
+    Salfd,
+    /// Keyframes and the top-ranked candidate, without verification (the paper's ablation).
+    Lfd,
+    /// The authors' earlier rule-based method on colour images.
+    Baseline,
+}
+
+impl Method {
+    /// Every method, in the order of the paper's Table I.
+    pub const ALL: [Method; 3] = [Method::Baseline, Method::Lfd, Method::Salfd];
+
+    /// The method's name on the command line and in tables.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Method::Salfd => "salfd",
+            Method::Lfd => "lfd",
+            Method::Baseline => "baseline",
+        }
+    }
+
+    /// The method called `name`.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether the method runs the networks.
+    pub const fn uses_networks(self) -> bool {
+        !matches!(self, Method::Baseline)
+    }
+}
+
+/// Everything that tunes learning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LearnOptions {
+    /// The method.
+    pub method: Method,
+    /// Verification accepts the first candidate whose similarity exceeds this.
+    pub delta_s: f32,
+    /// The sliding filter turning per-frame judgements into keyframes.
+    pub filter: SlidingFilter,
+    /// How changes between keyframes are found.
+    pub change: ChangeOptions,
+}
+
+impl LearnOptions {
+    /// The defaults for `method`: δ_s = 0.5, the default sliding filter and change detection.
+    pub fn new(method: Method) -> LearnOptions {
+        LearnOptions {
+            method,
+            delta_s: 0.5,
+            filter: SlidingFilter::default(),
+            change: ChangeOptions::default(),
+        }
+    }
+}
+
+/// A keyframe as remembered for the report.
+#[derive(Clone, Debug)]
+pub struct KeyframeRecord {
+    /// The frame chosen.
+    pub frame: usize,
+    /// The still stretch it represents.
+    pub stretch: std::ops::Range<usize>,
+    /// The judge's confidence that it is still.
+    pub confidence: f32,
+    /// A thumbnail (an eighth of the size).
+    pub thumbnail: Small,
+}
+
+/// One candidate as considered for a step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CandidateRecord {
+    /// The candidate brick.
+    pub brick: Brick,
+    /// Its ranking confidence.
+    pub confidence: f32,
+    /// Its verification score, when it was verified.
+    pub score: Option<f32>,
+    /// Why it was skipped (collides, floats), if it was.
+    pub skipped: Option<&'static str>,
+}
+
+/// One learned step.
+#[derive(Clone, Debug)]
+pub struct StepRecord {
+    /// The brick placed.
+    pub brick: Brick,
+    /// The keyframes before and after (indices into [`Learned::keyframes`]).
+    pub keyframes: (usize, usize),
+    /// The candidates considered, best ranked first (empty for the baseline).
+    pub candidates: Vec<CandidateRecord>,
+    /// The verification score of the chosen candidate (SaLfD only).
+    pub score: Option<f32>,
+    /// No candidate exceeded δ_s: the best-scoring one was taken.
+    pub unsure: bool,
+    /// The observation after the step and the twin's render of the plan so far (thumbnails), for
+    /// the report.
+    pub views: Option<(Small, Small)>,
+}
+
+/// What learning produced.
+#[derive(Clone, Debug)]
+pub struct Learned {
+    /// The method used.
+    pub method: Method,
+    /// The plan learned.
+    pub structure: Structure,
+    /// Its steps with what led to them.
+    pub steps: Vec<StepRecord>,
+    /// Every keyframe.
+    pub keyframes: Vec<KeyframeRecord>,
+    /// Frames read.
+    pub frames: usize,
+    /// Operations seen but not learned, in words (keyframe pair and reason).
+    pub unlearned: Vec<String>,
+}
+
+impl Learned {
+    /// The plan, when every operation seen was learned.
+    pub fn plan(&self) -> Result<&Structure, LearnError> {
+        if self.unlearned.is_empty() {
+            Ok(&self.structure)
+        } else {
+            Err(LearnError::Unlearned(self.unlearned.clone()))
+        }
+    }
+}
+
+/// What a step extractor is told.
+pub struct StepContext<'a> {
+    /// The recording's calibration and plate.
+    pub info: &'a RecordingInfo,
+    /// The plan verified so far.
+    pub plan: &'a Structure,
+    /// Its occupancy.
+    pub occupancy: &'a Occupancy,
+    /// The change between the keyframes.
+    pub change: &'a Change,
+    /// The options.
+    pub options: &'a LearnOptions,
+}
+
+/// What a step extractor found.
+pub struct StepFinding {
+    /// The brick, or why none could be taken.
+    pub brick: Result<Brick, String>,
+    /// The candidates considered.
+    pub candidates: Vec<CandidateRecord>,
+    /// The chosen candidate's verification score.
+    pub score: Option<f32>,
+    /// Whether no candidate passed δ_s.
+    pub unsure: bool,
+    /// The twin's render of the plan with the brick, when one was made.
+    pub twin_view: Option<Small>,
+}
+
+/// Something that reads the brick placed between two keyframes.
+pub trait StepExtractor {
+    /// The brick placed between `before` and `after`.
+    fn extract(
+        &mut self,
+        before: &Keyframe,
+        after: &Keyframe,
+        context: &StepContext,
+    ) -> StepFinding;
+}
+
+/// The baseline as a step extractor.
+pub struct BaselineSteps;
+
+impl StepExtractor for BaselineSteps {
+    fn extract(&mut self, _: &Keyframe, _: &Keyframe, context: &StepContext) -> StepFinding {
+        let brick = brick_from_change(context.change, &context.info.camera, context.occupancy)
+            .and_then(|b| {
+                if context.occupancy.is_supported(&b) || b.z == 1 {
+                    Ok(b)
+                } else {
+                    Err(format!("{b} would float"))
+                }
+            });
+        StepFinding {
+            brick,
+            candidates: Vec::new(),
+            score: None,
+            unsure: false,
+            twin_view: None,
+        }
+    }
+}
+
+/// The learner: feed it frames in order, then finish.
+pub struct Learner {
+    info: RecordingInfo,
+    options: LearnOptions,
+    stream: KeyframeStream<Box<dyn OperatingScore + Send>>,
+    steps_from: Box<dyn StepExtractor + Send>,
+    /// The pixels (at the change detection's resolution) that look at the plate.
+    watched: Vec<bool>,
+    previous: Option<Keyframe>,
+    plan: Structure,
+    occupancy: Occupancy,
+    steps: Vec<StepRecord>,
+    keyframes: Vec<KeyframeRecord>,
+    unlearned: Vec<String>,
+    frames: usize,
+}
+
+/// Thumbnails are this many times smaller than the frames.
+const THUMBNAIL_FACTOR: usize = 8;
+
+impl Learner {
+    /// A learner for a recording described by `info`, judging frames with `score` and reading
+    /// steps with `steps_from`.
+    pub fn new(
+        info: &RecordingInfo,
+        options: LearnOptions,
+        score: Box<dyn OperatingScore + Send>,
+        steps_from: Box<dyn StepExtractor + Send>,
+    ) -> Result<Learner, LearnError> {
+        if info.plate != Plate::STANDARD {
+            return Err(LearnError::PlateSize {
+                width: info.plate.width,
+                depth: info.plate.depth,
+                expected: format!("{}x{}", Plate::STANDARD.width, Plate::STANDARD.depth),
+            });
+        }
+        Ok(Learner {
+            info: *info,
+            options,
+            stream: KeyframeStream::new(options.filter, score),
+            steps_from,
+            watched: plate_pixels(&info.camera, info.plate, options.change.factor),
+            previous: None,
+            plan: Structure::new(info.plate, Vec::new()),
+            occupancy: Occupancy::new(info.plate),
+            steps: Vec::new(),
+            keyframes: Vec::new(),
+            unlearned: Vec::new(),
+            frames: 0,
+        })
+    }
+
+    /// The baseline learner: the change judge and the rule-based steps.
+    pub fn baseline(info: &RecordingInfo, options: LearnOptions) -> Result<Learner, LearnError> {
+        Learner::new(
+            info,
+            options,
+            Box::new(ChangeScore::default()),
+            Box::new(BaselineSteps),
+        )
+    }
+
+    /// A learner for `options.method`: the baseline, or the networks' pipeline with `nets`.
+    pub fn for_method(
+        info: &RecordingInfo,
+        options: LearnOptions,
+        nets: &crate::candidates::Networks,
+    ) -> Result<Learner, LearnError> {
+        match options.method {
+            Method::Baseline => Learner::baseline(info, options),
+            Method::Lfd | Method::Salfd => Learner::new(
+                info,
+                options,
+                Box::new(NetScore::new(nets.keyframe.clone())),
+                Box::new(crate::candidates::NetworkSteps::new(
+                    nets.clone(),
+                    info,
+                    options.method,
+                )),
+            ),
+        }
+    }
+
+    /// Takes frame `index` (they must come 0, 1, 2, … at the calibrated size).
+    pub fn push(&mut self, index: usize, frame: RgbdFrame) -> Result<(), LearnError> {
+        if index != self.frames {
+            return Err(LearnError::FrameOrder {
+                expected: self.frames,
+                got: index,
+            });
+        }
+        let k = self.info.camera.intrinsics;
+        if (frame.width, frame.height) != (k.width, k.height) {
+            return Err(LearnError::FrameSize {
+                index,
+                width: frame.width,
+                height: frame.height,
+                expected_width: k.width,
+                expected_height: k.height,
+            });
+        }
+        self.frames += 1;
+        if let (_, Some(keyframe)) = self.stream.push(frame) {
+            self.take_keyframe(keyframe);
+        }
+        Ok(())
+    }
+
+    fn take_keyframe(&mut self, keyframe: Keyframe) {
+        self.keyframes.push(KeyframeRecord {
+            frame: keyframe.frame,
+            stretch: keyframe.stretch.clone(),
+            confidence: keyframe.confidence,
+            thumbnail: Small::of(&keyframe.rgbd, THUMBNAIL_FACTOR),
+        });
+        let Some(before) = self.previous.replace(keyframe) else {
+            return;
+        };
+        let after = self.previous.as_ref().expect("just set");
+        let Some(change) = Change::between(
+            &before.rgbd,
+            &after.rgbd,
+            &self.options.change,
+            Some(&self.watched),
+        ) else {
+            return;
+        };
+        let context = StepContext {
+            info: &self.info,
+            plan: &self.plan,
+            occupancy: &self.occupancy,
+            change: &change,
+            options: &self.options,
+        };
+        let finding = self.steps_from.extract(&before, after, &context);
+        let n = self.keyframes.len();
+        match finding.brick {
+            Ok(brick) => {
+                self.occupancy.fill(self.plan.bricks.len(), &brick);
+                self.plan.bricks.push(brick.clone());
+                self.steps.push(StepRecord {
+                    brick,
+                    keyframes: (n - 2, n - 1),
+                    candidates: finding.candidates,
+                    score: finding.score,
+                    unsure: finding.unsure,
+                    views: finding
+                        .twin_view
+                        .map(|twin| (Small::of(&after.rgbd, THUMBNAIL_FACTOR), twin)),
+                });
+            }
+            Err(reason) => self.unlearned.push(format!(
+                "between keyframes at frames {} and {}: {reason}",
+                before.frame, after.frame
+            )),
+        }
+    }
+
+    /// Ends the recording: the plan learned, or why the recording could not be learned.
+    pub fn finish(mut self) -> Result<Learned, LearnError> {
+        let frames = self.frames;
+        let min_still = self.stream.filter().min_still;
+        let slack = 2 * self.options.filter.window.max(1);
+        for keyframe in self.stream.finish() {
+            self.take_keyframe(keyframe);
+        }
+        if frames == 0 {
+            return Err(LearnError::Empty);
+        }
+        let (Some(first), Some(last)) = (self.keyframes.first(), self.keyframes.last()) else {
+            return Err(LearnError::NoStill {
+                frames,
+                operating: self.stream.operating_frames(),
+                min_still,
+            });
+        };
+        if first.stretch.start > slack {
+            return Err(LearnError::StartsOperating {
+                first_still: first.stretch.start,
+            });
+        }
+        if last.stretch.end + slack < frames {
+            return Err(LearnError::EndsOperating {
+                last_still: last.stretch.end - 1,
+                frames,
+            });
+        }
+        if self.keyframes.len() == 1 {
+            return Err(LearnError::NothingPlaced { frames });
+        }
+        Ok(Learned {
+            method: self.options.method,
+            structure: self.plan,
+            steps: self.steps,
+            keyframes: self.keyframes,
+            frames,
+            unlearned: self.unlearned,
+        })
+    }
+}
+
+/// Learns a recording on disk, reading one frame at a time; `progress` hears of every frame.
+pub fn learn_recording(
+    recording: &Recording,
+    mut learner: Learner,
+    mut progress: impl FnMut(usize),
+) -> Result<Learned, LearnError> {
+    for (index, frame) in recording.frames().enumerate() {
+        learner.push(index, frame?)?;
+        progress(index);
+    }
+    learner.finish()
+}

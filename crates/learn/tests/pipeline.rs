@@ -1,0 +1,185 @@
+//! The pipeline on the twin's demonstrations: the baseline learns flat plans, and bad recordings
+//! are refused with a message saying what was found.
+
+use learn::pipeline::{LearnOptions, Learner};
+use learn::{LearnError, Method};
+use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+use twin::{DemoOptions, Demonstration, RecordingInfo, RgbdFrame};
+
+fn flat_plan() -> Structure {
+    Structure::new(
+        Plate::STANDARD,
+        vec![
+            Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongY),
+            Brick::new(
+                BrickKind::B1x6,
+                Colour::Blue,
+                24,
+                18,
+                1,
+                Orientation::AlongX,
+            ),
+            Brick::new(
+                BrickKind::B2x2,
+                Colour::Yellow,
+                27,
+                24,
+                1,
+                Orientation::AlongY,
+            ),
+        ],
+    )
+}
+
+fn demo(structure: &Structure, seed: u64) -> Demonstration {
+    Demonstration::new(
+        structure,
+        DemoOptions {
+            seed,
+            ..DemoOptions::new(structure.plate)
+        },
+    )
+}
+
+fn info_of(demo: &Demonstration) -> RecordingInfo {
+    RecordingInfo::new(
+        *demo.calibration(),
+        demo.options().fps,
+        demo.len(),
+        demo.structure().plate,
+    )
+}
+
+fn baseline(demo: &Demonstration) -> Learner {
+    Learner::baseline(&info_of(demo), LearnOptions::new(Method::Baseline)).unwrap()
+}
+
+#[test]
+fn the_baseline_learns_a_flat_plan_exactly() {
+    let plan = flat_plan();
+    for seed in [1, 2] {
+        let demo = demo(&plan, seed);
+        let mut learner = baseline(&demo);
+        for frame in demo.frames() {
+            learner.push(frame.label.index, frame.rgbd).unwrap();
+        }
+        let learned = learner.finish().unwrap();
+        let comparison = lego::compare::compare(learned.plan().unwrap(), &plan);
+        assert!(
+            comparison.identical(),
+            "seed {seed}: {:?}\nlearned {:?}",
+            comparison.differences,
+            learned.structure.bricks
+        );
+        assert!(learned.keyframes.len() > plan.len());
+    }
+}
+
+#[test]
+fn an_empty_recording_is_refused() {
+    let demo = demo(&flat_plan(), 3);
+    let err = baseline(&demo).finish().unwrap_err();
+    assert!(matches!(err, LearnError::Empty), "{err}");
+}
+
+#[test]
+fn frames_out_of_order_or_missing_are_refused() {
+    let demo = demo(&flat_plan(), 3);
+    let mut learner = baseline(&demo);
+    learner.push(0, demo.frame(0).rgbd).unwrap();
+    let err = learner.push(2, demo.frame(2).rgbd).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            LearnError::FrameOrder {
+                expected: 1,
+                got: 2
+            }
+        ),
+        "{err}"
+    );
+    assert!(
+        err.to_string()
+            .contains("frame 2 arrived where frame 1 was due")
+    );
+}
+
+#[test]
+fn a_frame_of_the_wrong_size_is_refused() {
+    let demo = demo(&flat_plan(), 3);
+    let err = baseline(&demo)
+        .push(0, RgbdFrame::new(320, 240))
+        .unwrap_err();
+    assert!(err.to_string().contains("320x240"), "{err}");
+}
+
+#[test]
+fn another_plate_size_is_refused() {
+    let demo = demo(&flat_plan(), 3);
+    let mut info = info_of(&demo);
+    info.plate = Plate {
+        width: 32,
+        depth: 32,
+    };
+    let err = Learner::baseline(&info, LearnOptions::new(Method::Baseline))
+        .err()
+        .expect("refused");
+    assert!(err.to_string().contains("32x32 plate"), "{err}");
+}
+
+/// Only the frames of a demonstration with the hand in view, renumbered.
+fn hand_frames(demo: &Demonstration) -> Vec<RgbdFrame> {
+    demo.frames()
+        .filter(|f| f.label.hand_visible)
+        .map(|f| f.rgbd)
+        .collect()
+}
+
+#[test]
+fn a_hand_that_never_leaves_is_refused() {
+    let demo = demo(&flat_plan().prefix(1), 4);
+    let mut learner = baseline(&demo);
+    for (i, frame) in hand_frames(&demo).into_iter().enumerate() {
+        learner.push(i, frame).unwrap();
+    }
+    let err = learner.finish().unwrap_err();
+    assert!(
+        matches!(
+            err,
+            LearnError::NoStill { .. } | LearnError::StartsOperating { .. }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_recording_cut_before_the_hand_leaves_is_refused() {
+    let demo = demo(&flat_plan().prefix(1), 5);
+    let last_hand = demo
+        .frames()
+        .filter(|f| f.label.hand_visible)
+        .map(|f| f.label.index)
+        .last()
+        .unwrap();
+    let mut learner = baseline(&demo);
+    for frame in demo.frames().take(last_hand - 3) {
+        learner.push(frame.label.index, frame.rgbd).unwrap();
+    }
+    let err = learner.finish().unwrap_err();
+    assert!(matches!(err, LearnError::EndsOperating { .. }), "{err}");
+}
+
+#[test]
+fn a_still_recording_has_nothing_to_learn() {
+    let demo = demo(&flat_plan(), 6);
+    let still = demo.frame(0).rgbd;
+    let mut learner = baseline(&demo);
+    for i in 0..40 {
+        learner.push(i, still.clone()).unwrap();
+    }
+    let err = learner.finish().unwrap_err();
+    assert!(
+        matches!(err, LearnError::NothingPlaced { frames: 40 }),
+        "{err}"
+    );
+}

@@ -1,0 +1,113 @@
+//! `salfd eval`: the paper's Tables I and II on fresh in-memory demonstrations of every task.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use learn::Method;
+use learn::candidates::Networks;
+use learn::eval::{EvalOptions, evaluate, markdown, read_tasks, summarise};
+use learn::pipeline::LearnOptions;
+use twin::SensorProfile;
+
+use super::learn::{load_networks, parse_method};
+
+/// Arguments of `salfd eval`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Task files or directories of them (default: examples/).
+    #[arg(long, num_args = 1..)]
+    tasks: Vec<PathBuf>,
+    /// Trials per task.
+    #[arg(long, default_value_t = 10)]
+    trials: usize,
+    /// The methods, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "baseline,lfd,salfd", value_parser = parse_method)]
+    methods: Vec<Method>,
+    /// A sensor profile (TOML) instead of the default.
+    #[arg(long)]
+    profile: Option<PathBuf>,
+    /// The seed every trial's seed is drawn from.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Verification threshold.
+    #[arg(long, default_value_t = 0.5)]
+    delta_s: f32,
+    /// Network weights directory instead of the embedded weights.
+    #[arg(long)]
+    weights: Option<PathBuf>,
+    /// Use freshly initialised (untrained) networks: for timing the pipeline only.
+    #[arg(long, conflicts_with = "weights")]
+    initial_weights: bool,
+    /// Write every trial and the tables as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write the tables as markdown here.
+    #[arg(long)]
+    markdown: Option<PathBuf>,
+}
+
+/// Writes `text` to `path` through a temporary file beside it.
+fn write_atomically(path: &PathBuf, text: &str) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Runs `salfd eval`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let paths = if args.tasks.is_empty() {
+        vec![PathBuf::from("examples")]
+    } else {
+        args.tasks
+    };
+    let tasks = read_tasks(&paths).map_err(anyhow::Error::msg)?;
+    if args.trials == 0 {
+        bail!("--trials must be at least 1");
+    }
+    let profile = match &args.profile {
+        Some(path) => SensorProfile::read(path).context("cannot read the profile")?,
+        None => SensorProfile::default(),
+    };
+    let nets: Option<Networks> = if !args.methods.iter().any(|m| m.uses_networks()) {
+        None
+    } else if args.initial_weights {
+        Some(Networks::initial(args.seed))
+    } else {
+        Some(load_networks(args.weights)?)
+    };
+    let options = EvalOptions {
+        trials: args.trials,
+        methods: args.methods.clone(),
+        profile,
+        seed: args.seed,
+        learn: LearnOptions {
+            delta_s: args.delta_s,
+            ..LearnOptions::new(Method::Salfd)
+        },
+    };
+    let bar = ProgressBar::new((tasks.len() * args.trials) as u64).with_style(
+        ProgressStyle::with_template("eval [{bar:40}] {pos}/{len} trials ({elapsed}, {eta}) {msg}")
+            .expect("valid template"),
+    );
+    let trials = evaluate(&tasks, &options, nets.as_ref(), |t| {
+        bar.set_message(format!("{} #{}", t.task, t.trial));
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    let rows = summarise(&tasks, &trials, &args.methods);
+    let table = markdown(&rows, &args.methods);
+    println!("{table}");
+    if args.initial_weights {
+        println!("(networks with initial, untrained weights: timings only)");
+    }
+    if let Some(path) = &args.json {
+        let json = serde_json::json!({ "tables": rows, "trials": trials });
+        write_atomically(path, &serde_json::to_string_pretty(&json)?)?;
+    }
+    if let Some(path) = &args.markdown {
+        write_atomically(path, &table)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
