@@ -31,33 +31,44 @@ impl<T: OperatingScore + ?Sized> OperatingScore for Box<T> {
 }
 
 /// The rule-based judge of the authors' earlier method, on colour only: a frame is operating
-/// when it moved since the previous frame, or when it differs from the last still frame over
-/// more area than a brick covers (a hand or forearm in view).
+/// when it moved within the last tenth of a second, or when it differs from the last still frame
+/// over more area than a brick covers (a hand, a forearm or their shadow in view). A scene that
+/// has not moved for [`ChangeScore::settle`] frames is still whatever it differs by (so one
+/// large change cannot keep the judge from ever seeing a still scene again).
 #[derive(Clone, Debug)]
 pub struct ChangeScore {
     /// Pixels are averaged over blocks of this many pixels on a side first.
     pub factor: usize,
     /// A pixel changed when a channel differs by more than this (0–255).
     pub pixel_threshold: f32,
-    /// Moving: at least this fraction of pixels changed since the previous frame.
+    /// Moving: at least this fraction of pixels changed since [`ChangeScore::lag`] frames ago.
     pub motion_fraction: f32,
     /// Something large in view: at least this fraction differs from the last still frame.
     pub change_fraction: f32,
-    previous: Option<Small>,
+    /// Motion is measured against the frame this many frames back (a tenth of a second).
+    pub lag: usize,
+    /// Frames without motion after which the scene is still in any case (1.5 s).
+    pub settle: usize,
+    history: VecDeque<Small>,
     reference: Option<Small>,
+    quiet: usize,
 }
 
-impl Default for ChangeScore {
-    /// 4x4 blocks, 12 levels, 0.05 % moving (sensor noise moves none), 0.6 % changed (a 2x4
-    /// brick changes about 0.2 % of the default view, a hand or its shadow several per cent).
-    fn default() -> Self {
+impl ChangeScore {
+    /// The judge for a recording at `fps` frames per second: 4x4 blocks, 12 levels, 0.05 %
+    /// moving (sensor noise moves none), 1 % changed (a 2x4 brick changes about 0.2 % of the
+    /// default view, a hand or its shadow several per cent).
+    pub fn for_fps(fps: f64) -> ChangeScore {
         ChangeScore {
             factor: 4,
             pixel_threshold: 12.0,
             motion_fraction: 0.0005,
-            change_fraction: 0.006,
-            previous: None,
+            change_fraction: 0.01,
+            lag: (fps / 10.0).round().max(1.0) as usize,
+            settle: (fps * 1.5).round().max(1.0) as usize,
+            history: VecDeque::new(),
             reference: None,
+            quiet: 0,
         }
     }
 }
@@ -65,17 +76,21 @@ impl Default for ChangeScore {
 impl OperatingScore for ChangeScore {
     fn operating(&mut self, frame: &RgbdFrame) -> f32 {
         let small = Small::of(frame, self.factor);
-        let moving = self.previous.as_ref().is_some_and(|p| {
+        let moving = self.history.front().is_some_and(|p| {
             small.changed_fraction(p, self.pixel_threshold) >= self.motion_fraction
         });
+        self.quiet = if moving { 0 } else { self.quiet + 1 };
         let covered = self.reference.as_ref().is_some_and(|r| {
             small.changed_fraction(r, self.pixel_threshold) >= self.change_fraction
         });
-        let operating = moving || covered;
+        let operating = moving || (covered && self.quiet < self.settle);
         if !operating {
             self.reference = Some(small.clone());
         }
-        self.previous = Some(small);
+        self.history.push_back(small);
+        if self.history.len() > self.lag {
+            self.history.pop_front();
+        }
         if operating { 1.0 } else { 0.0 }
     }
 }
@@ -334,7 +349,7 @@ mod tests {
 
     #[test]
     fn the_change_judge_sees_a_hand_but_not_a_brick() {
-        let mut judge = ChangeScore::default();
+        let mut judge = ChangeScore::for_fps(10.0);
         let plate = RgbdFrame::new(160, 120);
         assert_eq!(judge.operating(&plate), 0.0);
         assert_eq!(judge.operating(&plate), 0.0);

@@ -262,7 +262,7 @@ impl Learner {
         Learner::new(
             info,
             options,
-            Box::new(ChangeScore::default()),
+            Box::new(ChangeScore::for_fps(info.fps)),
             Box::new(BaselineSteps),
         )
     }
@@ -406,15 +406,41 @@ impl Learner {
     }
 }
 
-/// Learns a recording on disk, reading one frame at a time; `progress` hears of every frame.
+/// Frames decoded ahead of the learner, in parallel.
+const READ_AHEAD: usize = 16;
+
+/// Learns a recording on disk; `progress` hears of every frame. Frames are decoded
+/// [`READ_AHEAD`] at a time on rayon's pool while the learner works through the previous ones,
+/// so memory stays bounded by two such chunks.
 pub fn learn_recording(
     recording: &Recording,
     mut learner: Learner,
-    mut progress: impl FnMut(usize),
+    mut progress: impl FnMut(usize) + Send,
 ) -> Result<Learned, LearnError> {
-    for (index, frame) in recording.frames().enumerate() {
-        learner.push(index, frame?)?;
-        progress(index);
+    use rayon::prelude::*;
+    let read = |start: usize| -> Vec<Result<RgbdFrame, twin::TwinError>> {
+        (start..(start + READ_AHEAD).min(recording.len()))
+            .into_par_iter()
+            .map(|i| recording.read_frame(i))
+            .collect()
+    };
+    let mut chunk = read(0);
+    let mut start = 0;
+    while !chunk.is_empty() {
+        let next = start + chunk.len();
+        let (ahead, done) = rayon::join(
+            || read(next),
+            || -> Result<(), LearnError> {
+                for (offset, frame) in chunk.into_iter().enumerate() {
+                    learner.push(start + offset, frame?)?;
+                    progress(start + offset);
+                }
+                Ok(())
+            },
+        );
+        done?;
+        chunk = ahead;
+        start = next;
     }
     learner.finish()
 }

@@ -1,7 +1,7 @@
 //! `salfd learn DIR -o PLAN.json`: learns the construction plan from a recording directory (the
 //! twin's demonstration layout, which a real recording also uses), streaming its frames.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
@@ -9,15 +9,27 @@ use indicatif::{ProgressBar, ProgressStyle};
 use learn::candidates::Networks;
 use learn::pipeline::{LearnOptions, Learner, learn_recording};
 use learn::{LearnError, Method};
-use lego::formats::{WriteOptions, write_path};
-use twin::Recording;
+use lego::Structure;
+use lego::formats::{Format, ReadOptions, WriteOptions, write_path};
+use twin::{DemoOptions, Demonstration, Recording};
 use vision::weights::WeightsSource;
+
+/// The plan `--demo` demonstrates when given none: the paper's temple (23 bricks).
+const DEFAULT_DEMO: &str = include_str!("../../../../examples/temple.json");
 
 /// Arguments of `salfd learn`.
 #[derive(clap::Args)]
 pub struct Args {
     /// The recording directory (color/, depth/, camera_intrinsic.json, recording.json).
-    dir: PathBuf,
+    #[arg(required_unless_present = "demo")]
+    dir: Option<PathBuf>,
+    /// Instead of a recording: let the twin demonstrate this plan (the embedded temple when no
+    /// file is given) in memory, learn it and compare the result with the plan.
+    #[arg(long, num_args = 0..=1, default_missing_value = "", conflicts_with = "dir")]
+    demo: Option<PathBuf>,
+    /// Seed of the `--demo` demonstration.
+    #[arg(long, default_value_t = 0, requires = "demo")]
+    seed: u64,
     /// Where to write the learned plan (task JSON).
     #[arg(short, long)]
     output: PathBuf,
@@ -54,28 +66,80 @@ pub fn load_networks(weights: Option<PathBuf>) -> Result<Networks> {
     )
 }
 
+/// The plan `--demo` names (or the embedded default).
+fn demo_plan(path: &Path) -> Result<Structure> {
+    if path.as_os_str().is_empty() {
+        return Ok(lego::formats::read_str(
+            DEFAULT_DEMO,
+            Format::TaskJson,
+            "examples/temple.json (embedded)",
+            &ReadOptions::default(),
+        )?);
+    }
+    lego::formats::read_path(path, &ReadOptions::default()).context("cannot read the --demo plan")
+}
+
+fn progress_bar(frames: usize, method: Method) -> ProgressBar {
+    let bar = ProgressBar::new(frames as u64).with_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({per_sec}, {eta})")
+            .expect("valid template"),
+    );
+    bar.set_message(format!("learning ({})", method.name()));
+    bar
+}
+
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let recording = Recording::open(&args.dir).context("cannot open the recording")?;
     let options = LearnOptions {
         delta_s: args.delta_s,
         ..LearnOptions::new(args.method)
     };
-    let learner = if args.method.uses_networks() {
-        Learner::for_method(&recording.info, options, &load_networks(args.weights)?)
-    } else {
-        Learner::baseline(&recording.info, options)
+    let nets = match args.method.uses_networks() {
+        true => Some(load_networks(args.weights.clone())?),
+        false => None,
     };
-    let bar = ProgressBar::new(recording.len() as u64).with_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({per_sec}, {eta})")
-            .expect("valid template"),
-    );
-    bar.set_message(format!("learning ({})", args.method.name()));
-    let learned = learner
-        .and_then(|l| learn_recording(&recording, l, |_| bar.inc(1)))
-        .with_context(|| format!("cannot learn {}", args.dir.display()));
-    bar.finish_and_clear();
-    let learned = learned?;
+    let make = |info: &twin::RecordingInfo| match &nets {
+        Some(nets) => Learner::for_method(info, options, nets),
+        None => Learner::baseline(info, options),
+    };
+    let (learned, truth) = if let Some(plan) = &args.demo {
+        let truth = demo_plan(plan)?;
+        let demo = Demonstration::new(
+            &truth,
+            DemoOptions {
+                seed: args.seed,
+                ..DemoOptions::new(truth.plate)
+            },
+        );
+        let info = twin::RecordingInfo::new(
+            *demo.calibration(),
+            demo.options().fps,
+            demo.len(),
+            truth.plate,
+        );
+        let bar = progress_bar(demo.len(), args.method);
+        let learned = make(&info).and_then(|mut learner| {
+            for frame in demo.frames() {
+                learner.push(frame.label.index, frame.rgbd)?;
+                bar.inc(1);
+            }
+            learner.finish()
+        });
+        bar.finish_and_clear();
+        (
+            learned.context("cannot learn the demonstration")?,
+            Some(truth),
+        )
+    } else {
+        let dir = args.dir.as_ref().expect("clap requires DIR without --demo");
+        let recording = Recording::open(dir).context("cannot open the recording")?;
+        let bar = progress_bar(recording.len(), args.method);
+        let learned = make(&recording.info)
+            .and_then(|l| learn_recording(&recording, l, |_| bar.inc(1)))
+            .with_context(|| format!("cannot learn {}", dir.display()));
+        bar.finish_and_clear();
+        (learned?, None)
+    };
     if let Some(dir) = &args.report {
         let page = learn::report::write(&learned, dir)
             .with_context(|| format!("cannot write the report to {}", dir.display()))?;
@@ -106,6 +170,26 @@ pub fn run(args: Args) -> Result<ExitCode> {
         learned.keyframes.len(),
         args.output.display()
     );
+    let mut differs = false;
+    if let Some(truth) = &truth {
+        print!(
+            "{}",
+            lego::formats::write_string(plan, Format::TaskJson, &WriteOptions::default())
+        );
+        let comparison = lego::compare::compare(plan, truth);
+        let loss = comparison.loss;
+        println!(
+            "compared with the demonstrated plan: {} of {} steps differ; L = {} (position {}, type {}, orientation {}), colour errors {}",
+            comparison.differences.len(),
+            plan.len().max(truth.len()),
+            loss.total(),
+            loss.position,
+            loss.kind,
+            loss.orientation,
+            loss.colour
+        );
+        differs = !comparison.identical();
+    }
     let report = lego::buildability::check(plan);
     if !report.is_buildable() {
         for finding in &report.findings {
@@ -113,5 +197,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         }
         return Ok(ExitCode::from(1));
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(if differs {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }

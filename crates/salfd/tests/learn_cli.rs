@@ -1,0 +1,133 @@
+//! `salfd learn` and `salfd eval` end to end on the twin's recordings.
+
+use std::path::Path;
+use std::process::Command;
+
+fn salfd(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_salfd"))
+        .args(args)
+        .output()
+        .expect("salfd runs")
+}
+
+fn text(out: &std::process::Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// A flat two-brick plan and its recording made by `salfd demo`.
+fn recording(dir: &Path) -> (String, String) {
+    let plan = dir.join("truth.json");
+    std::fs::write(
+        &plan,
+        r#"{"1": {"x": 20, "y": 20, "z": 1, "brick_id": 2, "ori": 0, "color": 4},
+            "2": {"x": 24, "y": 19, "z": 1, "brick_id": 12, "ori": 0, "color": 14}}"#,
+    )
+    .unwrap();
+    let rec = dir.join("rec");
+    let run = salfd(&[
+        "demo",
+        plan.to_str().unwrap(),
+        "-o",
+        rec.to_str().unwrap(),
+        "--seed",
+        "3",
+        "--pass-over",
+        "0",
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    (
+        plan.to_string_lossy().into_owned(),
+        rec.to_string_lossy().into_owned(),
+    )
+}
+
+#[test]
+fn the_baseline_learns_a_recording_and_its_plan_matches_the_truth() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (truth, rec) = recording(tmp.path());
+    let learned = tmp.path().join("learned.json");
+    let run = salfd(&[
+        "learn",
+        &rec,
+        "-o",
+        learned.to_str().unwrap(),
+        "--method",
+        "baseline",
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert!(text(&run).contains("learned 2 bricks"), "{}", text(&run));
+    let compare = salfd(&["compare", learned.to_str().unwrap(), &truth]);
+    assert!(compare.status.success(), "{}", text(&compare));
+
+    // A missing frame: refused with the file named, and no plan written.
+    std::fs::remove_file(Path::new(&rec).join("color/000007.png")).unwrap();
+    let again = tmp.path().join("again.json");
+    let run = salfd(&[
+        "learn",
+        &rec,
+        "-o",
+        again.to_str().unwrap(),
+        "--method",
+        "baseline",
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("frame 7 is missing"), "{}", text(&run));
+    assert!(!again.exists());
+}
+
+#[test]
+fn networks_without_weights_are_refused_with_advice() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let out = tmp.path().join("plan.json");
+    let empty = tmp.path().join("no-weights");
+    std::fs::create_dir(&empty).unwrap();
+    let run = salfd(&[
+        "learn",
+        &rec,
+        "-o",
+        out.to_str().unwrap(),
+        "--weights",
+        empty.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("--weights"), "{}", text(&run));
+    assert!(!out.exists());
+}
+
+#[test]
+fn eval_prints_and_writes_the_tables() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = tmp.path().join("pair.json");
+    std::fs::write(
+        &plan,
+        r#"{"1": {"x": 22, "y": 22, "z": 1, "brick_id": 5, "ori": 1, "color": 1}}"#,
+    )
+    .unwrap();
+    let md = tmp.path().join("tables.md");
+    let json = tmp.path().join("tables.json");
+    let run = salfd(&[
+        "eval",
+        "--tasks",
+        plan.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--methods",
+        "baseline",
+        "--markdown",
+        md.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let table = std::fs::read_to_string(&md).unwrap();
+    assert!(table.contains("| pair (1) | 2 |"), "{table}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(json["trials"].as_array().unwrap().len(), 2);
+    assert_ne!(json["trials"][0]["seed"], json["trials"][1]["seed"]);
+}
