@@ -38,6 +38,10 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Draw a structure as a PNG picture.
     Render(cmd::render::Args),
+    /// Learn the construction plan from a recording directory.
+    Learn(cmd::learn::Args),
+    /// Evaluate the methods on fresh demonstrations of every task (the paper's Tables I and II).
+    Eval(cmd::eval::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
     /// Make training data with the twin and train the networks from scratch.
@@ -66,6 +70,8 @@ fn main() -> ExitCode {
         Command::Robot(args) => cmd::robot::run(args),
         Command::Demo(args) => cmd::demo::run(args),
         Command::Render(args) => cmd::render::run(args),
+        Command::Learn(args) => cmd::learn::run(args),
+        Command::Eval(args) => cmd::eval::run(args),
         Command::Bench(args) => cmd::bench::run(args),
         Command::Train(args) => cmd::train::run(args),
     };

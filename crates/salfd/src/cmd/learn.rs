@@ -1,0 +1,205 @@
+//! `salfd learn DIR -o PLAN.json`: learns the construction plan from a recording directory (the
+//! twin's demonstration layout, which a real recording also uses), streaming its frames.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use learn::candidates::Networks;
+use learn::pipeline::{LearnOptions, Learner, learn_recording};
+use learn::{LearnError, Method};
+use lego::Structure;
+use lego::formats::{Format, ReadOptions, WriteOptions, write_path};
+use twin::{DemoOptions, Demonstration, Recording};
+use vision::weights::WeightsSource;
+
+/// The plan `--demo` demonstrates when given none: the paper's temple (23 bricks).
+const DEFAULT_DEMO: &str = include_str!("../../../../examples/temple.json");
+
+/// Arguments of `salfd learn`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The recording directory (color/, depth/, camera_intrinsic.json, recording.json).
+    #[arg(required_unless_present = "demo")]
+    dir: Option<PathBuf>,
+    /// Instead of a recording: let the twin demonstrate this plan (the embedded temple when no
+    /// file is given) in memory, learn it and compare the result with the plan.
+    #[arg(long, num_args = 0..=1, default_missing_value = "", conflicts_with = "dir")]
+    demo: Option<PathBuf>,
+    /// Seed of the `--demo` demonstration.
+    #[arg(long, default_value_t = 0, requires = "demo")]
+    seed: u64,
+    /// Where to write the learned plan (task JSON).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// The method: salfd (with simulation verification), lfd (without) or baseline (rule-based).
+    #[arg(long, default_value = "salfd", value_parser = parse_method)]
+    method: Method,
+    /// Verification accepts the first candidate whose similarity exceeds this.
+    #[arg(long, default_value_t = 0.5)]
+    delta_s: f32,
+    /// A directory of network weights (keyframe, extractor and verifier .safetensors) instead
+    /// of the embedded ones.
+    #[arg(long)]
+    weights: Option<PathBuf>,
+    /// Write an HTML report of the learning into this directory.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+/// Parses a `--method` value.
+pub fn parse_method(name: &str) -> Result<Method, String> {
+    Method::from_name(name).ok_or_else(|| {
+        format!(
+            "unknown method '{name}'; one of: {}",
+            Method::ALL.map(Method::name).join(", ")
+        )
+    })
+}
+
+/// The networks from `--weights DIR` or the embedded weights.
+pub fn load_networks(weights: Option<PathBuf>) -> Result<Networks> {
+    let source = weights.map_or(WeightsSource::Embedded, WeightsSource::Dir);
+    Networks::load(&source).context(
+        "cannot load the networks (give trained weights with --weights DIR, or use --method baseline)",
+    )
+}
+
+/// The plan `--demo` names (or the embedded default).
+fn demo_plan(path: &Path) -> Result<Structure> {
+    if path.as_os_str().is_empty() {
+        return Ok(lego::formats::read_str(
+            DEFAULT_DEMO,
+            Format::TaskJson,
+            "examples/temple.json (embedded)",
+            &ReadOptions::default(),
+        )?);
+    }
+    lego::formats::read_path(path, &ReadOptions::default()).context("cannot read the --demo plan")
+}
+
+fn progress_bar(frames: usize, method: Method) -> ProgressBar {
+    let bar = ProgressBar::new(frames as u64).with_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({per_sec}, {eta})")
+            .expect("valid template"),
+    );
+    bar.set_message(format!("learning ({})", method.name()));
+    bar
+}
+
+/// Runs `salfd learn`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let options = LearnOptions {
+        delta_s: args.delta_s,
+        ..LearnOptions::new(args.method)
+    };
+    let nets = match args.method.uses_networks() {
+        true => Some(load_networks(args.weights.clone())?),
+        false => None,
+    };
+    let make = |info: &twin::RecordingInfo| match &nets {
+        Some(nets) => Learner::for_method(info, options, nets),
+        None => Learner::baseline(info, options),
+    };
+    let (learned, truth) = if let Some(plan) = &args.demo {
+        let truth = demo_plan(plan)?;
+        let demo = Demonstration::new(
+            &truth,
+            DemoOptions {
+                seed: args.seed,
+                ..DemoOptions::new(truth.plate)
+            },
+        );
+        let info = twin::RecordingInfo::new(
+            *demo.calibration(),
+            demo.options().fps,
+            demo.len(),
+            truth.plate,
+        );
+        let bar = progress_bar(demo.len(), args.method);
+        let learned = make(&info).and_then(|mut learner| {
+            for frame in demo.frames() {
+                learner.push(frame.label.index, frame.rgbd)?;
+                bar.inc(1);
+            }
+            learner.finish()
+        });
+        bar.finish_and_clear();
+        (
+            learned.context("cannot learn the demonstration")?,
+            Some(truth),
+        )
+    } else {
+        let dir = args.dir.as_ref().expect("clap requires DIR without --demo");
+        let recording = Recording::open(dir).context("cannot open the recording")?;
+        let bar = progress_bar(recording.len(), args.method);
+        let learned = make(&recording.info)
+            .and_then(|l| learn_recording(&recording, l, |_| bar.inc(1)))
+            .with_context(|| format!("cannot learn {}", dir.display()));
+        bar.finish_and_clear();
+        (learned?, None)
+    };
+    if let Some(dir) = &args.report {
+        let page = learn::report::write(&learned, dir)
+            .with_context(|| format!("cannot write the report to {}", dir.display()))?;
+        println!("report: {}", page.display());
+    }
+    for step in learned.steps.iter().filter(|s| s.unsure) {
+        println!(
+            "unsure: {} (no candidate above delta_s = {}; best score {:.3})",
+            step.brick,
+            args.delta_s,
+            step.score.unwrap_or(0.0)
+        );
+    }
+    let plan = match learned.plan() {
+        Ok(plan) => plan,
+        Err(e @ LearnError::Unlearned(_)) => {
+            eprintln!("error: {e}; no plan written");
+            return Ok(ExitCode::from(1));
+        }
+        Err(e) => return Err(e.into()),
+    };
+    write_path(plan, &args.output, &WriteOptions::default())
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    println!(
+        "learned {} bricks from {} frames ({} keyframes) -> {}",
+        plan.len(),
+        learned.frames,
+        learned.keyframes.len(),
+        args.output.display()
+    );
+    let mut differs = false;
+    if let Some(truth) = &truth {
+        print!(
+            "{}",
+            lego::formats::write_string(plan, Format::TaskJson, &WriteOptions::default())
+        );
+        let comparison = lego::compare::compare(plan, truth);
+        let loss = comparison.loss;
+        println!(
+            "compared with the demonstrated plan: {} of {} steps differ; L = {} (position {}, type {}, orientation {}), colour errors {}",
+            comparison.differences.len(),
+            plan.len().max(truth.len()),
+            loss.total(),
+            loss.position,
+            loss.kind,
+            loss.orientation,
+            loss.colour
+        );
+        differs = !comparison.identical();
+    }
+    let report = lego::buildability::check(plan);
+    if !report.is_buildable() {
+        for finding in &report.findings {
+            eprintln!("not buildable: {finding}");
+        }
+        return Ok(ExitCode::from(1));
+    }
+    Ok(if differs {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
