@@ -288,16 +288,16 @@ mod tests {
     use super::*;
 
     /// Replays fixed probabilities.
-    struct Replay(std::vec::IntoIter<f32>);
+    struct Replay<I>(I);
 
-    impl OperatingScore for Replay {
+    impl<I: Iterator<Item = f32>> OperatingScore for Replay<I> {
         fn operating(&mut self, _: &RgbdFrame) -> f32 {
             self.0.next().expect("one probability per frame")
         }
     }
 
     fn streamed(filter: SlidingFilter, p: &[f32]) -> Vec<(usize, Range<usize>)> {
-        let mut stream = KeyframeStream::new(filter, Replay(p.to_vec().into_iter()));
+        let mut stream = KeyframeStream::new(filter, Replay(p.iter().copied()));
         let mut out = Vec::new();
         for _ in p {
             out.extend(stream.push(RgbdFrame::new(1, 1)).1);
@@ -338,7 +338,7 @@ mod tests {
     fn a_keyframe_comes_out_as_soon_as_its_stretch_has_ended() {
         let filter = SlidingFilter::default();
         let p: Vec<f32> = [0.1; 10].into_iter().chain([0.9; 10]).collect();
-        let mut stream = KeyframeStream::new(filter, Replay(p.clone().into_iter()));
+        let mut stream = KeyframeStream::new(filter, Replay(p.iter().copied()));
         let out: Vec<Option<usize>> = p
             .iter()
             .map(|_| stream.push(RgbdFrame::new(1, 1)).1.map(|k| k.frame))
