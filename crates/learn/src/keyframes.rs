@@ -107,30 +107,11 @@ impl NetScore {
     }
 }
 
-/// `frame` as the keyframe network's input: area-averaged to
-/// [`KEYFRAME_WIDTH`] x [`KEYFRAME_HEIGHT`], channels first, in [0, 1].
-pub fn keyframe_input(frame: &RgbdFrame) -> Vec<f32> {
-    let factor = (frame.width as usize / KEYFRAME_WIDTH).max(1);
-    let small = Small::of(frame, factor);
-    let mut out = vec![0.0; 3 * KEYFRAME_WIDTH * KEYFRAME_HEIGHT];
-    for y in 0..KEYFRAME_HEIGHT {
-        for x in 0..KEYFRAME_WIDTH {
-            let sx = (x * small.width / KEYFRAME_WIDTH).min(small.width.saturating_sub(1));
-            let sy = (y * small.height / KEYFRAME_HEIGHT).min(small.height.saturating_sub(1));
-            for c in 0..3 {
-                out[(c * KEYFRAME_HEIGHT + y) * KEYFRAME_WIDTH + x] =
-                    small.rgb[3 * (sy * small.width + sx) + c] / 255.0;
-            }
-        }
-    }
-    out
-}
-
 impl OperatingScore for NetScore {
     fn operating(&mut self, frame: &RgbdFrame) -> f32 {
         let input = Tensor::from_data(
             TensorData::new(
-                keyframe_input(frame),
+                vision::patch::keyframe_input(frame),
                 [1, 3, KEYFRAME_HEIGHT, KEYFRAME_WIDTH],
             ),
             &vision::device(),
