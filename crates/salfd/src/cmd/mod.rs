@@ -16,3 +16,4 @@ pub mod robot;
 pub mod stability;
 pub mod train;
 pub mod validate;
+mod wxh;

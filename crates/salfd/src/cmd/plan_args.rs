@@ -7,6 +7,8 @@ use clap::Args;
 use lego::Plate;
 use lego::formats::{self, Format, ReadOptions};
 
+use super::wxh::{WxhError, parse_wxh};
+
 /// Which plan to read and how.
 #[derive(Args, Clone, Debug)]
 pub struct PlanArgs {
@@ -48,12 +50,9 @@ pub fn parse_format(name: &str) -> Result<Format, String> {
 
 /// Parses a plate size such as `48x48`.
 pub fn parse_plate(text: &str) -> Result<Plate, String> {
-    let bad = || format!("'{text}' is not a plate size such as 48x48");
-    let (w, d) = text.split_once(['x', 'X']).ok_or_else(bad)?;
-    let width: u32 = w.trim().parse().map_err(|_| bad())?;
-    let depth: u32 = d.trim().parse().map_err(|_| bad())?;
-    if width == 0 || depth == 0 || width > 4096 || depth > 4096 {
-        return Err(format!("plate {text} must be 1 to 4096 studs each way"));
+    match parse_wxh(text, 1..=4096) {
+        Ok((width, depth)) => Ok(Plate { width, depth }),
+        Err(WxhError::Malformed) => Err(format!("'{text}' is not a plate size such as 48x48")),
+        Err(WxhError::OutOfRange) => Err(format!("plate {text} must be 1 to 4096 studs each way")),
     }
-    Ok(Plate { width, depth })
 }

@@ -12,6 +12,7 @@ use twin::render::Renderer;
 use twin::{Camera, GBuffer, RenderOptions, RgbdFrame, Scene};
 
 use super::plan_args::PlanArgs;
+use super::wxh::{WxhError, parse_wxh};
 
 /// Which camera draws the picture.
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -62,16 +63,10 @@ pub struct Args {
 
 /// Parses an image size such as `640x480`.
 pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("'{text}' is not an image size such as 640x480");
-    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
-    let w: u32 = w.trim().parse().map_err(|_| bad())?;
-    let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    if !(8..=8192).contains(&w) || !(8..=8192).contains(&h) {
-        return Err(format!(
-            "image size {text} must be 8 to 8192 pixels each way"
-        ));
-    }
-    Ok((w, h))
+    parse_wxh(text, 8..=8192).map_err(|e| match e {
+        WxhError::Malformed => format!("'{text}' is not an image size such as 640x480"),
+        WxhError::OutOfRange => format!("image size {text} must be 8 to 8192 pixels each way"),
+    })
 }
 
 /// Runs `salfd render`.
