@@ -9,10 +9,15 @@
 //!   bricks and passing over without placing), labelled operating when the hand is in its
 //!   approach/lower/press/retreat/pass-over phases.
 //! - [`pair_samples`]: for a step of a structure, the noisy keyframes before and after, cut into
-//!   patches around the detected change ([`crate::patch`]), labelled with the placed brick; and
-//!   for the verifier, the twin's clean rendering of the true brick (positive) and of a hard
-//!   negative (one stud off, one layer up, the other orientation, another type or another
-//!   colour) beside the observed patch.
+//!   patches around the detected change ([`crate::patch`]) through the calibration registered
+//!   against the twin on the empty plate (as the pipeline does), labelled with the placed brick;
+//!   and for the verifier, the twin's clean rendering of the true brick (positive) and of three
+//!   hard negatives beside the observed patch: one at a neighbouring position (a stud or two
+//!   off, or a layer off), one of another shape (the other orientation or another type) and one
+//!   of another colour.
+//!
+//! Samples are made in parallel, each from its own seed drawn from the configuration's seed and
+//! its index: the same seed gives the same data on any number of threads.
 
 use glam::DVec3;
 use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Plate, Structure};
@@ -24,7 +29,9 @@ use twin::{
     Camera, DemoOptions, Demonstration, RgbdFrame, Scene, SensorModel, SensorProfile, SimToReal,
 };
 
-use crate::patch::{self, PATCH_STUDS, PIXELS_PER_STUD, PlateView};
+use rayon::prelude::*;
+
+use crate::patch::{self, Crop, PATCH_STUDS, PIXELS_PER_STUD, PlateView};
 use crate::samples::{ExtractSample, KeyframeSample, VerifySample};
 
 /// What the generated data covers.
@@ -36,8 +43,12 @@ pub struct DataConfig {
     pub profile: SensorProfile,
     /// The plate.
     pub plate: Plate,
-    /// Side of the square region (studs, centred on the plate) random structures are built in.
+    /// Largest side of the square region (studs, near the plate's middle) a random structure
+    /// is built in; each structure draws its own side from [`DataConfig::min_region`] up to
+    /// this (small regions stack high, as the examples do).
     pub region: u32,
+    /// Smallest side of a structure's region.
+    pub min_region: u32,
     /// Most bricks in a random structure.
     pub max_bricks: usize,
     /// Width of the rendered frames (height is 3/4 of it).
@@ -45,15 +56,16 @@ pub struct DataConfig {
 }
 
 impl Default for DataConfig {
-    /// Seed 0, the default profile, the standard plate, structures of up to 12 bricks within
-    /// the middle 24x24 studs, frames 640x480 (the recording size).
+    /// Seed 0, the default profile, the standard plate, structures of up to 16 bricks within
+    /// 6x6 to 24x24 studs of the middle, frames 640x480 (the recording size).
     fn default() -> Self {
         DataConfig {
             seed: 0,
             profile: SensorProfile::default(),
             plate: Plate::STANDARD,
             region: 24,
-            max_bricks: 12,
+            min_region: 6,
+            max_bricks: 16,
             width: 640,
         }
     }
@@ -72,17 +84,21 @@ impl DataConfig {
         camera
     }
 
-    /// A random buildable structure of 1 to `max_bricks` bricks: each brick of a random kind,
-    /// colour and orientation at a random cell of the region, resting on the highest brick
-    /// under its footprint (or the plate).
+    /// A random buildable structure of 1 to `max_bricks` bricks: a region of random side
+    /// within the middle `region` studs, then each brick of a random kind, colour and
+    /// orientation at a random cell of it, resting on the highest brick under its footprint (or
+    /// the plate).
     pub fn structure(&self, rng: &mut ChaCha8Rng) -> Structure {
         let n = rng.random_range(1..=self.max_bricks.max(1));
-        let low = (self
+        let outer = (self
             .plate
             .width
             .min(self.plate.depth)
             .saturating_sub(self.region))
             / 2;
+        let side = rng.random_range(self.min_region.min(self.region)..=self.region);
+        let low = outer + rng.random_range(0..=self.region - side);
+        let region = side;
         let mut structure = Structure::new(self.plate, Vec::new());
         let mut occupancy = Occupancy::new(self.plate);
         while structure.len() < n {
@@ -94,8 +110,8 @@ impl DataConfig {
                 Orientation::AlongX
             };
             let mut brick = Brick::new(kind, colour, 0, 0, 1, ori);
-            let span_x = self.region.saturating_sub(brick.extent_x()).max(1);
-            let span_y = self.region.saturating_sub(brick.extent_y()).max(1);
+            let span_x = region.saturating_sub(brick.extent_x()).max(1);
+            let span_y = region.saturating_sub(brick.extent_y()).max(1);
             brick.x = low + rng.random_range(0..span_x);
             brick.y = low + rng.random_range(0..span_y);
             let top = (1..=structure.top_layer())
@@ -113,11 +129,19 @@ impl DataConfig {
     }
 }
 
-/// `count` keyframe samples from synthetic demonstrations, every `stride`-th frame of each.
+/// The generator of sample `index` of the stream `stream` drawn from `seed`.
+fn sample_rng(seed: u64, stream: u64, index: usize) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ stream);
+    rng.set_stream(index as u64);
+    rng
+}
+
+/// `count` keyframe samples from synthetic demonstrations, every `stride`-th frame of each
+/// (demonstrations rendered in parallel, taken in order).
 pub fn keyframe_samples(config: &DataConfig, count: usize, stride: usize) -> Vec<KeyframeSample> {
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let mut samples = Vec::with_capacity(count);
-    while samples.len() < count {
+    let stride = stride.max(1);
+    let demo = |index: usize| {
+        let mut rng = sample_rng(config.seed, 0x4B_E7F2, index);
         let structure = config.structure(&mut rng);
         let mut options = DemoOptions::new(config.plate);
         options.seed = rng.random();
@@ -125,18 +149,29 @@ pub fn keyframe_samples(config: &DataConfig, count: usize, stride: usize) -> Vec
         options.profile = config.profile.clone();
         options.behaviour.pass_over_probability = 0.3;
         let demo = Demonstration::new(&structure, options);
-        let offset = rng.random_range(0..stride.max(1));
-        for index in (offset..demo.len()).step_by(stride.max(1)) {
-            if samples.len() == count {
-                break;
-            }
-            let frame = demo.frame(index);
-            samples.push(KeyframeSample {
-                frame: patch::keyframe_input(&frame.rgbd),
-                operating: frame.label.phase != Phase::Still,
-            });
-        }
+        let offset = rng.random_range(0..stride);
+        let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
+        let serial = RenderOptions { parallel: false };
+        (offset..demo.len())
+            .step_by(stride)
+            .map(|i| {
+                let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
+                KeyframeSample {
+                    frame: patch::keyframe_input(&frame.rgbd),
+                    operating: frame.label.phase != Phase::Still,
+                }
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut samples = Vec::with_capacity(count);
+    let batch = rayon::current_num_threads().max(1);
+    let mut next = 0;
+    while samples.len() < count {
+        let made: Vec<Vec<KeyframeSample>> = (next..next + batch).into_par_iter().map(demo).collect();
+        next += batch;
+        samples.extend(made.into_iter().flatten());
     }
+    samples.truncate(count);
     samples
 }
 
@@ -145,30 +180,53 @@ pub fn keyframe_samples(config: &DataConfig, count: usize, stride: usize) -> Vec
 pub struct PairSamples {
     /// The extractor's sample.
     pub extract: ExtractSample,
-    /// The verifier's positive (the true brick) and hard negative.
-    pub verify: [VerifySample; 2],
+    /// The verifier's positive (the true brick) first, then its hard negatives.
+    pub verify: Vec<VerifySample>,
 }
 
-/// Renders `structure` as `real` records it: the real camera and light, then the sensor model.
+/// When a frame is recorded: its index in the recording (which draws its noise) and its time
+/// (which sets the exposure and white-balance drift).
+#[derive(Debug, Clone, Copy)]
+struct Moment {
+    index: u64,
+    time_s: f64,
+}
+
+impl Moment {
+    /// A moment anywhere in the first ten minutes of a 10 fps recording.
+    fn random(rng: &mut ChaCha8Rng) -> Moment {
+        let index = rng.random_range(0..6000u64);
+        Moment {
+            index,
+            time_s: index as f64 / 10.0,
+        }
+    }
+
+    /// The moment `seconds` later.
+    fn later(self, seconds: f64) -> Moment {
+        Moment {
+            index: self.index + (seconds * 10.0).round() as u64,
+            time_s: self.time_s + seconds,
+        }
+    }
+}
+
+/// Renders `structure` as `real` records it at `moment`: the real camera and light, then the
+/// sensor model.
 fn observe(
     structure: &Structure,
     real: &SimToReal,
     sensor: &SensorModel,
-    index: u64,
+    moment: Moment,
     renderer: &mut Renderer,
+    g: &mut GBuffer,
 ) -> RgbdFrame {
     let mut scene = Scene::of_structure(structure);
     scene.lighting = real.lighting;
-    let mut g = GBuffer::default();
-    renderer.render_into(&scene, &real.camera, &mut g, RenderOptions::default());
+    let serial = RenderOptions { parallel: false };
+    renderer.render_into(&scene, &real.camera, g, serial);
     let mut frame = RgbdFrame::default();
-    sensor.apply(
-        &g,
-        index,
-        index as f64,
-        &mut frame,
-        RenderOptions::default(),
-    );
+    sensor.apply(g, moment.index, moment.time_s, &mut frame, serial);
     frame
 }
 
@@ -178,38 +236,93 @@ pub fn render_twin(
     calibration: &Camera,
     renderer: &mut Renderer,
 ) -> RgbdFrame {
-    let scene = Scene::of_structure(structure);
-    let mut g = GBuffer::default();
     let mut frame = RgbdFrame::default();
     renderer.render_clean(
-        &scene,
+        &Scene::of_structure(structure),
         calibration,
-        &mut g,
+        &mut GBuffer::default(),
         &mut frame,
-        RenderOptions::default(),
+        RenderOptions { parallel: false },
     );
     frame
 }
 
-/// A hard negative for `truth` on top of `before`: one stud off, one layer up, the other
-/// orientation, another type or another colour (drawn in turn until one differs from the truth
-/// and stays on the plate).
-pub fn hard_negative(truth: &Brick, plate: Plate, rng: &mut ChaCha8Rng) -> Brick {
+/// The twin's patch of `structure` at `origin` through `calibration`: only the part of the
+/// image that sees the window is rendered.
+pub fn twin_patch(
+    structure: &Structure,
+    calibration: &Camera,
+    origin: [u32; 2],
+    renderer: &mut Renderer,
+) -> PlateView {
+    let [u0, v0, u1, v1] = patch::window(calibration, origin, PATCH_STUDS);
+    let crop = Camera {
+        intrinsics: calibration.intrinsics.cropped(
+            u0,
+            v0,
+            (u1 - u0).max(1),
+            (v1 - v0).max(1),
+        ),
+        pose: calibration.pose,
+    };
+    let frame = render_twin(structure, &crop, renderer);
+    PlateView::of_crop(
+        &frame,
+        Crop { offset: [u0, v0] },
+        calibration,
+        origin,
+        PATCH_STUDS,
+        PIXELS_PER_STUD,
+    )
+}
+
+/// What a hard negative changes about the true brick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Negative {
+    /// A stud or two off along x or y, or a layer up or down.
+    Position,
+    /// The other orientation or another type.
+    Shape,
+    /// Another colour.
+    Colour,
+}
+
+impl Negative {
+    /// Every kind, in the order [`pair_samples`] makes them.
+    pub const ALL: [Negative; 3] = [Negative::Position, Negative::Shape, Negative::Colour];
+}
+
+/// A hard negative of kind `negative` for `truth` (drawn until one differs from the truth and
+/// stays on the plate).
+pub fn hard_negative(
+    truth: &Brick,
+    negative: Negative,
+    plate: Plate,
+    rng: &mut ChaCha8Rng,
+) -> Brick {
     loop {
         let mut b = truth.clone();
-        match rng.random_range(0..5) {
-            0 => {
-                let d: i64 = if rng.random_bool(0.5) { 1 } else { -1 };
-                if rng.random_bool(0.5) {
-                    b.x = (i64::from(b.x) + d).max(0) as u32;
-                } else {
-                    b.y = (i64::from(b.y) + d).max(0) as u32;
+        match negative {
+            Negative::Position => {
+                let d: i64 = rng.random_range(1..=2) * if rng.random_bool(0.5) { 1 } else { -1 };
+                let shift = |v: u32, d: i64| (i64::from(v) + d).max(0) as u32;
+                match rng.random_range(0..5) {
+                    0 | 1 => b.x = shift(b.x, d),
+                    2 | 3 => b.y = shift(b.y, d),
+                    _ => b.z = shift(b.z, d.signum()).max(1),
                 }
             }
-            1 => b.z += 1,
-            2 => b.ori = b.ori.flipped(),
-            3 => b.kind = BrickKind::ALL[rng.random_range(0..BrickKind::ALL.len())],
-            _ => b.colour = Colour::ALL[rng.random_range(0..Colour::ALL.len())],
+            Negative::Shape => {
+                if !b.kind.is_square() && rng.random_bool(0.4) {
+                    b.ori = b.ori.flipped();
+                } else {
+                    b.kind = BrickKind::ALL[rng.random_range(0..BrickKind::ALL.len())];
+                    if b.kind.is_square() {
+                        b.ori = Orientation::AlongY;
+                    }
+                }
+            }
+            Negative::Colour => b.colour = Colour::ALL[rng.random_range(0..Colour::ALL.len())],
         }
         if !b.same_placement(truth) && plate.contains(&b) {
             return b;
@@ -217,65 +330,82 @@ pub fn hard_negative(truth: &Brick, plate: Plate, rng: &mut ChaCha8Rng) -> Brick
     }
 }
 
-/// `count` steps' samples for the extractor and the verifier. Steps whose change the detector
-/// misses (a dark brick that lost its depth returns, say) are skipped and counted in the
-/// second value.
-pub fn pair_samples(config: &DataConfig, count: usize) -> (Vec<PairSamples>, usize) {
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0xE7_7AC7);
-    let mut renderer = Renderer::new();
-    let mut twin_renderer = Renderer::new();
-    let mut samples = Vec::with_capacity(count);
-    let mut missed = 0;
-    while samples.len() < count {
-        let structure = config.structure(&mut rng);
-        let calibration = config.camera(&mut rng);
-        let seed: u64 = rng.random();
-        let real = SimToReal::sample(
-            &config.profile,
-            &calibration,
-            &twin::Lighting::nominal(),
-            seed,
-        );
-        let sensor = SensorModel::new(config.profile.clone(), seed);
-        let step = rng.random_range(0..structure.len());
-        let before_structure = structure.prefix(step);
-        let after_structure = structure.prefix(step + 1);
-        let before = observe(&before_structure, &real, &sensor, 0, &mut renderer);
-        let after = observe(&after_structure, &real, &sensor, 1, &mut renderer);
-        let Some(origin) = patch::change_origin(&before, &after, &calibration, config.plate) else {
-            missed += 1;
-            continue;
-        };
-        let view = |frame: &RgbdFrame| {
-            PlateView::of(frame, &calibration, origin, PATCH_STUDS, PIXELS_PER_STUD)
-        };
-        let (before_view, after_view) = (view(&before), view(&after));
-        let truth = &structure.bricks[step];
-        let extract = ExtractSample {
-            before: before_view.rgbd(),
-            after: after_view.rgbd(),
-            kind: BrickKind::ALL
-                .iter()
-                .position(|&k| k == truth.kind)
-                .expect("catalogue kind"),
-            ori: if truth.kind.is_square() {
-                0
-            } else {
-                usize::from(truth.ori.ori())
-            },
-            colour: truth.colour.index(),
-            position: [
-                truth.x as f32 - origin[0] as f32,
-                truth.y as f32 - origin[1] as f32,
-                truth.z as f32,
-            ],
-        };
-        let negative = hard_negative(truth, config.plate, &mut rng);
-        let verify = [truth.clone(), negative].map(|candidate| {
+/// The calibration refined against the twin on the empty plate, as the pipeline does at a
+/// recording's first keyframe.
+fn registered(
+    real: &SimToReal,
+    sensor: &SensorModel,
+    calibration: &Camera,
+    plate: Plate,
+    renderer: &mut Renderer,
+    g: &mut GBuffer,
+) -> Camera {
+    let empty = Structure::new(plate, Vec::new());
+    let observed = observe(&empty, real, sensor, Moment { index: 0, time_s: 0.0 }, renderer, g);
+    let twin = render_twin(&empty, calibration, renderer);
+    patch::register(&observed, &twin, calibration, plate).corrected(calibration)
+}
+
+/// One step's samples from the generator `rng`, or `None` when the change detector misses the
+/// step (a dark brick that lost its depth returns, say).
+fn pair_sample(
+    config: &DataConfig,
+    rng: &mut ChaCha8Rng,
+    renderer: &mut Renderer,
+    g: &mut GBuffer,
+) -> Option<PairSamples> {
+    let structure = config.structure(rng);
+    let calibration = config.camera(rng);
+    let seed: u64 = rng.random();
+    let real = SimToReal::sample(
+        &config.profile,
+        &calibration,
+        &twin::Lighting::nominal(),
+        seed,
+    );
+    let sensor = SensorModel::new(config.profile.clone(), seed);
+    let step = rng.random_range(0..structure.len());
+    let before_structure = structure.prefix(step);
+    let after_structure = structure.prefix(step + 1);
+    let camera = registered(&real, &sensor, &calibration, config.plate, renderer, g);
+    let first = Moment::random(rng).later(1.0);
+    let second = first.later(rng.random_range(3.0..15.0));
+    let before = observe(&before_structure, &real, &sensor, first, renderer, g);
+    let after = observe(&after_structure, &real, &sensor, second, renderer, g);
+    let origin = patch::change_origin(&before, &after, &camera, config.plate)?;
+    let view = |frame: &RgbdFrame| PlateView::of(frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+    let (before_view, after_view) = (view(&before), view(&after));
+    let truth = &structure.bricks[step];
+    let extract = ExtractSample {
+        before: before_view.rgbd(),
+        after: after_view.rgbd(),
+        kind: BrickKind::ALL
+            .iter()
+            .position(|&k| k == truth.kind)
+            .expect("catalogue kind"),
+        ori: if truth.kind.is_square() {
+            0
+        } else {
+            usize::from(truth.ori.ori())
+        },
+        colour: truth.colour.index(),
+        position: [
+            truth.x as f32 - origin[0] as f32,
+            truth.y as f32 - origin[1] as f32,
+            truth.z as f32,
+        ],
+    };
+    let candidates = std::iter::once(truth.clone()).chain(
+        Negative::ALL
+            .iter()
+            .map(|&negative| hard_negative(truth, negative, config.plate, rng)),
+    );
+    let verify = candidates
+        .map(|candidate| {
             let matches = candidate.same_placement(truth);
             let mut end_state = before_structure.clone();
             end_state.bricks.push(candidate);
-            let twin_view = view(&render_twin(&end_state, &calibration, &mut twin_renderer));
+            let twin_view = twin_patch(&end_state, &calibration, origin, renderer);
             VerifySample {
                 observed_colour: after_view.colour.clone(),
                 observed_depth: after_view.height.clone(),
@@ -283,10 +413,32 @@ pub fn pair_samples(config: &DataConfig, count: usize) -> (Vec<PairSamples>, usi
                 twin_depth: twin_view.height,
                 matches,
             }
-        });
-        samples.push(PairSamples { extract, verify });
-    }
-    (samples, missed)
+        })
+        .collect();
+    Some(PairSamples { extract, verify })
+}
+
+/// `count` steps' samples for the extractor and the verifier, made in parallel. Steps whose
+/// change the detector misses are replaced by the next draw and counted in the second value.
+pub fn pair_samples(config: &DataConfig, count: usize) -> (Vec<PairSamples>, usize) {
+    let made: Vec<(PairSamples, usize)> = (0..count)
+        .into_par_iter()
+        .map_init(
+            || (Renderer::new(), GBuffer::default()),
+            |(renderer, g), index| {
+                let mut missed = 0;
+                loop {
+                    let mut rng = sample_rng(config.seed, 0xE7_7AC7 + missed as u64, index);
+                    if let Some(sample) = pair_sample(config, &mut rng, renderer, g) {
+                        return (sample, missed);
+                    }
+                    missed += 1;
+                }
+            },
+        )
+        .collect();
+    let missed = made.iter().map(|(_, m)| m).sum();
+    (made.into_iter().map(|(s, _)| s).collect(), missed)
 }
 
 #[cfg(test)]
@@ -337,13 +489,16 @@ mod tests {
                 "{:?} {kind:?}",
                 pair.extract.position
             );
-            assert!(pair.verify[0].matches && !pair.verify[1].matches);
-            let (positive, negative) = (&pair.verify[0], &pair.verify[1]);
-            assert!(
-                positive.twin_depth != negative.twin_depth
-                    || positive.twin_colour != negative.twin_colour,
-                "the negative renders like the truth"
-            );
+            assert_eq!(pair.verify.len(), 1 + Negative::ALL.len());
+            assert!(pair.verify[0].matches && pair.verify[1..].iter().all(|v| !v.matches));
+            let positive = &pair.verify[0];
+            for negative in &pair.verify[1..] {
+                assert!(
+                    positive.twin_depth != negative.twin_depth
+                        || positive.twin_colour != negative.twin_colour,
+                    "a negative renders like the truth"
+                );
+            }
         }
         assert_eq!(
             pair_samples(&small(), 3).0,
@@ -367,10 +522,12 @@ mod tests {
     fn hard_negatives_differ_from_the_truth() {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let truth = Brick::new(BrickKind::B2x2, Colour::Red, 0, 0, 1, Orientation::AlongY);
-        for _ in 0..100 {
-            let negative = hard_negative(&truth, Plate::STANDARD, &mut rng);
-            assert!(!negative.same_placement(&truth));
-            assert!(Plate::STANDARD.contains(&negative));
+        for kind in Negative::ALL {
+            for _ in 0..50 {
+                let negative = hard_negative(&truth, kind, Plate::STANDARD, &mut rng);
+                assert!(!negative.same_placement(&truth));
+                assert!(Plate::STANDARD.contains(&negative));
+            }
         }
     }
 }

@@ -11,7 +11,9 @@
 //! red, green, blue in [0, 1] and the height above the plate in layers (see
 //! [`crate::patch`] for how a frame becomes a patch). μx and μy are in studs from the patch's
 //! origin cell, μz is the layer (1-based), so that the network never has to learn where on the
-//! 48x48 plate the patch was cut.
+//! 48x48 plate the patch was cut. The after tower also reads the change, after minus before
+//! (8 channels): the brick is what changed, and a convolution finds its footprint in the
+//! difference directly.
 
 use burn::config::Config;
 use burn::module::Module;
@@ -19,7 +21,7 @@ use burn::tensor::activation::softmax;
 use burn::tensor::{Device, Tensor};
 use lego::{BrickKind, Colour};
 
-use crate::patch::{PATCH_SIZE, RGBD_CHANNELS};
+use crate::patch::{PATCH_SIZE, PATCH_STUDS, RGBD_CHANNELS};
 use crate::tower::{ConvTower, ConvTowerConfig, Mlp, MlpConfig};
 
 #[cfg(doc)]
@@ -30,6 +32,11 @@ const TYPES: usize = BrickKind::ALL.len();
 const ORIENTATIONS: usize = 2;
 const COLOURS: usize = Colour::ALL.len();
 const POSITION: usize = 3;
+/// What the position head adds to its raw output: a brick near the middle of the patch (the
+/// patch is centred on the change) on the first layer. The head then learns offsets of a few
+/// studs instead of values near 8, so that the position loss starts small and does not swamp
+/// the classification heads early in training.
+const POSITION_PRIOR: [f32; 3] = [PATCH_STUDS as f32 / 2.0 - 1.0, PATCH_STUDS as f32 / 2.0 - 1.0, 1.0];
 
 /// Configuration of an [`Extractor`].
 #[derive(Config, Debug)]
@@ -67,12 +74,13 @@ impl ExtractorConfig {
     /// A network with freshly initialised weights.
     pub fn init(&self, device: &Device) -> Extractor {
         let tower = ConvTowerConfig::new(RGBD_CHANNELS, self.channels);
+        let with_change = ConvTowerConfig::new(2 * RGBD_CHANNELS, self.channels);
         let features = 2 * tower.features(PATCH_SIZE, PATCH_SIZE);
         let outputs = TYPES + ORIENTATIONS + COLOURS + POSITION;
         let [a, b, c] = self.hidden;
         Extractor {
             before: tower.init(device),
-            after: tower.init(device),
+            after: with_change.init(device),
             head: MlpConfig::new(vec![features, a, b, c, outputs]).init(device),
         }
     }
@@ -81,8 +89,12 @@ impl ExtractorConfig {
 impl Extractor {
     /// Keyframe patches before and after a step, each `[n, 4, PATCH_SIZE, PATCH_SIZE]`.
     pub fn forward(&self, before: Tensor<4>, after: Tensor<4>) -> Extraction {
+        let change = after.clone() - before.clone();
         let features = Tensor::cat(
-            vec![self.before.forward(before), self.after.forward(after)],
+            vec![
+                self.before.forward(before),
+                self.after.forward(Tensor::cat(vec![after, change], 1)),
+            ],
             1,
         );
         let out = self.head.forward(features);
@@ -92,11 +104,14 @@ impl Extractor {
             start += width;
             part
         };
+        let (kind, ori, colour) = (take(TYPES), take(ORIENTATIONS), take(COLOURS));
+        let position = take(POSITION);
+        let prior = Tensor::<1>::from_floats(POSITION_PRIOR, &position.device()).unsqueeze_dim(0);
         Extraction {
-            kind: take(TYPES),
-            ori: take(ORIENTATIONS),
-            colour: take(COLOURS),
-            position: take(POSITION),
+            kind,
+            ori,
+            colour,
+            position: position + prior,
         }
     }
 }

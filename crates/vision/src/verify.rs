@@ -7,7 +7,11 @@
 //!
 //! # Input
 //! Four patches of [`PATCH_SIZE`] x [`PATCH_SIZE`] pixels cut around the same plate cell (see
-//! [`crate::patch`]): colours in [0, 1], depths as height above the plate in layers.
+//! [`crate::patch`]): colours in [0, 1], depths as height above the plate in layers. The twin's
+//! towers also see the residual, observed minus twin, beside their own image (6 channels for
+//! colour, 2 for depth): the question is whether two aligned pictures agree everywhere, and the
+//! residual puts each pixel's answer where a convolution reads it instead of leaving the
+//! comparison to the fully connected layers across flattened features.
 
 use burn::config::Config;
 use burn::module::Module;
@@ -56,13 +60,15 @@ impl VerifierConfig {
     pub fn init(&self, device: &Device) -> Verifier {
         let colour = ConvTowerConfig::new(3, self.channels);
         let depth = ConvTowerConfig::new(1, self.channels);
+        let twin_colour = ConvTowerConfig::new(6, self.channels);
+        let twin_depth = ConvTowerConfig::new(2, self.channels);
         let features = 4 * colour.features(PATCH_SIZE, PATCH_SIZE);
         let [a, b] = self.hidden;
         Verifier {
             observed_colour: colour.init(device),
             observed_depth: depth.init(device),
-            twin_colour: colour.init(device),
-            twin_depth: depth.init(device),
+            twin_colour: twin_colour.init(device),
+            twin_depth: twin_depth.init(device),
             head: MlpConfig::new(vec![features, a, b, 1]).init(device),
         }
     }
@@ -71,12 +77,17 @@ impl VerifierConfig {
 impl Verifier {
     /// The similarity logits `[n]` (positive: the candidate matches the observation).
     pub fn forward(&self, input: VerifierInput) -> Tensor<1> {
+        let with_residual = |twin: Tensor<4>, observed: Tensor<4>| {
+            Tensor::cat(vec![twin.clone(), observed - twin], 1)
+        };
+        let twin_colour = with_residual(input.twin_colour, input.observed_colour.clone());
+        let twin_depth = with_residual(input.twin_depth, input.observed_depth.clone());
         let features = Tensor::cat(
             vec![
                 self.observed_colour.forward(input.observed_colour),
                 self.observed_depth.forward(input.observed_depth),
-                self.twin_colour.forward(input.twin_colour),
-                self.twin_depth.forward(input.twin_depth),
+                self.twin_colour.forward(twin_colour),
+                self.twin_depth.forward(twin_depth),
             ],
             1,
         );

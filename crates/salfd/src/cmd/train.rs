@@ -35,14 +35,16 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Training samples per network (a fifth as many more are made for validation); by default
-    /// 4000 frames for the keyframe network and 1500 steps for the extractor and the verifier.
+    /// 4000 frames for the keyframe network and 5000 steps for the extractor and the verifier
+    /// (the verifier sees each step's truth and three hard negatives).
     #[arg(long)]
     samples: Option<usize>,
-    /// Passes over the training set.
-    #[arg(long, default_value_t = 10)]
-    epochs: usize,
+    /// Passes over the training set; by default 6 for the keyframe network, 16 for the
+    /// extractor and 5 for the verifier.
+    #[arg(long)]
+    epochs: Option<usize>,
     /// Adam's learning rate.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 2e-3)]
     learning_rate: f64,
     /// Samples per optimiser step.
     #[arg(long, default_value_t = 32)]
@@ -54,12 +56,13 @@ pub struct Args {
 
 /// Runs `salfd train`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let config = TrainConfig {
-        epochs: args.epochs,
+    let config = |default_epochs: usize| TrainConfig {
+        epochs: args.epochs.unwrap_or(default_epochs),
         batch_size: args.batch_size,
         learning_rate: args.learning_rate,
         seed: args.seed,
     };
+    let start = Instant::now();
     let data = |offset: u64| DataConfig {
         seed: args.seed.wrapping_mul(0x9E37_79B9).wrapping_add(offset),
         ..DataConfig::default()
@@ -78,13 +81,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
             &objective,
             &train_set,
             &valid_set,
-            config,
+            config(6),
             Network::Keyframe,
             &args.output,
         )?;
     }
     if matches!(args.network, Which::Extract | Which::Verify | Which::All) {
-        let n = args.samples.unwrap_or(1500);
+        let n = args.samples.unwrap_or(5000);
         let ((train_pairs, missed), (valid_pairs, _)) = made("keyframe pairs", || {
             (
                 dataset::pair_samples(&data(3), n),
@@ -101,7 +104,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 &objective,
                 &split(&train_pairs),
                 &split(&valid_pairs),
-                config,
+                config(16),
                 Network::Extractor,
                 &args.output,
             )?;
@@ -118,12 +121,16 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 &objective,
                 &split(&train_pairs),
                 &split(&valid_pairs),
-                config,
+                config(5),
                 Network::Verifier,
                 &args.output,
             )?;
         }
     }
+    println!(
+        "data and training took {:.1} min in all",
+        start.elapsed().as_secs_f64() / 60.0
+    );
     Ok(ExitCode::SUCCESS)
 }
 

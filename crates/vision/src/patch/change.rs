@@ -1,0 +1,147 @@
+//! Where the brick went: the patch origin around what changed between two keyframes.
+
+use lego::Plate;
+use twin::{Camera, RgbdFrame};
+
+use super::{PATCH_STUDS, PlateView};
+
+/// Pixels per stud of the whole-plate views [`change_origin`] compares.
+const CHANGE_PIXELS_PER_STUD: usize = 2;
+
+/// The origin of the patch around what changed between two keyframes, or `None` when nothing
+/// did.
+///
+/// Both keyframes are rectified over the whole plate at 2 pixels per stud and averaged per stud
+/// cell; a cell changed when its mean height moved by more than half a layer or its mean colour
+/// by more than 0.3 (summed over the channels). Noise leaves scattered changed cells; the brick
+/// is the largest 8-connected group of them, and the patch is centred on that group's centroid
+/// and kept on the plate.
+pub fn change_origin(
+    before: &RgbdFrame,
+    after: &RgbdFrame,
+    camera: &Camera,
+    plate: Plate,
+) -> Option<[u32; 2]> {
+    let studs = plate.width.max(plate.depth) as usize;
+    let cells = |frame: &RgbdFrame| {
+        PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD).cell_means()
+    };
+    let (a, b) = (cells(before), cells(after));
+    let changed: Vec<bool> = a
+        .iter()
+        .zip(&b)
+        .map(|(a, b)| {
+            let colour: f32 = (0..3).map(|c| (a[c] - b[c]).abs()).sum();
+            (a[3] - b[3]).abs() > 0.5 || colour > 0.3
+        })
+        .collect();
+    let group = largest_group(&changed, studs);
+    if group.is_empty() {
+        return None;
+    }
+    let centroid = |axis: &dyn Fn(usize) -> usize| {
+        group.iter().map(|&i| axis(i) as f64 + 0.5).sum::<f64>() / group.len() as f64
+    };
+    let (cx, cy) = (centroid(&|i| i % studs), centroid(&|i| i / studs));
+    let half = PATCH_STUDS as f64 / 2.0;
+    let clamp = |centre: f64, size: u32| {
+        let last = f64::from(size.saturating_sub(PATCH_STUDS as u32));
+        (centre - half).round().clamp(0.0, last) as u32
+    };
+    Some([clamp(cx, plate.width), clamp(cy, plate.depth)])
+}
+
+/// The cells of the largest 8-connected group of `set` cells in a `side` x `side` grid.
+fn largest_group(set: &[bool], side: usize) -> Vec<usize> {
+    let mut seen = vec![false; set.len()];
+    let mut best = Vec::new();
+    for start in 0..set.len() {
+        if !set[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut group = vec![start];
+        let mut next = 0;
+        while next < group.len() {
+            let (x, y) = ((group[next] % side) as i64, (group[next] / side) as i64);
+            next += 1;
+            for (dx, dy) in [
+                (-1, -1),
+                (0, -1),
+                (1, -1),
+                (-1, 0),
+                (1, 0),
+                (-1, 1),
+                (0, 1),
+                (1, 1),
+            ] {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= side as i64 || ny >= side as i64 {
+                    continue;
+                }
+                let j = ny as usize * side + nx as usize;
+                if set[j] && !seen[j] {
+                    seen[j] = true;
+                    group.push(j);
+                }
+            }
+        }
+        if group.len() > best.len() {
+            best = group;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lego::{Brick, BrickKind, Colour, Orientation, Structure};
+    use twin::Scene;
+    use twin::render::{GBuffer, RenderOptions, Renderer};
+
+    fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
+        let mut frame = RgbdFrame::default();
+        Renderer::new().render_clean(
+            &Scene::of_structure(structure),
+            camera,
+            &mut GBuffer::default(),
+            &mut frame,
+            RenderOptions::default(),
+        );
+        frame
+    }
+
+    #[test]
+    fn the_change_between_keyframes_centres_the_patch_on_the_new_brick() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let first = Brick::new(
+            BrickKind::B2x4,
+            Colour::Blue,
+            10,
+            10,
+            1,
+            Orientation::AlongY,
+        );
+        let second = Brick::new(
+            BrickKind::B1x4,
+            Colour::Yellow,
+            30,
+            25,
+            1,
+            Orientation::AlongX,
+        );
+        let before = Structure::new(plate, vec![first.clone()]);
+        let after = Structure::new(plate, vec![first, second]);
+        let (b, a) = (clean(&before, &camera), clean(&after, &camera));
+        // The 1x4 covers x 30..34, y 25..26: centre (32, 25.5), patch origin 8 studs less (give
+        // or take a stud: cells the brick hides from the camera change too).
+        let origin = change_origin(&b, &a, &camera, plate).expect("a change");
+        assert!(
+            origin[0].abs_diff(24) <= 1 && origin[1].abs_diff(18) <= 1,
+            "{origin:?}"
+        );
+        assert_eq!(change_origin(&b, &b, &camera, plate), None);
+    }
+}

@@ -1,0 +1,348 @@
+//! Rectified top-down views of the plate: every depth pixel unprojected with the calibrated
+//! camera into the plate frame and dropped into the grid cell under it; a cell holds the mean
+//! height and colour of the points in it (a mean, not the highest point: with 1.5 mm of depth
+//! noise the highest of a few points is a stud top in one frame and the plate between studs
+//! in the next, and its colour flickers with it).
+
+use glam::DVec3;
+use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
+use twin::{Camera, RgbdFrame};
+
+/// The tallest structure a view is cut for, in layers: bounds the image rectangle that can see
+/// a window of the plate.
+const MAX_LAYERS: f64 = 24.0;
+
+/// A rectified top-down view of a square window of the plate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlateView {
+    /// The plate cell at the window's minimum corner.
+    pub origin: [u32; 2],
+    /// Studs along each side.
+    pub studs: usize,
+    /// Pixels per stud.
+    pub pixels_per_stud: usize,
+    /// `[3, n, n]` colour in [0, 1], `n = studs · pixels_per_stud`, row y, column x.
+    pub colour: Vec<f32>,
+    /// `[n, n]` height above the plate in layers.
+    pub height: Vec<f32>,
+}
+
+/// Where a frame's pixels sit in the camera's image: a frame may be a crop of it (the twin
+/// renders only the part of the image a window needs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Crop {
+    /// The image pixel of the frame's first pixel.
+    pub offset: [u32; 2],
+}
+
+impl PlateView {
+    /// Pixels along each side.
+    pub fn size(&self) -> usize {
+        self.studs * self.pixels_per_stud
+    }
+
+    /// The view of the window at `origin` (`studs` on a side) in `frame`, seen by `camera`.
+    pub fn of(
+        frame: &RgbdFrame,
+        camera: &Camera,
+        origin: [u32; 2],
+        studs: usize,
+        pixels_per_stud: usize,
+    ) -> PlateView {
+        PlateView::of_crop(frame, Crop::default(), camera, origin, studs, pixels_per_stud)
+    }
+
+    /// [`PlateView::of`] for a frame that is the part of `camera`'s image at `crop`.
+    pub fn of_crop(
+        frame: &RgbdFrame,
+        crop: Crop,
+        camera: &Camera,
+        origin: [u32; 2],
+        studs: usize,
+        pixels_per_stud: usize,
+    ) -> PlateView {
+        let grid = Grid {
+            min: [f64::from(origin[0]), f64::from(origin[1])],
+            side: studs * pixels_per_stud,
+            pixels_per_stud,
+        };
+        let (colour, height) = grid.splat(frame, crop, camera);
+        PlateView {
+            origin,
+            studs,
+            pixels_per_stud,
+            colour,
+            height,
+        }
+    }
+
+    /// The mean red, green, blue and height of every stud cell, row by row.
+    pub(crate) fn cell_means(&self) -> Vec<[f32; 4]> {
+        let (n, k) = (self.size(), self.pixels_per_stud);
+        let mut means = vec![[0.0; 4]; self.studs * self.studs];
+        for y in 0..n {
+            for x in 0..n {
+                let (i, cell) = (y * n + x, (y / k) * self.studs + x / k);
+                let mean = &mut means[cell];
+                for (c, value) in mean.iter_mut().take(3).enumerate() {
+                    *value += self.colour[c * n * n + i];
+                }
+                mean[3] += self.height[i];
+            }
+        }
+        let per_cell = (k * k) as f32;
+        for mean in &mut means {
+            mean.iter_mut().for_each(|v| *v /= per_cell);
+        }
+        means
+    }
+
+    /// The view as an RGB-D patch `[4, n, n]`.
+    pub fn rgbd(&self) -> Vec<f32> {
+        let mut out = self.colour.clone();
+        out.extend_from_slice(&self.height);
+        out
+    }
+}
+
+/// A square grid laid on the plate: `side` pixels from the plate point `min` (studs, may be
+/// negative: off the plate), `pixels_per_stud` to a stud.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Grid {
+    pub min: [f64; 2],
+    pub side: usize,
+    pub pixels_per_stud: usize,
+}
+
+impl Grid {
+    /// The colour `[3, n, n]` and height `[n, n]` (layers) of what `camera` sees in the grid's
+    /// cells: each depth pixel is unprojected and dropped into the cell under it, and a cell
+    /// holds the mean of its points; cells no pixel fell in take a neighbour's value.
+    pub fn splat(&self, frame: &RgbdFrame, crop: Crop, camera: &Camera) -> (Vec<f32>, Vec<f32>) {
+        let n = self.side;
+        let scale = self.pixels_per_stud as f64 / STUD_PITCH;
+        let (gx0, gy0) = (
+            self.min[0] * self.pixels_per_stud as f64,
+            self.min[1] * self.pixels_per_stud as f64,
+        );
+        let mut height = vec![0.0f32; n * n];
+        let mut colour = vec![0.0f32; 3 * n * n];
+        let mut count = vec![0u32; n * n];
+        let [u0, v0, u1, v1] = self.window(camera);
+        let local = |image: u32, offset: u32, size: u32| image.saturating_sub(offset).min(size);
+        let (u0, u1) = (
+            local(u0, crop.offset[0], frame.width),
+            local(u1, crop.offset[0], frame.width),
+        );
+        let (v0, v1) = (
+            local(v0, crop.offset[1], frame.height),
+            local(v1, crop.offset[1], frame.height),
+        );
+        for v in v0..v1 {
+            for u in u0..u1 {
+                let depth = frame.depth_m(u, v);
+                if depth <= 0.0 {
+                    continue;
+                }
+                let p = camera.unproject(
+                    f64::from(u + crop.offset[0]),
+                    f64::from(v + crop.offset[1]),
+                    depth,
+                );
+                let (gx, gy) = ((p.x * scale - gx0).floor(), (p.y * scale - gy0).floor());
+                if gx < 0.0 || gy < 0.0 || gx >= n as f64 || gy >= n as f64 {
+                    continue;
+                }
+                let i = gy as usize * n + gx as usize;
+                height[i] += (p.z / BRICK_HEIGHT) as f32;
+                count[i] += 1;
+                let rgb = frame.colour_at(u, v);
+                for c in 0..3 {
+                    colour[c * n * n + i] += f32::from(rgb[c]) / 255.0;
+                }
+            }
+        }
+        for (i, &k) in count.iter().enumerate() {
+            if k == 0 {
+                height[i] = f32::NEG_INFINITY;
+            } else {
+                let scale = 1.0 / k as f32;
+                height[i] *= scale;
+                for c in 0..3 {
+                    colour[c * n * n + i] *= scale;
+                }
+            }
+        }
+        fill_holes(&mut height, &mut colour, n);
+        (colour, height)
+    }
+
+    /// The rectangle of `camera`'s image (min u, min v, max u, max v, clamped to the image)
+    /// that can see the grid, up to [`MAX_LAYERS`] high.
+    pub fn window(&self, camera: &Camera) -> [u32; 4] {
+        let side = self.side as f64 / self.pixels_per_stud as f64 * STUD_PITCH;
+        let (x0, y0) = (self.min[0] * STUD_PITCH, self.min[1] * STUD_PITCH);
+        let mut b = [f64::MAX, f64::MAX, f64::MIN, f64::MIN];
+        for dx in [0.0, side] {
+            for dy in [0.0, side] {
+                for z in [-BRICK_HEIGHT, MAX_LAYERS * BRICK_HEIGHT] {
+                    if let Some((u, v, _)) = camera.project(DVec3::new(x0 + dx, y0 + dy, z)) {
+                        b = [b[0].min(u), b[1].min(v), b[2].max(u), b[3].max(v)];
+                    }
+                }
+            }
+        }
+        let k = camera.intrinsics;
+        let clamp = |v: f64, size: u32| v.clamp(0.0, f64::from(size)) as u32;
+        [
+            clamp(b[0].floor() - 1.0, k.width),
+            clamp(b[1].floor() - 1.0, k.height),
+            clamp(b[2].ceil() + 2.0, k.width),
+            clamp(b[3].ceil() + 2.0, k.height),
+        ]
+    }
+}
+
+/// The rectangle of `camera`'s image (min u, min v, max u, max v) that can see the plate window
+/// at `origin`, `studs` on a side: the part a renderer must draw for that window's view.
+pub fn window(camera: &Camera, origin: [u32; 2], studs: usize) -> [u32; 4] {
+    Grid {
+        min: [f64::from(origin[0]), f64::from(origin[1])],
+        side: studs,
+        pixels_per_stud: 1,
+    }
+    .window(camera)
+}
+
+/// Gives every cell no point fell in the value of a filled neighbour (growing the filled region
+/// a ring at a time); cells still empty at the end read height 0 and black.
+fn fill_holes(height: &mut [f32], colour: &mut [f32], n: usize) {
+    for _ in 0..4 {
+        let empty: Vec<usize> = (0..n * n)
+            .filter(|&i| height[i] == f32::NEG_INFINITY)
+            .collect();
+        if empty.is_empty() {
+            return;
+        }
+        let mut changed = false;
+        for i in empty {
+            let (x, y) = (i % n, i / n);
+            let neighbour = [
+                (0, -1),
+                (-1, 0),
+                (1, 0),
+                (0, 1),
+                (-1, -1),
+                (1, -1),
+                (-1, 1),
+                (1, 1),
+            ]
+            .iter()
+            .filter_map(|&(dx, dy)| {
+                let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                (nx >= 0 && ny >= 0 && nx < n as i64 && ny < n as i64)
+                    .then(|| ny as usize * n + nx as usize)
+            })
+            .filter(|&j| height[j] > f32::NEG_INFINITY)
+            .max_by(|&a, &b| height[a].total_cmp(&height[b]));
+            if let Some(j) = neighbour {
+                height[i] = height[j];
+                for c in 0..3 {
+                    colour[c * n * n + i] = colour[c * n * n + j];
+                }
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    for h in height.iter_mut().filter(|h| **h == f32::NEG_INFINITY) {
+        *h = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::patch::{PATCH_STUDS, PIXELS_PER_STUD};
+    use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+    use twin::Scene;
+    use twin::render::{GBuffer, RenderOptions, Renderer};
+
+    fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
+        let mut frame = RgbdFrame::default();
+        Renderer::new().render_clean(
+            &Scene::of_structure(structure),
+            camera,
+            &mut GBuffer::default(),
+            &mut frame,
+            RenderOptions::default(),
+        );
+        frame
+    }
+
+    #[test]
+    fn a_rectified_view_shows_a_brick_on_its_cells_one_layer_high() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let brick = Brick::new(BrickKind::B2x4, Colour::Red, 20, 22, 1, Orientation::AlongX);
+        let frame = clean(&Structure::new(plate, vec![brick]), &camera);
+        let view = PlateView::of(&frame, &camera, [16, 16], PATCH_STUDS, PIXELS_PER_STUD);
+        let n = view.size();
+        let at = |x: f64, y: f64| {
+            let (px, py) = (
+                (x - 16.0) * PIXELS_PER_STUD as f64,
+                (y - 16.0) * PIXELS_PER_STUD as f64,
+            );
+            py as usize * n + px as usize
+        };
+        // The middle of the brick's top (cells 20..24 x 22..24) and a plate cell well away.
+        let top = at(22.0, 23.0);
+        let plate_cell = at(28.0, 28.0);
+        assert!(
+            (view.height[top] - 1.0).abs() < 0.35,
+            "brick top height {}",
+            view.height[top]
+        );
+        assert!(
+            view.height[plate_cell].abs() < 0.35,
+            "plate height {}",
+            view.height[plate_cell]
+        );
+        let red = view.colour[top];
+        let green = view.colour[n * n + top];
+        assert!(red > 2.0 * green, "brick colour r {red} g {green}");
+    }
+
+    #[test]
+    fn a_view_of_a_crop_equals_the_view_of_the_whole_image() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let brick = Brick::new(BrickKind::B2x2, Colour::Blue, 30, 12, 1, Orientation::AlongY);
+        let structure = Structure::new(plate, vec![brick]);
+        let origin = [24, 6];
+        let whole = PlateView::of(
+            &clean(&structure, &camera),
+            &camera,
+            origin,
+            PATCH_STUDS,
+            PIXELS_PER_STUD,
+        );
+        let [u0, v0, u1, v1] = window(&camera, origin, PATCH_STUDS);
+        assert!(u1 - u0 < camera.intrinsics.width && v1 - v0 < camera.intrinsics.height);
+        let crop = Camera {
+            intrinsics: camera.intrinsics.cropped(u0, v0, u1 - u0, v1 - v0),
+            pose: camera.pose,
+        };
+        let part = PlateView::of_crop(
+            &clean(&structure, &crop),
+            Crop { offset: [u0, v0] },
+            &camera,
+            origin,
+            PATCH_STUDS,
+            PIXELS_PER_STUD,
+        );
+        assert_eq!(part, whole);
+    }
+}
