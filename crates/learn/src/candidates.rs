@@ -3,21 +3,18 @@
 //! in simulation ([`crate::verify`]).
 
 use burn::tensor::{Tensor, TensorData};
-use glam::DVec3;
-use lego::Brick;
-use twin::RecordingInfo;
+use lego::{Brick, BrickKind, Structure};
+use twin::{Camera, RecordingInfo, Renderer};
 use vision::extract::ExtractorConfig;
 use vision::keyframe::KeyframeNetConfig;
-use vision::patch::{PATCH_SIZE, RGBD_CHANNELS};
+use vision::patch::{PATCH_SIZE, PATCH_STUDS, PIXELS_PER_STUD, PlateView, RGBD_CHANNELS};
 use vision::ranking::{Candidate, RankingConfig};
 use vision::verify::VerifierConfig;
 use vision::weights::{Network, WeightsSource};
-use vision::{Extractor, KeyframeNet, Verifier};
+use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
 use crate::error::LearnError;
 use crate::keyframes::Keyframe;
-use crate::observe::on_plane;
-use crate::patch::{Patch, origin_around};
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
 use crate::verify::TwinVerifier;
 
@@ -62,32 +59,31 @@ impl Networks {
     }
 }
 
-/// Where on the plate a change happened: the mean of its pixels lifted with their depth (or,
-/// without depth returns, projected onto the plate).
-fn change_centre(context: &StepContext, after: &Keyframe) -> DVec3 {
-    let camera = &context.info.camera;
-    let mut sum = DVec3::ZERO;
-    let mut n = 0.0;
-    for &(u, v) in &context.change.pixels {
-        let d = after.rgbd.depth_m(u as u32, v as u32);
-        if d > 0.0 {
-            sum += camera.unproject(u, v, d);
-            n += 1.0;
-        }
-    }
-    if n > 0.0 {
-        return sum / n;
-    }
-    let (u, v) = context.change.centre();
-    on_plane(camera, u, v, 0.0).unwrap_or(DVec3::ZERO)
-}
+/// Which candidates a step considers, in the ranking's order: only those that can be placed
+/// (neither collide, float nor go under a brick: skipped before counting, so that a wrong layer
+/// guess cannot crowd out every feasible one), of the extractor's [`SHAPES`] most likely shapes
+/// (type and orientation) and [`COLOURS`] most likely colours, at most [`POSITIONS`] positions of
+/// each shape and colour. A confident head otherwise fills the whole list with positions of its
+/// one guess, and when that guess is wrong the truth is never verified.
+const SHAPES: usize = 3;
+/// See [`SHAPES`].
+const COLOURS: usize = 3;
+/// See [`SHAPES`].
+const POSITIONS: usize = 6;
+/// Candidates that could not be placed kept for the report, at most.
+const SKIPPED_KEPT: usize = 20;
 
 /// The networks' steps: extraction and ranking, then the top valid candidate (LfD) or the first
 /// verified one (SaLfD).
+///
+/// Observed keyframes are rectified through the calibration refined against the twin at the
+/// first keyframe ([`vision::patch::register`]: the plate is empty then, or as the plan so far
+/// has it), as the networks' training data is.
 pub struct NetworkSteps {
     nets: Networks,
     ranking: RankingConfig,
     verifier: Option<TwinVerifier>,
+    observing: Camera,
 }
 
 impl NetworkSteps {
@@ -97,64 +93,133 @@ impl NetworkSteps {
             (method == Method::Salfd).then(|| TwinVerifier::new(nets.verifier.clone(), info));
         NetworkSteps {
             nets,
-            ranking: RankingConfig::default(),
+            ranking: RankingConfig {
+                radius_z: 2,
+                top_k: usize::MAX,
+                ..RankingConfig::default()
+            },
             verifier,
+            observing: info.camera,
         }
     }
 
-    fn ranked(&self, before: &Patch, after: &Patch, context: &StepContext) -> Vec<Candidate> {
+    fn ranked(
+        &self,
+        before: &PlateView,
+        after: &PlateView,
+        plate: lego::Plate,
+    ) -> (HeadOutputs, Vec<Candidate>) {
         let device = vision::device();
         let shape = [1, RGBD_CHANNELS, PATCH_SIZE, PATCH_SIZE];
-        let tensor =
-            |p: &Patch| Tensor::from_data(TensorData::new(p.values.clone(), shape), &device);
+        let tensor = |v: &PlateView| Tensor::from_data(TensorData::new(v.rgbd(), shape), &device);
         let heads = self
             .nets
             .extractor
             .forward(tensor(before), tensor(after))
-            .into_outputs();
-        self.ranking
-            .rank(&heads[0], after.origin, context.info.plate)
+            .into_outputs()
+            .remove(0);
+        let ranked = self.ranking.rank(&heads, after.origin, plate);
+        (heads, ranked)
     }
 }
 
-/// Why a candidate cannot be placed on the plan so far, if it cannot.
+/// The `n` most likely shapes (type index and task JSON `ori`) and colours (palette index) of
+/// `heads`.
+fn likely(heads: &HeadOutputs, n: usize) -> (Vec<(usize, u8)>, Vec<usize>) {
+    let mut shapes: Vec<((usize, u8), f32)> = Vec::new();
+    for (k, &kind) in BrickKind::ALL.iter().enumerate() {
+        if kind.is_square() {
+            shapes.push(((k, 0), heads.kind[k]));
+        } else {
+            shapes.push(((k, 0), heads.kind[k] * heads.ori[0]));
+            shapes.push(((k, 1), heads.kind[k] * heads.ori[1]));
+        }
+    }
+    shapes.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut colours: Vec<usize> = (0..heads.colour.len()).collect();
+    colours.sort_by(|&a, &b| heads.colour[b].total_cmp(&heads.colour[a]));
+    (
+        shapes.into_iter().take(n).map(|(s, _)| s).collect(),
+        colours.into_iter().take(n).collect(),
+    )
+}
+
+/// Why a candidate cannot be placed on the plan so far, if it cannot: it would collide, float,
+/// or go under a brick already above its footprint (it could not be pressed down).
 fn placement_problem(brick: &Brick, context: &StepContext) -> Option<&'static str> {
+    let top = context.plan.top_layer();
     if !context.occupancy.collisions(brick).is_empty() {
         Some("collides")
     } else if brick.z > 1 && !context.occupancy.is_supported(brick) {
         Some("floats")
+    } else if (brick.z + 1..=top).any(|z| !context.occupancy.in_footprint(brick, z).is_empty()) {
+        Some("under a brick")
     } else {
         None
     }
 }
 
 impl StepExtractor for NetworkSteps {
+    fn first_keyframe(&mut self, keyframe: &Keyframe, info: &RecordingInfo, plan: &Structure) {
+        let twin = vision::dataset::render_twin(plan, &info.camera, &mut Renderer::new());
+        self.observing = vision::patch::register(&keyframe.rgbd, &twin, &info.camera, info.plate)
+            .corrected(&info.camera);
+    }
+
     fn extract(
         &mut self,
         before: &Keyframe,
         after: &Keyframe,
         context: &StepContext,
     ) -> StepFinding {
-        let camera = &context.info.camera;
-        let origin = origin_around(change_centre(context, after), context.info.plate);
-        let patch_before = Patch::cut(&before.rgbd, [0, 0], camera, origin);
-        let patch_after = Patch::cut(&after.rgbd, [0, 0], camera, origin);
-        let mut candidates: Vec<CandidateRecord> = self
-            .ranked(&patch_before, &patch_after, context)
-            .into_iter()
-            .map(|c| CandidateRecord {
-                skipped: placement_problem(&c.brick, context),
+        let plate = context.info.plate;
+        let Some(origin) =
+            vision::patch::change_origin(&before.rgbd, &after.rgbd, &self.observing, plate)
+        else {
+            return StepFinding::none(
+                "the keyframes differ, but no stud cell on the plate changed by half a layer or a \
+                 colour",
+            );
+        };
+        let view = |frame| PlateView::of(frame, &self.observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
+        let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
+        let (shapes, colours) = (likely(&heads, SHAPES).0, likely(&heads, COLOURS).1);
+        let mut per_look = std::collections::HashMap::new();
+        let mut candidates = Vec::new();
+        let mut skipped_kept = 0;
+        for c in ranked {
+            let b = &c.brick;
+            let shape = (BrickKind::ALL.iter().position(|&k| k == b.kind).unwrap_or(0), b.ori.ori());
+            let shape = if b.kind.is_square() { (shape.0, 0) } else { shape };
+            if !shapes.contains(&shape) || !colours.contains(&b.colour.index()) {
+                continue;
+            }
+            let seen = per_look.entry((shape, b.colour.index())).or_insert(0usize);
+            if *seen == POSITIONS {
+                continue;
+            }
+            let skipped = placement_problem(b, context);
+            if skipped.is_none() {
+                *seen += 1;
+            } else if skipped_kept == SKIPPED_KEPT {
+                continue;
+            } else {
+                skipped_kept += 1;
+            }
+            candidates.push(CandidateRecord {
+                skipped,
                 brick: c.brick,
                 confidence: c.confidence,
                 score: None,
-            })
-            .collect();
+            });
+        }
         let Some(verifier) = &mut self.verifier else {
             let brick = candidates
                 .iter()
                 .find(|c| c.skipped.is_none())
                 .map(|c| c.brick.clone())
-                .ok_or_else(|| "every candidate collides or floats".to_string());
+                .ok_or_else(|| "every candidate collides, floats or goes under a brick".to_string());
             return StepFinding {
                 brick,
                 candidates,
@@ -182,7 +247,7 @@ impl StepExtractor for NetworkSteps {
         let unsure = accepted.is_none();
         let Some((chosen, score)) = accepted.or(best) else {
             return StepFinding {
-                brick: Err("every candidate collides or floats".into()),
+                brick: Err("every candidate collides, floats or goes under a brick".into()),
                 candidates,
                 score: None,
                 unsure: true,

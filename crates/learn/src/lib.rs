@@ -13,7 +13,6 @@ pub mod error;
 pub mod eval;
 pub mod keyframes;
 pub mod observe;
-pub mod patch;
 pub mod pipeline;
 pub mod report;
 pub mod verify;

@@ -171,8 +171,25 @@ pub struct StepFinding {
     pub twin_view: Option<Small>,
 }
 
+impl StepFinding {
+    /// A finding of no brick, for `reason`.
+    pub fn none(reason: &str) -> StepFinding {
+        StepFinding {
+            brick: Err(reason.to_string()),
+            candidates: Vec::new(),
+            score: None,
+            unsure: true,
+            twin_view: None,
+        }
+    }
+}
+
 /// Something that reads the brick placed between two keyframes.
 pub trait StepExtractor {
+    /// Sees the recording's first keyframe, showing `plan` (before any step is read).
+    fn first_keyframe(&mut self, _keyframe: &Keyframe, _info: &RecordingInfo, _plan: &Structure) {
+    }
+
     /// The brick placed between `before` and `after`.
     fn extract(
         &mut self,
@@ -320,6 +337,10 @@ impl Learner {
             confidence: keyframe.confidence,
             thumbnail: Small::of(&keyframe.rgbd, THUMBNAIL_FACTOR),
         });
+        if self.previous.is_none() {
+            self.steps_from
+                .first_keyframe(&keyframe, &self.info, &self.plan);
+        }
         let Some(before) = self.previous.replace(keyframe) else {
             return;
         };

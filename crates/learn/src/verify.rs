@@ -1,23 +1,21 @@
 //! Stage 3: simulation verification. The twin renders the plan verified so far with a candidate
 //! added, from the recording's calibration, under nominal light and without sensor noise; the
-//! verifier network scores that render against the observed keyframe, patch against patch.
+//! verifier network scores that render against the observed keyframe, patch against patch (the
+//! patches vision's networks are trained on: [`vision::patch`], [`vision::dataset::twin_patch`]).
 
 use burn::tensor::{Tensor, TensorData};
 use lego::{Brick, Structure};
 use twin::{Camera, GBuffer, RecordingInfo, RenderOptions, Renderer, RgbdFrame, Scene};
-use vision::patch::PATCH_SIZE;
+use vision::patch::{PATCH_SIZE, PlateView};
 use vision::{Verifier, VerifierInput};
 
 use crate::observe::Small;
-use crate::patch::{Patch, window};
 
 /// The twin and the verifier network, ready to score candidates.
 pub struct TwinVerifier {
     net: Verifier,
     camera: Camera,
     renderer: Renderer,
-    g: GBuffer,
-    frame: RgbdFrame,
 }
 
 impl TwinVerifier {
@@ -27,43 +25,15 @@ impl TwinVerifier {
             net,
             camera: info.camera,
             renderer: Renderer::new(),
-            g: GBuffer::default(),
-            frame: RgbdFrame::default(),
         }
     }
 
-    /// Renders `structure` through `camera` into the verifier's frame, noise-free.
-    fn render(&mut self, structure: &Structure, camera: &Camera) {
-        let scene = Scene::of_structure(structure);
-        self.renderer.render_clean(
-            &scene,
-            camera,
-            &mut self.g,
-            &mut self.frame,
-            RenderOptions::default(),
-        );
-    }
-
-    /// The twin's patch of `plan` with `candidate` added, at `origin`: only the part of the image
-    /// that sees the patch is rendered.
-    pub fn twin_patch(&mut self, plan: &Structure, candidate: &Brick, origin: [u32; 2]) -> Patch {
+    /// The similarity s in [0, 1] of `plan` with `candidate` added to the `observed` view.
+    pub fn score(&mut self, plan: &Structure, candidate: &Brick, observed: &PlateView) -> f32 {
         let mut structure = plan.clone();
         structure.bricks.push(candidate.clone());
-        let [u0, v0, u1, v1] = window(&self.camera, origin);
-        let crop = Camera {
-            intrinsics: self
-                .camera
-                .intrinsics
-                .cropped(u0, v0, (u1 - u0).max(1), (v1 - v0).max(1)),
-            pose: self.camera.pose,
-        };
-        self.render(&structure, &crop);
-        Patch::cut(&self.frame, [u0, v0], &self.camera, origin)
-    }
-
-    /// The similarity s in [0, 1] of `plan` with `candidate` added to the `observed` patch.
-    pub fn score(&mut self, plan: &Structure, candidate: &Brick, observed: &Patch) -> f32 {
-        let twin = self.twin_patch(plan, candidate, observed.origin);
+        let twin =
+            vision::dataset::twin_patch(&structure, &self.camera, observed.origin, &mut self.renderer);
         let device = vision::device();
         let tensor = |values: &[f32], channels: usize| {
             Tensor::from_data(
@@ -72,10 +42,10 @@ impl TwinVerifier {
             )
         };
         let input = VerifierInput {
-            observed_colour: tensor(observed.colour(), 3),
-            observed_depth: tensor(observed.height(), 1),
-            twin_colour: tensor(twin.colour(), 3),
-            twin_depth: tensor(twin.height(), 1),
+            observed_colour: tensor(&observed.colour, 3),
+            observed_depth: tensor(&observed.height, 1),
+            twin_colour: tensor(&twin.colour, 3),
+            twin_depth: tensor(&twin.height, 1),
         };
         let s: Vec<f32> = self
             .net
@@ -95,7 +65,14 @@ impl TwinVerifier {
             intrinsics: k.scaled(k.width / 8, k.height / 8),
             pose: self.camera.pose,
         };
-        self.render(&structure, &small);
-        Small::of(&self.frame, 1)
+        let mut frame = RgbdFrame::default();
+        self.renderer.render_clean(
+            &Scene::of_structure(&structure),
+            &small,
+            &mut GBuffer::default(),
+            &mut frame,
+            RenderOptions::default(),
+        );
+        Small::of(&frame, 1)
     }
 }

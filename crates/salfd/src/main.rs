@@ -46,6 +46,8 @@ enum Command {
     Bench(cmd::bench::Args),
     /// Make training data with the twin and train the networks from scratch.
     Train(cmd::train::Args),
+    /// Measure the networks on the model card's held-out set.
+    Card(cmd::card::Args),
 }
 
 /// Lets a closed pipe (`salfd info plan.json | head`) end the process quietly, as it does for
@@ -74,6 +76,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => cmd::eval::run(args),
         Command::Bench(args) => cmd::bench::run(args),
         Command::Train(args) => cmd::train::run(args),
+        Command::Card(args) => cmd::card::run(args),
     };
     result.unwrap_or_else(|err| {
         eprintln!("error: {err:#}");

@@ -38,7 +38,9 @@ pub struct BrickBench {
     pub candidates: usize,
     /// Mean extraction time per brick (network and candidate ranking).
     pub extract: Duration,
-    /// Mean verification time per brick.
+    /// Mean time per brick for the twin to render every candidate's patch.
+    pub render: Duration,
+    /// Mean verification time per brick (the network, the renders not included).
     pub verify: Duration,
 }
 
@@ -69,10 +71,19 @@ pub fn keyframe(frames: usize, batch: usize) -> KeyframeBench {
     }
 }
 
-/// Extracts `bricks` bricks one at a time, ranks their candidates and verifies the best
-/// `candidates` of each in one batch (one warm-up brick first, untimed). The twin's rendering of
-/// the candidates is not included.
+/// Extracts `bricks` bricks one at a time, ranks their candidates, has the twin render the best
+/// `candidates` of each on a twelve-brick structure and verifies them in one batch (one warm-up
+/// brick first, untimed).
 pub fn brick(bricks: usize, candidates: usize) -> BrickBench {
+    use rand::SeedableRng;
+    let data = crate::dataset::DataConfig {
+        max_bricks: 12,
+        ..Default::default()
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut structure = data.structure(&mut rng);
+    let calibration = twin::Camera::default_for(data.plate);
+    let mut renderer = twin::Renderer::new();
     let device = crate::device();
     let (extractor, verifier) = crate::seeded(0, &device, |d| {
         (
@@ -89,18 +100,25 @@ pub fn brick(bricks: usize, candidates: usize) -> BrickBench {
         twin_colour: constant(COLOUR_SHAPE, k, &device),
         twin_depth: constant(DEPTH_SHAPE, k, &device),
     };
-    let (mut extract, mut verify) = (Duration::ZERO, Duration::ZERO);
+    let (mut extract, mut render, mut verify) = (Duration::ZERO, Duration::ZERO, Duration::ZERO);
     for i in 0..=bricks {
         let start = Instant::now();
         let heads = extractor.forward(pair.clone(), pair.clone()).into_outputs();
         let ranked = ranking.rank(&heads[0], [16, 16], lego::Plate::STANDARD);
-        std::hint::black_box(ranked);
-        let middle = Instant::now();
+        let extracted = Instant::now();
+        for candidate in ranked.iter().take(k) {
+            structure.bricks.push(candidate.brick.clone());
+            let view = crate::dataset::twin_patch(&structure, &calibration, [16, 16], &mut renderer);
+            std::hint::black_box(view);
+            structure.bricks.pop();
+        }
+        let rendered = Instant::now();
         let s = verifier.similarity(input.clone()).into_data();
         std::hint::black_box(s);
         if i > 0 {
-            extract += middle - start;
-            verify += middle.elapsed();
+            extract += extracted - start;
+            render += rendered - extracted;
+            verify += rendered.elapsed();
         }
     }
     let n = bricks.max(1) as u32;
@@ -108,6 +126,7 @@ pub fn brick(bricks: usize, candidates: usize) -> BrickBench {
         bricks,
         candidates: k,
         extract: extract / n,
+        render: render / n,
         verify: verify / n,
     }
 }

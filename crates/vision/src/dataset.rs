@@ -56,16 +56,16 @@ pub struct DataConfig {
 }
 
 impl Default for DataConfig {
-    /// Seed 0, the default profile, the standard plate, structures of up to 16 bricks within
-    /// 6x6 to 24x24 studs of the middle, frames 640x480 (the recording size).
+    /// Seed 0, the default profile, the standard plate, structures of up to 20 bricks within
+    /// 4x4 to 24x24 studs of the middle, frames 640x480 (the recording size).
     fn default() -> Self {
         DataConfig {
             seed: 0,
             profile: SensorProfile::default(),
             plate: Plate::STANDARD,
             region: 24,
-            min_region: 6,
-            max_bricks: 16,
+            min_region: 4,
+            max_bricks: 20,
             width: 640,
         }
     }
@@ -86,8 +86,8 @@ impl DataConfig {
 
     /// A random buildable structure of 1 to `max_bricks` bricks: a region of random side
     /// within the middle `region` studs, then each brick of a random kind, colour and
-    /// orientation at a random cell of it, resting on the highest brick under its footprint (or
-    /// the plate).
+    /// orientation at a random cell of it or (six times in ten) beside or across the last brick,
+    /// resting on the highest brick under its footprint (or the plate).
     pub fn structure(&self, rng: &mut ChaCha8Rng) -> Structure {
         let n = rng.random_range(1..=self.max_bricks.max(1));
         let outer = (self
@@ -114,12 +114,33 @@ impl DataConfig {
             let span_y = region.saturating_sub(brick.extent_y()).max(1);
             brick.x = low + rng.random_range(0..span_x);
             brick.y = low + rng.random_range(0..span_y);
+            if let Some(last) = structure.bricks.last().filter(|_| rng.random_bool(0.6)) {
+                // As people build: beside the last brick (touching it) or across its top.
+                let (x, y) = (i64::from(last.x), i64::from(last.y));
+                let (w, d) = (i64::from(last.extent_x()), i64::from(last.extent_y()));
+                let (bw, bd) = (i64::from(brick.extent_x()), i64::from(brick.extent_y()));
+                let slide = |span: i64, own: i64, rng: &mut ChaCha8Rng| {
+                    rng.random_range(-(own - 1)..=span - 1)
+                };
+                let (nx, ny) = match rng.random_range(0..5) {
+                    0 => (x + w, y + slide(d, bd, rng)),
+                    1 => (x - bw, y + slide(d, bd, rng)),
+                    2 => (x + slide(w, bw, rng), y + d),
+                    3 => (x + slide(w, bw, rng), y - bd),
+                    _ => (x + slide(w, bw, rng), y + slide(d, bd, rng)),
+                };
+                brick.x = nx.max(0) as u32;
+                brick.y = ny.max(0) as u32;
+            }
             let top = (1..=structure.top_layer())
                 .rev()
                 .find(|&z| !occupancy.in_footprint(&brick, z).is_empty())
                 .unwrap_or(0);
             brick.z = top + 1;
-            if !self.plate.contains(&brick) {
+            let inside = |start: u32, extent: u32| {
+                start >= outer && start + extent <= outer + self.region
+            };
+            if !inside(brick.x, brick.extent_x()) || !inside(brick.y, brick.extent_y()) {
                 continue;
             }
             occupancy.fill(structure.len(), &brick);

@@ -14,6 +14,7 @@
 pub mod bench;
 pub mod dataset;
 pub mod extract;
+pub mod heldout;
 pub mod keyframe;
 pub mod metrics;
 pub mod patch;

@@ -4,6 +4,10 @@
 //! [`VerifyObjective`] are the three networks'. The same seed, data and configuration give the
 //! same weights: the seed initialises burn's generator (weight initialisation) and a ChaCha8
 //! generator that shuffles the training set every epoch.
+//!
+//! The learning rate follows a cosine from its initial value down to a twentieth of it at the
+//! last epoch, and the network returned is the one after the epoch with the lowest validation
+//! loss (the last epoch's is not always the best: the validation loss of a small set moves).
 
 use burn::module::Module;
 use burn::nn::loss::CrossEntropyLossConfig;
@@ -92,7 +96,8 @@ pub enum Progress {
 }
 
 /// Trains a fresh network for `objective` on `train_set`, validating on `valid_set` after each
-/// epoch; returns the network (for inference, without autodiff) and the epoch reports.
+/// epoch; returns the network after the epoch of lowest validation loss (for inference, without
+/// autodiff) and the epoch reports.
 pub fn train<O: Objective>(
     objective: &O,
     train_set: &[O::Sample],
@@ -109,7 +114,11 @@ pub fn train<O: Objective>(
     let batch_size = config.batch_size.max(1);
     let total = order.len().div_ceil(batch_size);
     let mut reports = Vec::with_capacity(config.epochs);
+    let mut best: Option<(f32, O::Model)> = None;
     for epoch in 1..=config.epochs {
+        let progress_through = (epoch - 1) as f64 / config.epochs.max(2).saturating_sub(1) as f64;
+        let learning_rate = config.learning_rate
+            * (0.05 + 0.95 * 0.5 * (1.0 + (std::f64::consts::PI * progress_through).cos()));
         order.shuffle(&mut rng);
         let mut loss_sum = 0.0;
         for (done, indices) in order.chunks(batch_size).enumerate() {
@@ -117,7 +126,7 @@ pub fn train<O: Objective>(
             let loss = objective.loss(&model, &batch, &device);
             loss_sum += loss.clone().into_scalar::<f32>();
             let grads = GradientsParams::from_grads(loss.backward(), &model);
-            model = optimiser.step(config.learning_rate, model, grads);
+            model = optimiser.step(learning_rate, model, grads);
             progress(Progress::Batch {
                 done: done + 1,
                 total,
@@ -131,9 +140,13 @@ pub fn train<O: Objective>(
             metrics: objective.metrics(&valid, valid_set, &plain),
         };
         progress(Progress::Epoch(report.clone()));
+        if best.as_ref().is_none_or(|(loss, _)| report.valid_loss < *loss) {
+            best = Some((report.valid_loss, valid));
+        }
         reports.push(report);
     }
-    (model.valid(), reports)
+    let model = best.map_or_else(|| model.valid(), |(_, model)| model);
+    (model, reports)
 }
 
 /// The mean loss of `model` over `samples` in batches (0 for no samples).

@@ -53,6 +53,8 @@ enum Topic {
         #[arg(long, default_value_t = 5)]
         candidates: usize,
     },
+    /// Learning a 30 fps recording of the temple from disk with every method, against real time.
+    Learn(super::bench_learn::Args),
     /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
     Render {
         /// Frames at 640x480 per configuration (twenty times as many at 96x96).
@@ -75,6 +77,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             candidates,
         } => bench_vision(frames, batch, bricks, candidates),
         Topic::Render { frames } => super::bench_render::run(frames),
+        Topic::Learn(args) => super::bench_learn::run(args)?,
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -186,12 +189,13 @@ fn bench_vision(frames: usize, batch: usize, bricks: usize, candidates: usize) {
     );
     let brick = vision::bench::brick(bricks, candidates);
     println!(
-        "brick: {} bricks: extraction + ranking {:.2} ms, verification of {} candidates {:.2} ms, \
-         together {:.2} ms per brick (twin rendering not included)",
+        "brick: {} bricks: extraction + ranking {:.2} ms, twin renders of {} candidates {:.2} ms, \
+         their verification {:.2} ms, together {:.2} ms per brick",
         brick.bricks,
         brick.extract.as_secs_f64() * 1e3,
         brick.candidates,
+        brick.render.as_secs_f64() * 1e3,
         brick.verify.as_secs_f64() * 1e3,
-        (brick.extract + brick.verify).as_secs_f64() * 1e3
+        (brick.extract + brick.render + brick.verify).as_secs_f64() * 1e3
     );
 }

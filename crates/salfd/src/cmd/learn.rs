@@ -46,6 +46,10 @@ pub struct Args {
     /// Write an HTML report of the learning into this directory.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Then have the robot build the learned plan: write its programs into this directory and
+    /// run them in the simulated workcell (as `salfd robot PLAN -o DIR --simulate`).
+    #[arg(long)]
+    robot: Option<PathBuf>,
 }
 
 /// Parses a `--method` value.
@@ -67,7 +71,7 @@ pub fn load_networks(weights: Option<PathBuf>) -> Result<Networks> {
 }
 
 /// The plan `--demo` names (or the embedded default).
-fn demo_plan(path: &Path) -> Result<Structure> {
+pub fn demo_plan(path: &Path) -> Result<Structure> {
     if path.as_os_str().is_empty() {
         return Ok(lego::formats::read_str(
             DEFAULT_DEMO,
@@ -196,6 +200,22 @@ pub fn run(args: Args) -> Result<ExitCode> {
             eprintln!("not buildable: {finding}");
         }
         return Ok(ExitCode::from(1));
+    }
+    let sequence = lego::stability::analyse_sequence(plan)
+        .context("cannot analyse the learned plan's stability")?;
+    if let Some(step) = sequence.first_assembly_fall() {
+        eprintln!(
+            "unstable: the learned plan falls once step {step} is placed (weakest: {})",
+            super::stability::weakest_words(&plan.prefix(step), &sequence.states[step - 1])
+        );
+        return Ok(ExitCode::from(1));
+    }
+    println!("the learned plan is buildable and stands in every state");
+    if let Some(dir) = &args.robot {
+        let built = super::robot::run(super::robot::Args::simulate(&args.output, dir))?;
+        if built != ExitCode::SUCCESS {
+            return Ok(built);
+        }
     }
     Ok(if differs {
         ExitCode::from(1)

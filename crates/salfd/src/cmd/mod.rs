@@ -1,8 +1,10 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<ExitCode>`.
 
 pub mod bench;
+pub mod bench_learn;
 pub mod bench_render;
 mod bench_stability;
+pub mod card;
 pub mod compare;
 pub mod convert;
 pub mod demo;

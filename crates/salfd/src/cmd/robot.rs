@@ -68,6 +68,26 @@ pub struct Args {
     speed_scale: f64,
 }
 
+impl Args {
+    /// The arguments of `salfd robot PLAN -o OUTPUT --simulate` with every other option at its
+    /// default.
+    pub fn simulate(plan: &Path, output: &Path) -> Args {
+        #[derive(clap::Parser)]
+        struct Command {
+            #[command(flatten)]
+            args: Args,
+        }
+        let args = [
+            "robot".as_ref(),
+            plan.as_os_str(),
+            "-o".as_ref(),
+            output.as_os_str(),
+            "--simulate".as_ref(),
+        ];
+        <Command as clap::Parser>::parse_from(args).args
+    }
+}
+
 /// Parses `--speed-scale`.
 fn parse_speed_scale(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {

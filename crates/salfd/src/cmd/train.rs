@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long)]
     samples: Option<usize>,
     /// Passes over the training set; by default 6 for the keyframe network, 16 for the
-    /// extractor and 5 for the verifier.
+    /// extractor and 4 for the verifier.
     #[arg(long)]
     epochs: Option<usize>,
     /// Adam's learning rate.
@@ -121,7 +121,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 &objective,
                 &split(&train_pairs),
                 &split(&valid_pairs),
-                config(5),
+                config(4),
                 Network::Verifier,
                 &args.output,
             )?;
@@ -190,8 +190,13 @@ fn fit<O: Objective>(
     let path = weights::save(&model, network, output)
         .with_context(|| format!("saving the {network:?} weights"))?;
     let metrics_path = output.join(network.file_name().replace(".safetensors", ".metrics.json"));
+    let kept = reports
+        .iter()
+        .min_by(|a, b| a.valid_loss.total_cmp(&b.valid_loss))
+        .map_or(0, |r| r.epoch);
     let json = serde_json::json!({
         "network": network.file_name(),
+        "kept_epoch": kept,
         "train_samples": train_set.len(),
         "valid_samples": valid_set.len(),
         "seed": config.seed,
@@ -212,7 +217,7 @@ fn fit<O: Objective>(
     std::fs::rename(&temporary, &metrics_path)
         .with_context(|| format!("writing {}", metrics_path.display()))?;
     println!(
-        "{}: trained in {:.1} s, weights {}, metrics {}",
+        "{}: trained in {:.1} s, kept epoch {kept} (lowest validation loss), weights {}, metrics {}",
         network.file_name(),
         start.elapsed().as_secs_f64(),
         path.display(),

@@ -1,0 +1,96 @@
+//! `salfd card [--weights DIR] [--demos N] [--steps N] [--json OUT]`: the model card's
+//! figures, the networks measured on the held-out set (`vision::heldout`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use indicatif::ProgressBar;
+use vision::heldout::{self, HeldOut, HeldOutConfig};
+
+/// Arguments of `salfd card`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// A directory of weights instead of the embedded ones.
+    #[arg(long)]
+    weights: Option<PathBuf>,
+    /// Whole demonstrations for the keyframe figures.
+    #[arg(long, default_value_t = HeldOutConfig::card().demos)]
+    demos: usize,
+    /// Steps for the extraction and verification figures.
+    #[arg(long, default_value_t = HeldOutConfig::card().steps)]
+    steps: usize,
+    /// The verifier's threshold δ_s the accuracy is measured at.
+    #[arg(long, default_value_t = HeldOutConfig::card().delta_s)]
+    delta_s: f32,
+    /// Also write the figures as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// Runs `salfd card`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    let nets = super::learn::load_networks(args.weights)?;
+    let config = HeldOutConfig {
+        demos: args.demos,
+        steps: args.steps,
+        delta_s: args.delta_s,
+        ..HeldOutConfig::card()
+    };
+    let spinner = ProgressBar::new_spinner().with_message(format!(
+        "rendering {} demonstrations and {} steps with the twin, measuring",
+        config.demos, config.steps
+    ));
+    spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+    let start = Instant::now();
+    let figures = heldout::measure(&nets.keyframe, &nets.extractor, &nets.verifier, &config);
+    spinner.finish_and_clear();
+    print!("{}", markdown(&figures));
+    println!("measured in {:.1} s", start.elapsed().as_secs_f64());
+    if let Some(path) = args.json {
+        lego::atomic::write(&path, serde_json::to_string_pretty(&figures)?.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The figures as markdown tables.
+pub fn markdown(f: &HeldOut) -> String {
+    let mut out = format!(
+        "Keyframe network: frame accuracy {:.4}\n\n| demonstration | frames | still stretches | keyframes | recall | precision |\n|---|---|---|---|---|---|\n",
+        f.keyframe_frame_accuracy
+    );
+    for (i, d) in f.keyframe_demos.iter().enumerate() {
+        out += &format!(
+            "| {} | {} | {} | {} | {:.3} | {:.3} |\n",
+            i + 1,
+            d.frames,
+            d.still_stretches,
+            d.keyframes,
+            d.recall,
+            d.precision
+        );
+    }
+    let q = f.position_error;
+    out += &format!(
+        "\nExtractor ({} steps): top-1 {:.3}, top-5 {:.3}; heads: type {:.3}, orientation {:.3}, colour {:.3}\n\
+         Position error ‖μ − p‖ (studs, layers): median {:.3}, 90 % {:.3}, 99 % {:.3}, max {:.3}\n\n\
+         Verifier ({} samples): ROC AUC {:.4}, accuracy at δ_s = {} {:.4}\n",
+        f.extract_steps,
+        f.extract_top1,
+        f.extract_top5,
+        f.extract_heads[0],
+        f.extract_heads[1],
+        f.extract_heads[2],
+        q.p50,
+        q.p90,
+        q.p99,
+        q.max,
+        f.verify_samples,
+        f.verify_roc_auc,
+        f.delta_s,
+        f.verify_accuracy
+    );
+    out
+}

@@ -1,0 +1,349 @@
+//! The model card's figures: the three networks measured on data they were not trained on.
+//!
+//! - Keyframes: frame accuracy over whole synthetic demonstrations, and per demonstration the
+//!   recall and precision of the sliding filter's keyframes against the true still stretches (a
+//!   keyframe is right when it lies in a still stretch no earlier keyframe took).
+//! - Extraction: over held-out steps, how often the true brick is the top-ranked candidate
+//!   (top-1) or among the first five (top-5), the head accuracies, and the distribution of
+//!   ‖μ − p‖ (studs and layers).
+//! - Verification: ROC AUC over the truth and its three hard negatives per step, and the
+//!   accuracy at δ_s.
+
+use burn::tensor::activation::sigmoid;
+use lego::{Brick, BrickKind, Colour, Orientation};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use twin::demo::Phase;
+use twin::render::{GBuffer, RenderOptions, Renderer};
+use twin::{DemoOptions, Demonstration};
+
+use crate::dataset::{DataConfig, pair_samples};
+use crate::extract::HeadOutputs;
+use crate::metrics;
+use crate::ranking::RankingConfig;
+use crate::samples::{ExtractSample, KeyframeSample, VerifySample};
+use crate::sliding::SlidingFilter;
+use crate::{Extractor, KeyframeNet, Verifier};
+
+/// How much held-out data to make.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldOutConfig {
+    /// The data (its seed must differ from the training data's).
+    pub data: DataConfig,
+    /// Whole demonstrations for the keyframe figures.
+    pub demos: usize,
+    /// Steps for the extraction and verification figures.
+    pub steps: usize,
+    /// The verifier's acceptance threshold.
+    pub delta_s: f32,
+    /// The sliding filter.
+    pub filter: SlidingFilter,
+}
+
+impl HeldOutConfig {
+    /// The model card's held-out set: data seed [`HeldOutConfig::CARD_SEED`] (no training
+    /// seed of `salfd train` draws it), 6 demonstrations, 400 steps, δ_s = 0.5, the default
+    /// sliding filter. Samples are drawn per index, so a smaller set with the same seed is the
+    /// first part of this one.
+    pub fn card() -> HeldOutConfig {
+        HeldOutConfig {
+            data: DataConfig {
+                seed: Self::CARD_SEED,
+                ..DataConfig::default()
+            },
+            demos: 6,
+            steps: 400,
+            delta_s: 0.5,
+            filter: SlidingFilter::default(),
+        }
+    }
+
+    /// The seed of the model card's held-out data.
+    pub const CARD_SEED: u64 = 0x00C4_7D00_0000_0001;
+}
+
+/// Keyframe figures of one demonstration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DemoKeyframes {
+    /// Frames.
+    pub frames: usize,
+    /// True still stretches.
+    pub still_stretches: usize,
+    /// Keyframes the sliding filter gave.
+    pub keyframes: usize,
+    /// Still stretches found / still stretches.
+    pub recall: f32,
+    /// Keyframes in a still stretch not already taken / keyframes.
+    pub precision: f32,
+}
+
+/// Quantiles of a distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Quantiles {
+    /// Median.
+    pub p50: f32,
+    /// 90th percentile.
+    pub p90: f32,
+    /// 99th percentile.
+    pub p99: f32,
+    /// Largest value.
+    pub max: f32,
+}
+
+impl Quantiles {
+    /// The quantiles of `values` (all 0 when empty).
+    pub fn of(mut values: Vec<f32>) -> Quantiles {
+        if values.is_empty() {
+            return Quantiles {
+                p50: 0.0,
+                p90: 0.0,
+                p99: 0.0,
+                max: 0.0,
+            };
+        }
+        values.sort_by(f32::total_cmp);
+        let at = |q: f64| values[((values.len() - 1) as f64 * q).round() as usize];
+        Quantiles {
+            p50: at(0.5),
+            p90: at(0.9),
+            p99: at(0.99),
+            max: at(1.0),
+        }
+    }
+}
+
+/// Every held-out figure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HeldOut {
+    /// Share of demonstration frames classified right at probability 0.5.
+    pub keyframe_frame_accuracy: f32,
+    /// Per demonstration.
+    pub keyframe_demos: Vec<DemoKeyframes>,
+    /// Steps measured.
+    pub extract_steps: usize,
+    /// Share of steps whose top-ranked candidate is the true brick.
+    pub extract_top1: f32,
+    /// Share of steps with the true brick among the first five candidates.
+    pub extract_top5: f32,
+    /// Head accuracies: type, orientation (non-square bricks), colour.
+    pub extract_heads: [f32; 3],
+    /// ‖μ − p‖ in studs and layers.
+    pub position_error: Quantiles,
+    /// Verifier samples (the truth and three hard negatives per step).
+    pub verify_samples: usize,
+    /// ROC AUC of the similarity.
+    pub verify_roc_auc: f32,
+    /// The threshold the accuracy is measured at.
+    pub delta_s: f32,
+    /// Share of samples classified right at δ_s.
+    pub verify_accuracy: f32,
+}
+
+/// Measures the networks on held-out data made from `config`.
+pub fn measure(
+    keyframe: &KeyframeNet,
+    extractor: &Extractor,
+    verifier: &Verifier,
+    config: &HeldOutConfig,
+) -> HeldOut {
+    let (accuracy, demos) = keyframes(keyframe, config);
+    let (pairs, _) = pair_samples(&config.data, config.steps);
+    let extract: Vec<ExtractSample> = pairs.iter().map(|p| p.extract.clone()).collect();
+    let verify: Vec<VerifySample> = pairs.iter().flat_map(|p| p.verify.clone()).collect();
+    let (top1, top5, heads, errors) = extraction(extractor, &extract);
+    let device = crate::device();
+    let scores: Vec<f32> = verify
+        .chunks(64)
+        .flat_map(|chunk| {
+            let batch: Vec<&VerifySample> = chunk.iter().collect();
+            sigmoid(verifier.forward(VerifySample::input(&batch, &device)))
+                .into_data()
+                .try_into_vec::<f32>()
+                .expect("f32 output")
+        })
+        .collect();
+    let labels: Vec<bool> = verify.iter().map(|s| s.matches).collect();
+    HeldOut {
+        keyframe_frame_accuracy: accuracy,
+        keyframe_demos: demos,
+        extract_steps: extract.len(),
+        extract_top1: top1,
+        extract_top5: top5,
+        extract_heads: heads,
+        position_error: Quantiles::of(errors),
+        verify_samples: verify.len(),
+        verify_roc_auc: metrics::roc_auc(&scores, &labels),
+        delta_s: config.delta_s,
+        verify_accuracy: metrics::accuracy(&scores, &labels, config.delta_s),
+    }
+}
+
+/// Frame accuracy over `config.demos` demonstrations and each one's keyframe recall and
+/// precision.
+fn keyframes(net: &KeyframeNet, config: &HeldOutConfig) -> (f32, Vec<DemoKeyframes>) {
+    let data = &config.data;
+    let demos: Vec<(Vec<KeyframeSample>, Vec<Phase>)> = (0..config.demos)
+        .into_par_iter()
+        .map(|index| {
+            let mut rng = ChaCha8Rng::seed_from_u64(data.seed ^ 0xDE_0050);
+            rng.set_stream(index as u64);
+            let structure = data.structure(&mut rng);
+            let mut options = DemoOptions::new(data.plate);
+            options.seed = rng.random();
+            options.calibration = data.camera(&mut rng);
+            options.profile = data.profile.clone();
+            options.behaviour.pass_over_probability = 0.3;
+            let demo = Demonstration::new(&structure, options);
+            let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
+            let serial = RenderOptions { parallel: false };
+            (0..demo.len())
+                .map(|i| {
+                    let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
+                    let phase = frame.label.phase;
+                    let sample = KeyframeSample {
+                        frame: crate::patch::keyframe_input(&frame.rgbd),
+                        operating: phase != Phase::Still,
+                    };
+                    (sample, phase)
+                })
+                .unzip()
+        })
+        .collect();
+    let device = crate::device();
+    let (mut right, mut total) = (0usize, 0usize);
+    let figures = demos
+        .iter()
+        .map(|(samples, phases)| {
+            let p: Vec<f32> = samples
+                .chunks(64)
+                .flat_map(|chunk| {
+                    let batch: Vec<&KeyframeSample> = chunk.iter().collect();
+                    net.probability(KeyframeSample::frames(&batch, &device))
+                        .into_data()
+                        .try_into_vec::<f32>()
+                        .expect("f32 output")
+                })
+                .collect();
+            right += samples
+                .iter()
+                .zip(&p)
+                .filter(|(s, p)| s.operating == (**p >= 0.5))
+                .count();
+            total += samples.len();
+            demo_keyframes(&config.filter.keyframes(&p), phases)
+        })
+        .collect();
+    (right as f32 / total.max(1) as f32, figures)
+}
+
+/// Recall and precision of `keyframes` against the still stretches of `phases`.
+fn demo_keyframes(keyframes: &[crate::sliding::Keyframe], phases: &[Phase]) -> DemoKeyframes {
+    let mut stretches: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, phase) in phases.iter().enumerate() {
+        if *phase != Phase::Still {
+            continue;
+        }
+        match stretches.last_mut() {
+            Some(last) if last.end == i => last.end = i + 1,
+            _ => stretches.push(i..i + 1),
+        }
+    }
+    let mut taken = vec![false; stretches.len()];
+    let mut right = 0;
+    for keyframe in keyframes {
+        if let Some(s) = stretches.iter().position(|s| s.contains(&keyframe.frame))
+            && !taken[s]
+        {
+            taken[s] = true;
+            right += 1;
+        }
+    }
+    DemoKeyframes {
+        frames: phases.len(),
+        still_stretches: stretches.len(),
+        keyframes: keyframes.len(),
+        recall: right as f32 / stretches.len().max(1) as f32,
+        precision: right as f32 / keyframes.len().max(1) as f32,
+    }
+}
+
+/// Top-1 and top-5 exact-candidate accuracy, head accuracies and position errors.
+fn extraction(extractor: &Extractor, samples: &[ExtractSample]) -> (f32, f32, [f32; 3], Vec<f32>) {
+    let device = crate::device();
+    let outputs: Vec<HeadOutputs> = samples
+        .chunks(64)
+        .flat_map(|chunk| {
+            let batch: Vec<&ExtractSample> = chunk.iter().collect();
+            let (before, after) = ExtractSample::patches(&batch, &device);
+            extractor.forward(before, after).into_outputs()
+        })
+        .collect();
+    let ranking = RankingConfig::default();
+    let plate = lego::Plate::STANDARD;
+    let (mut top1, mut top5) = (0usize, 0usize);
+    let mut heads = [0usize; 3];
+    let mut oriented = 0usize;
+    let mut errors = Vec::with_capacity(samples.len());
+    for (o, s) in outputs.iter().zip(samples) {
+        // Positions are relative to the patch; rank in a patch laid at the plate's corner.
+        let kind = BrickKind::ALL[s.kind];
+        let ori = if s.ori == 1 {
+            Orientation::AlongX
+        } else {
+            Orientation::AlongY
+        };
+        let [x, y, z] = s.position.map(|v| v.max(0.0) as u32);
+        let truth = Brick::new(kind, Colour::ALL[s.colour], x, y, z, ori);
+        let ranked = ranking.rank(o, [0, 0], plate);
+        let place = ranked.iter().position(|c| c.brick.same_placement(&truth));
+        top1 += usize::from(place == Some(0));
+        top5 += usize::from(place.is_some_and(|p| p < 5));
+        heads[0] += usize::from(metrics::argmax(&o.kind) == s.kind);
+        if !kind.is_square() {
+            oriented += 1;
+            heads[1] += usize::from(metrics::argmax(&o.ori) == s.ori);
+        }
+        heads[2] += usize::from(metrics::argmax(&o.colour) == s.colour);
+        errors.push(metrics::distance(o.position, s.position));
+    }
+    let n = samples.len().max(1) as f32;
+    (
+        top1 as f32 / n,
+        top5 as f32 / n,
+        [
+            heads[0] as f32 / n,
+            heads[1] as f32 / oriented.max(1) as f32,
+            heads[2] as f32 / n,
+        ],
+        errors,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sliding::Keyframe;
+
+    #[test]
+    fn keyframes_in_distinct_still_stretches_count_once() {
+        use Phase::{Approach, Still};
+        let phases = [Still, Still, Approach, Approach, Still, Still, Still];
+        let at = |frame| Keyframe {
+            frame,
+            stretch: frame..frame + 1,
+            confidence: 1.0,
+        };
+        let figures = demo_keyframes(&[at(0), at(1), at(5)], &phases);
+        assert_eq!((figures.still_stretches, figures.keyframes), (2, 3));
+        assert_eq!(figures.recall, 1.0);
+        assert!((figures.precision - 2.0 / 3.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn quantiles_of_a_ramp() {
+        let q = Quantiles::of((0..=100).map(|v| v as f32).collect());
+        assert_eq!((q.p50, q.p90, q.p99, q.max), (50.0, 90.0, 99.0, 100.0));
+    }
+}
