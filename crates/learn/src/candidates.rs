@@ -65,7 +65,7 @@ impl Networks {
 /// (type and orientation) and [`COLOURS`] most likely colours, at most [`POSITIONS`] positions of
 /// each shape and colour. A confident head otherwise fills the whole list with positions of its
 /// one guess, and when that guess is wrong the truth is never verified.
-const SHAPES: usize = 3;
+const SHAPES: usize = 4;
 /// See [`SHAPES`].
 const COLOURS: usize = 3;
 /// See [`SHAPES`].
@@ -181,45 +181,19 @@ impl StepExtractor for NetworkSteps {
                  colour",
             );
         };
-        let view = |frame| PlateView::of(frame, &self.observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let view =
+            |frame| PlateView::of(frame, &self.observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
         let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
         let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
-        let (shapes, colours) = (likely(&heads, SHAPES).0, likely(&heads, COLOURS).1);
-        let mut per_look = std::collections::HashMap::new();
-        let mut candidates = Vec::new();
-        let mut skipped_kept = 0;
-        for c in ranked {
-            let b = &c.brick;
-            let shape = (BrickKind::ALL.iter().position(|&k| k == b.kind).unwrap_or(0), b.ori.ori());
-            let shape = if b.kind.is_square() { (shape.0, 0) } else { shape };
-            if !shapes.contains(&shape) || !colours.contains(&b.colour.index()) {
-                continue;
-            }
-            let seen = per_look.entry((shape, b.colour.index())).or_insert(0usize);
-            if *seen == POSITIONS {
-                continue;
-            }
-            let skipped = placement_problem(b, context);
-            if skipped.is_none() {
-                *seen += 1;
-            } else if skipped_kept == SKIPPED_KEPT {
-                continue;
-            } else {
-                skipped_kept += 1;
-            }
-            candidates.push(CandidateRecord {
-                skipped,
-                brick: c.brick,
-                confidence: c.confidence,
-                score: None,
-            });
-        }
+        let mut candidates = considered(&heads, ranked, context);
         let Some(verifier) = &mut self.verifier else {
             let brick = candidates
                 .iter()
                 .find(|c| c.skipped.is_none())
                 .map(|c| c.brick.clone())
-                .ok_or_else(|| "every candidate collides, floats or goes under a brick".to_string());
+                .ok_or_else(|| {
+                    "every candidate collides, floats or goes under a brick".to_string()
+                });
             return StepFinding {
                 brick,
                 candidates,
@@ -228,22 +202,7 @@ impl StepExtractor for NetworkSteps {
                 twin_view: None,
             };
         };
-        let mut best: Option<(usize, f32)> = None;
-        let mut accepted = None;
-        for (i, c) in candidates.iter_mut().enumerate() {
-            if c.skipped.is_some() {
-                continue;
-            }
-            let s = verifier.score(context.plan, &c.brick, &patch_after);
-            c.score = Some(s);
-            if best.is_none_or(|(_, b)| s > b) {
-                best = Some((i, s));
-            }
-            if s > context.options.delta_s {
-                accepted = Some((i, s));
-                break;
-            }
-        }
+        let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
         let unsure = accepted.is_none();
         let Some((chosen, score)) = accepted.or(best) else {
             return StepFinding {
@@ -264,4 +223,82 @@ impl StepExtractor for NetworkSteps {
             twin_view,
         }
     }
+}
+
+/// The candidates a step considers (see [`SHAPES`]), in ranking order, with why each one that
+/// cannot be placed is skipped.
+fn considered(
+    heads: &HeadOutputs,
+    ranked: Vec<Candidate>,
+    context: &StepContext,
+) -> Vec<CandidateRecord> {
+    let (shapes, colours) = (likely(heads, SHAPES).0, likely(heads, COLOURS).1);
+    let mut per_look = std::collections::HashMap::new();
+    let mut candidates = Vec::new();
+    let mut skipped_kept = 0;
+    for c in ranked {
+        let b = &c.brick;
+        let kind = BrickKind::ALL
+            .iter()
+            .position(|&k| k == b.kind)
+            .unwrap_or(0);
+        let shape = (kind, if b.kind.is_square() { 0 } else { b.ori.ori() });
+        if !shapes.contains(&shape) || !colours.contains(&b.colour.index()) {
+            continue;
+        }
+        let seen = per_look.entry((shape, b.colour.index())).or_insert(0usize);
+        if *seen == POSITIONS {
+            continue;
+        }
+        let skipped = placement_problem(b, context);
+        if skipped.is_none() {
+            *seen += 1;
+        } else if skipped_kept == SKIPPED_KEPT {
+            continue;
+        } else {
+            skipped_kept += 1;
+        }
+        candidates.push(CandidateRecord {
+            skipped,
+            brick: c.brick,
+            confidence: c.confidence,
+            score: None,
+        });
+    }
+    candidates
+}
+
+/// Candidates verified together (the network runs on a batch; the paper's rule, the first above
+/// δ_s in ranking order, is kept by scanning each batch in order).
+const VERIFY_BATCH: usize = 6;
+
+/// A candidate's index and its verification score.
+type Scored = (usize, f32);
+
+/// Verifies the placeable `candidates` in ranking order until one scores above δ_s; returns that
+/// one, if any, and the best-scoring one seen.
+fn verify_in_order(
+    verifier: &mut TwinVerifier,
+    candidates: &mut [CandidateRecord],
+    context: &StepContext,
+    observed: &PlateView,
+) -> (Option<Scored>, Option<Scored>) {
+    let placeable: Vec<usize> = (0..candidates.len())
+        .filter(|&i| candidates[i].skipped.is_none())
+        .collect();
+    let mut best: Option<Scored> = None;
+    for chunk in placeable.chunks(VERIFY_BATCH) {
+        let bricks: Vec<&Brick> = chunk.iter().map(|&i| &candidates[i].brick).collect();
+        let scores = verifier.scores(context.plan, &bricks, observed);
+        for (&i, s) in chunk.iter().zip(scores) {
+            candidates[i].score = Some(s);
+            if best.is_none_or(|(_, b)| s > b) {
+                best = Some((i, s));
+            }
+            if s > context.options.delta_s {
+                return (Some((i, s)), best);
+            }
+        }
+    }
+    (None, best)
 }

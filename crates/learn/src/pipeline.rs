@@ -187,8 +187,7 @@ impl StepFinding {
 /// Something that reads the brick placed between two keyframes.
 pub trait StepExtractor {
     /// Sees the recording's first keyframe, showing `plan` (before any step is read).
-    fn first_keyframe(&mut self, _keyframe: &Keyframe, _info: &RecordingInfo, _plan: &Structure) {
-    }
+    fn first_keyframe(&mut self, _keyframe: &Keyframe, _info: &RecordingInfo, _plan: &Structure) {}
 
     /// The brick placed between `before` and `after`.
     fn extract(

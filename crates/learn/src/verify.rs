@@ -28,32 +28,48 @@ impl TwinVerifier {
         }
     }
 
-    /// The similarity s in [0, 1] of `plan` with `candidate` added to the `observed` view.
-    pub fn score(&mut self, plan: &Structure, candidate: &Brick, observed: &PlateView) -> f32 {
+    /// The similarity s in [0, 1] to the `observed` view of `plan` with each of `candidates`
+    /// added (one batch through the network).
+    pub fn scores(
+        &mut self,
+        plan: &Structure,
+        candidates: &[&Brick],
+        observed: &PlateView,
+    ) -> Vec<f32> {
+        let n = candidates.len();
+        let (mut colour, mut height) = (Vec::new(), Vec::new());
         let mut structure = plan.clone();
-        structure.bricks.push(candidate.clone());
-        let twin =
-            vision::dataset::twin_patch(&structure, &self.camera, observed.origin, &mut self.renderer);
+        for candidate in candidates {
+            structure.bricks.push((*candidate).clone());
+            let twin = vision::dataset::twin_patch(
+                &structure,
+                &self.camera,
+                observed.origin,
+                &mut self.renderer,
+            );
+            structure.bricks.pop();
+            colour.extend_from_slice(&twin.colour);
+            height.extend_from_slice(&twin.height);
+        }
         let device = vision::device();
-        let tensor = |values: &[f32], channels: usize| {
+        let tensor = |values: Vec<f32>, channels: usize| {
             Tensor::from_data(
-                TensorData::new(values.to_vec(), [1, channels, PATCH_SIZE, PATCH_SIZE]),
+                TensorData::new(values, [n, channels, PATCH_SIZE, PATCH_SIZE]),
                 &device,
             )
         };
+        let repeat = |values: &[f32]| values.repeat(n);
         let input = VerifierInput {
-            observed_colour: tensor(&observed.colour, 3),
-            observed_depth: tensor(&observed.height, 1),
-            twin_colour: tensor(&twin.colour, 3),
-            twin_depth: tensor(&twin.height, 1),
+            observed_colour: tensor(repeat(&observed.colour), 3),
+            observed_depth: tensor(repeat(&observed.height), 1),
+            twin_colour: tensor(colour, 3),
+            twin_depth: tensor(height, 1),
         };
-        let s: Vec<f32> = self
-            .net
+        self.net
             .similarity(input)
             .into_data()
             .try_into_vec::<f32>()
-            .expect("f32 output");
-        s[0]
+            .expect("f32 output")
     }
 
     /// A thumbnail of the whole view of `plan` with `brick` added (an eighth of the size).

@@ -137,9 +137,8 @@ impl DataConfig {
                 .find(|&z| !occupancy.in_footprint(&brick, z).is_empty())
                 .unwrap_or(0);
             brick.z = top + 1;
-            let inside = |start: u32, extent: u32| {
-                start >= outer && start + extent <= outer + self.region
-            };
+            let inside =
+                |start: u32, extent: u32| start >= outer && start + extent <= outer + self.region;
             if !inside(brick.x, brick.extent_x()) || !inside(brick.y, brick.extent_y()) {
                 continue;
             }
@@ -188,7 +187,8 @@ pub fn keyframe_samples(config: &DataConfig, count: usize, stride: usize) -> Vec
     let batch = rayon::current_num_threads().max(1);
     let mut next = 0;
     while samples.len() < count {
-        let made: Vec<Vec<KeyframeSample>> = (next..next + batch).into_par_iter().map(demo).collect();
+        let made: Vec<Vec<KeyframeSample>> =
+            (next..next + batch).into_par_iter().map(demo).collect();
         next += batch;
         samples.extend(made.into_iter().flatten());
     }
@@ -278,12 +278,9 @@ pub fn twin_patch(
 ) -> PlateView {
     let [u0, v0, u1, v1] = patch::window(calibration, origin, PATCH_STUDS);
     let crop = Camera {
-        intrinsics: calibration.intrinsics.cropped(
-            u0,
-            v0,
-            (u1 - u0).max(1),
-            (v1 - v0).max(1),
-        ),
+        intrinsics: calibration
+            .intrinsics
+            .cropped(u0, v0, (u1 - u0).max(1), (v1 - v0).max(1)),
         pose: calibration.pose,
     };
     let frame = render_twin(structure, &crop, renderer);
@@ -362,7 +359,17 @@ fn registered(
     g: &mut GBuffer,
 ) -> Camera {
     let empty = Structure::new(plate, Vec::new());
-    let observed = observe(&empty, real, sensor, Moment { index: 0, time_s: 0.0 }, renderer, g);
+    let observed = observe(
+        &empty,
+        real,
+        sensor,
+        Moment {
+            index: 0,
+            time_s: 0.0,
+        },
+        renderer,
+        g,
+    );
     let twin = render_twin(&empty, calibration, renderer);
     patch::register(&observed, &twin, calibration, plate).corrected(calibration)
 }
@@ -394,7 +401,8 @@ fn pair_sample(
     let before = observe(&before_structure, &real, &sensor, first, renderer, g);
     let after = observe(&after_structure, &real, &sensor, second, renderer, g);
     let origin = patch::change_origin(&before, &after, &camera, config.plate)?;
-    let view = |frame: &RgbdFrame| PlateView::of(frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+    let view =
+        |frame: &RgbdFrame| PlateView::of(frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
     let (before_view, after_view) = (view(&before), view(&after));
     let truth = &structure.bricks[step];
     let extract = ExtractSample {

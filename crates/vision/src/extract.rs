@@ -36,7 +36,11 @@ const POSITION: usize = 3;
 /// patch is centred on the change) on the first layer. The head then learns offsets of a few
 /// studs instead of values near 8, so that the position loss starts small and does not swamp
 /// the classification heads early in training.
-const POSITION_PRIOR: [f32; 3] = [PATCH_STUDS as f32 / 2.0 - 1.0, PATCH_STUDS as f32 / 2.0 - 1.0, 1.0];
+const POSITION_PRIOR: [f32; 3] = [
+    PATCH_STUDS as f32 / 2.0 - 1.0,
+    PATCH_STUDS as f32 / 2.0 - 1.0,
+    1.0,
+];
 
 /// Configuration of an [`Extractor`].
 #[derive(Config, Debug)]

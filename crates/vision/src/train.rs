@@ -140,7 +140,10 @@ pub fn train<O: Objective>(
             metrics: objective.metrics(&valid, valid_set, &plain),
         };
         progress(Progress::Epoch(report.clone()));
-        if best.as_ref().is_none_or(|(loss, _)| report.valid_loss < *loss) {
+        if best
+            .as_ref()
+            .is_none_or(|(loss, _)| report.valid_loss < *loss)
+        {
             best = Some((report.valid_loss, valid));
         }
         reports.push(report);

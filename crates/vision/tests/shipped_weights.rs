@@ -7,7 +7,10 @@ use vision::weights::{Network, WeightsSource};
 use vision::{ExtractorConfig, KeyframeNetConfig, VerifierConfig};
 
 fn card() -> HeldOut {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/weights/card.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/weights/card.json"
+    );
     let text = std::fs::read_to_string(path)
         .unwrap_or_else(|e| panic!("{path}: the model card's figures are missing: {e}"));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
@@ -54,5 +57,8 @@ fn the_shipped_weights_reach_the_model_cards_figures() {
         "{report}"
     );
     assert!(now.verify_roc_auc >= card.verify_roc_auc - 0.03, "{report}");
-    assert!(now.verify_accuracy >= card.verify_accuracy - 0.06, "{report}");
+    assert!(
+        now.verify_accuracy >= card.verify_accuracy - 0.06,
+        "{report}"
+    );
 }

@@ -43,8 +43,8 @@ pub fn run(args: Args) -> Result<()> {
             options.seed = args.seed;
             let demo = Demonstration::new(&plan, options);
             let dir = temporary.path().join("recording");
-            let bar = ProgressBar::new(demo.len() as u64)
-                .with_message("the twin records the temple");
+            let bar =
+                ProgressBar::new(demo.len() as u64).with_message("the twin records the temple");
             write_demonstration(&demo, &dir, ColourFormat::Png, &|n| {
                 bar.set_position(n as u64)
             })

@@ -159,7 +159,14 @@ mod tests {
         let profile = SensorProfile::default();
         let structure = Structure::new(
             plate,
-            vec![Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongX)],
+            vec![Brick::new(
+                BrickKind::B2x4,
+                Colour::Red,
+                20,
+                20,
+                1,
+                Orientation::AlongX,
+            )],
         );
         let mut renderer = Renderer::new();
         let mut g = GBuffer::default();
@@ -191,8 +198,16 @@ mod tests {
                 DVec3::new(0.08, 0.3, 0.0),
                 DVec3::new(0.3, 0.08, 0.0),
             ] {
-                before.push((seen_at(p, &real.camera, &calibration) - p).truncate().length());
-                after.push((seen_at(p, &real.camera, &corrected) - p).truncate().length());
+                before.push(
+                    (seen_at(p, &real.camera, &calibration) - p)
+                        .truncate()
+                        .length(),
+                );
+                after.push(
+                    (seen_at(p, &real.camera, &corrected) - p)
+                        .truncate()
+                        .length(),
+                );
             }
         }
         let worst = |e: &[f64]| e.iter().cloned().fold(0.0, f64::max);

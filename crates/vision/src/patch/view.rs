@@ -49,7 +49,14 @@ impl PlateView {
         studs: usize,
         pixels_per_stud: usize,
     ) -> PlateView {
-        PlateView::of_crop(frame, Crop::default(), camera, origin, studs, pixels_per_stud)
+        PlateView::of_crop(
+            frame,
+            Crop::default(),
+            camera,
+            origin,
+            studs,
+            pixels_per_stud,
+        )
     }
 
     /// [`PlateView::of`] for a frame that is the part of `camera`'s image at `crop`.
@@ -319,7 +326,14 @@ mod tests {
     fn a_view_of_a_crop_equals_the_view_of_the_whole_image() {
         let plate = Plate::STANDARD;
         let camera = Camera::default_for(plate);
-        let brick = Brick::new(BrickKind::B2x2, Colour::Blue, 30, 12, 1, Orientation::AlongY);
+        let brick = Brick::new(
+            BrickKind::B2x2,
+            Colour::Blue,
+            30,
+            12,
+            1,
+            Orientation::AlongY,
+        );
         let structure = Structure::new(plate, vec![brick]);
         let origin = [24, 6];
         let whole = PlateView::of(
