@@ -221,6 +221,9 @@ impl StepExtractor for BaselineSteps {
     }
 }
 
+/// Fills in the depth of frame `index` (see [`Learner::push_with`]).
+pub type DepthFill<'a> = &'a mut dyn FnMut(usize, &mut RgbdFrame) -> Result<(), LearnError>;
+
 /// The learner: feed it frames in order, then finish.
 pub struct Learner {
     info: RecordingInfo,
@@ -306,6 +309,18 @@ impl Learner {
 
     /// Takes frame `index` (they must come 0, 1, 2, … at the calibrated size).
     pub fn push(&mut self, index: usize, frame: RgbdFrame) -> Result<(), LearnError> {
+        self.push_with(index, frame, &mut |_, _| Ok(()))
+    }
+
+    /// [`Learner::push`] for a frame that may come without its depth: `depth(i, frame)` fills
+    /// in the depth of frame `i` when it becomes a keyframe (only keyframes are looked at in
+    /// depth, so a reader need not decode every depth image).
+    pub fn push_with(
+        &mut self,
+        index: usize,
+        frame: RgbdFrame,
+        depth: DepthFill,
+    ) -> Result<(), LearnError> {
         if index != self.frames {
             return Err(LearnError::FrameOrder {
                 expected: self.frames,
@@ -323,7 +338,8 @@ impl Learner {
             });
         }
         self.frames += 1;
-        if let (_, Some(keyframe)) = self.stream.push(frame) {
+        if let (_, Some(mut keyframe)) = self.stream.push(frame) {
+            depth(keyframe.frame, &mut keyframe.rgbd)?;
             self.take_keyframe(keyframe);
         }
         Ok(())
@@ -384,11 +400,17 @@ impl Learner {
     }
 
     /// Ends the recording: the plan learned, or why the recording could not be learned.
-    pub fn finish(mut self) -> Result<Learned, LearnError> {
+    pub fn finish(self) -> Result<Learned, LearnError> {
+        self.finish_with(&mut |_, _| Ok(()))
+    }
+
+    /// [`Learner::finish`] for frames pushed with [`Learner::push_with`].
+    pub fn finish_with(mut self, depth: DepthFill) -> Result<Learned, LearnError> {
         let frames = self.frames;
         let min_still = self.stream.filter().min_still;
         let slack = 2 * self.options.filter.window.max(1);
-        for keyframe in self.stream.finish() {
+        for mut keyframe in self.stream.finish() {
+            depth(keyframe.frame, &mut keyframe.rgbd)?;
             self.take_keyframe(keyframe);
         }
         if frames == 0 {
@@ -429,9 +451,9 @@ impl Learner {
 /// Frames decoded ahead of the learner, in parallel.
 const READ_AHEAD: usize = 16;
 
-/// Learns a recording on disk; `progress` hears of every frame. Frames are decoded
+/// Learns a recording on disk; `progress` hears of every frame. Colour images are decoded
 /// [`READ_AHEAD`] at a time on rayon's pool while the learner works through the previous ones,
-/// so memory stays bounded by two such chunks.
+/// so memory stays bounded by two such chunks; depth images are decoded for keyframes only.
 pub fn learn_recording(
     recording: &Recording,
     mut learner: Learner,
@@ -441,8 +463,12 @@ pub fn learn_recording(
     let read = |start: usize| -> Vec<Result<RgbdFrame, twin::TwinError>> {
         (start..(start + READ_AHEAD).min(recording.len()))
             .into_par_iter()
-            .map(|i| recording.read_frame(i))
+            .map(|i| recording.read_colour(i))
             .collect()
+    };
+    let mut depth = |i: usize, frame: &mut RgbdFrame| -> Result<(), LearnError> {
+        frame.depth = recording.read_depth(i)?;
+        Ok(())
     };
     let mut chunk = read(0);
     let mut start = 0;
@@ -452,7 +478,7 @@ pub fn learn_recording(
             || read(next),
             || -> Result<(), LearnError> {
                 for (offset, frame) in chunk.into_iter().enumerate() {
-                    learner.push(start + offset, frame?)?;
+                    learner.push_with(start + offset, frame?, &mut depth)?;
                     progress(start + offset);
                 }
                 Ok(())
@@ -462,5 +488,5 @@ pub fn learn_recording(
         chunk = ahead;
         start = next;
     }
-    learner.finish()
+    learner.finish_with(&mut depth)
 }

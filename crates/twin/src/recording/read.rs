@@ -143,41 +143,58 @@ impl Recording {
 
     /// Reads frame `index`.
     pub fn read_frame(&self, index: usize) -> Result<RgbdFrame, TwinError> {
-        let k = self.info.camera.intrinsics;
-        let colour_path = &self.colour[index];
-        let colour = image::open(colour_path)
-            .map_err(|e| TwinError::malformed(colour_path, e.to_string()))?
+        let mut frame = self.read_colour(index)?;
+        frame.depth = self.read_depth(index)?;
+        Ok(frame)
+    }
+
+    /// Reads frame `index`'s colour image only; its depth reads 0 (no return) everywhere. For
+    /// readers that look at depth in a few frames only ([`Recording::read_depth`]): decoding
+    /// the depth image is much of the cost of reading a frame.
+    pub fn read_colour(&self, index: usize) -> Result<RgbdFrame, TwinError> {
+        let path = &self.colour[index];
+        let colour = image::open(path)
+            .map_err(|e| TwinError::malformed(path, e.to_string()))?
             .into_rgb8();
-        let depth_path = &self.depth[index];
-        let depth = match image::open(depth_path)
-            .map_err(|e| TwinError::malformed(depth_path, e.to_string()))?
-        {
-            DynamicImage::ImageLuma16(d) => d,
-            other => {
-                return Err(TwinError::malformed(
-                    depth_path,
-                    format!(
-                        "depth must be a 16-bit greyscale PNG, this is {:?}",
-                        other.color()
-                    ),
-                ));
-            }
-        };
-        for (path, size) in [
-            (colour_path, colour.dimensions()),
-            (depth_path, depth.dimensions()),
-        ] {
-            if size != (k.width, k.height) {
-                return Err(TwinError::malformed(
-                    path,
-                    format!(
-                        "is {}x{} but camera_intrinsic.json says {}x{}",
-                        size.0, size.1, k.width, k.height
-                    ),
-                ));
-            }
+        self.check_size(path, colour.dimensions())?;
+        let (w, h) = colour.dimensions();
+        let depth = image::ImageBuffer::new(w, h);
+        Ok(RgbdFrame::from_images(colour, depth).expect("sizes agree"))
+    }
+
+    /// Reads frame `index`'s depth image, in depth counts row by row.
+    pub fn read_depth(&self, index: usize) -> Result<Vec<u16>, TwinError> {
+        let path = &self.depth[index];
+        let depth =
+            match image::open(path).map_err(|e| TwinError::malformed(path, e.to_string()))? {
+                DynamicImage::ImageLuma16(d) => d,
+                other => {
+                    return Err(TwinError::malformed(
+                        path,
+                        format!(
+                            "depth must be a 16-bit greyscale PNG, this is {:?}",
+                            other.color()
+                        ),
+                    ));
+                }
+            };
+        self.check_size(path, depth.dimensions())?;
+        Ok(depth.into_raw())
+    }
+
+    /// Refuses an image of another size than the calibration's.
+    fn check_size(&self, path: &Path, size: (u32, u32)) -> Result<(), TwinError> {
+        let k = self.info.camera.intrinsics;
+        if size == (k.width, k.height) {
+            return Ok(());
         }
-        Ok(RgbdFrame::from_images(colour, depth).expect("sizes checked above"))
+        Err(TwinError::malformed(
+            path,
+            format!(
+                "is {}x{} but camera_intrinsic.json says {}x{}",
+                size.0, size.1, k.width, k.height
+            ),
+        ))
     }
 
     /// Every frame in order, read one at a time.
