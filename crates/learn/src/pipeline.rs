@@ -46,6 +46,12 @@ impl Method {
     }
 }
 
+/// The default verification threshold δ_s. Chosen on the temple demonstration (seed 0): at 0.5
+/// the first candidate above it was often a near miss ranked before the truth (a 1x6 one stud
+/// off for a 1x8), and 12 of 23 steps came out right; at 0.95, 15. A high δ_s makes the rule
+/// close to taking the best-scoring candidate.
+pub const DELTA_S: f32 = 0.95;
+
 /// Everything that tunes learning.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LearnOptions {
@@ -60,11 +66,12 @@ pub struct LearnOptions {
 }
 
 impl LearnOptions {
-    /// The defaults for `method`: δ_s = 0.5, the default sliding filter and change detection.
+    /// The defaults for `method`: δ_s = [`DELTA_S`], the default sliding filter and change
+    /// detection.
     pub fn new(method: Method) -> LearnOptions {
         LearnOptions {
             method,
-            delta_s: 0.5,
+            delta_s: DELTA_S,
             filter: SlidingFilter::default(),
             change: ChangeOptions::default(),
         }

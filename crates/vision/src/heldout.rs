@@ -44,7 +44,7 @@ pub struct HeldOutConfig {
 
 impl HeldOutConfig {
     /// The model card's held-out set: data seed [`HeldOutConfig::CARD_SEED`] (no training
-    /// seed of `salfd train` draws it), 6 demonstrations, 400 steps, δ_s = 0.5, the default
+    /// seed of `salfd train` draws it), 6 demonstrations, 400 steps, δ_s = 0.95 (the pipeline's), the default
     /// sliding filter. Samples are drawn per index, so a smaller set with the same seed is the
     /// first part of this one.
     pub fn card() -> HeldOutConfig {
@@ -55,7 +55,7 @@ impl HeldOutConfig {
             },
             demos: 6,
             steps: 400,
-            delta_s: 0.5,
+            delta_s: 0.95,
             filter: SlidingFilter::default(),
         }
     }

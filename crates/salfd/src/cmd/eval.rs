@@ -32,7 +32,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Verification threshold.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = learn::pipeline::DELTA_S)]
     delta_s: f32,
     /// Network weights directory instead of the embedded weights.
     #[arg(long)]

@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long, default_value = "salfd", value_parser = parse_method)]
     method: Method,
     /// Verification accepts the first candidate whose similarity exceeds this.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = learn::pipeline::DELTA_S)]
     delta_s: f32,
     /// A directory of network weights (keyframe, extractor and verifier .safetensors) instead
     /// of the embedded ones.
