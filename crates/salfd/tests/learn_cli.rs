@@ -137,3 +137,31 @@ fn eval_prints_and_writes_the_tables() {
     assert_eq!(json["trials"].as_array().unwrap().len(), 2);
     assert_ne!(json["trials"][0]["seed"], json["trials"][1]["seed"]);
 }
+
+/// The README's main job: the twin demonstrates the embedded default, the shipped networks learn
+/// it exactly, and the robot builds it in simulation.
+#[test]
+fn the_main_job_learns_the_embedded_demonstration_and_builds_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = tmp.path().join("plan.json");
+    let robot = tmp.path().join("robot");
+    let run = salfd(&[
+        "learn",
+        "--demo",
+        "-o",
+        plan.to_str().unwrap(),
+        "--robot",
+        robot.to_str().unwrap(),
+    ]);
+    let said = text(&run);
+    assert_eq!(run.status.code(), Some(0), "{said}");
+    assert!(said.contains("0 of 5 steps differ"), "{said}");
+    assert!(said.contains("the build equals the plan"), "{said}");
+    let compare = salfd(&[
+        "compare",
+        plan.to_str().unwrap(),
+        "../../examples/spiral.json",
+    ]);
+    assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
+    assert!(robot.join("ASSEMBLY.LS").exists());
+}

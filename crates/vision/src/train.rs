@@ -409,9 +409,9 @@ mod tests {
         let train_set = toy_frames(96, 1);
         let valid_set = toy_frames(32, 2);
         let config = TrainConfig {
-            epochs: 8,
+            epochs: 12,
             batch_size: 16,
-            learning_rate: 3e-3,
+            learning_rate: 6e-3,
             seed,
         };
         train(

@@ -1,6 +1,6 @@
 //! `salfd bench learn`: how fast each method learns a recording on disk, against real time.
 //!
-//! The twin records the plan (the embedded temple by default) at 30 fps into a temporary
+//! The twin records the temple (23 bricks, embedded) at 30 fps into a temporary
 //! directory (or `--recording DIR` is read as it is); then every method learns it from disk,
 //! streaming, PNG decoding included, and the wall time is set against the recording's length.
 
@@ -13,6 +13,9 @@ use learn::Method;
 use learn::pipeline::{LearnOptions, Learner, learn_recording};
 use twin::recording::{ColourFormat, write_demonstration};
 use twin::{DemoOptions, Demonstration, Recording};
+
+/// The plan the benchmark's recording shows: the paper's temple.
+const TEMPLE: &str = include_str!("../../../../examples/temple.json");
 
 /// Arguments of `salfd bench learn`.
 #[derive(clap::Args)]
@@ -37,7 +40,12 @@ pub fn run(args: Args) -> Result<()> {
     let dir = match &args.recording {
         Some(dir) => dir.clone(),
         None => {
-            let plan = super::learn::demo_plan(std::path::Path::new(""))?;
+            let plan = lego::formats::read_str(
+                TEMPLE,
+                lego::formats::Format::TaskJson,
+                "examples/temple.json (embedded)",
+                &lego::formats::ReadOptions::default(),
+            )?;
             let mut options = DemoOptions::new(plan.plate);
             options.fps = args.fps;
             options.seed = args.seed;

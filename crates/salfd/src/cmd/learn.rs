@@ -14,8 +14,9 @@ use lego::formats::{Format, ReadOptions, WriteOptions, write_path};
 use twin::{DemoOptions, Demonstration, Recording};
 use vision::weights::WeightsSource;
 
-/// The plan `--demo` demonstrates when given none: the paper's temple (23 bricks).
-const DEFAULT_DEMO: &str = include_str!("../../../../examples/temple.json");
+/// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), which the
+/// shipped networks learn in every trial of `salfd eval`; the paper's temple they do not yet.
+const DEFAULT_DEMO: &str = include_str!("../../../../examples/spiral.json");
 
 /// Arguments of `salfd learn`.
 #[derive(clap::Args)]
@@ -23,10 +24,10 @@ pub struct Args {
     /// The recording directory (color/, depth/, camera_intrinsic.json, recording.json).
     #[arg(required_unless_present = "demo")]
     dir: Option<PathBuf>,
-    /// Instead of a recording: let the twin demonstrate this plan (the embedded temple when no
+    /// Instead of a recording: let the twin demonstrate this plan (the embedded spiral when no
     /// file is given) in memory, learn it and compare the result with the plan.
-    #[arg(long, num_args = 0..=1, default_missing_value = "", conflicts_with = "dir")]
-    demo: Option<PathBuf>,
+    #[arg(long, num_args = 0..=1, conflicts_with = "dir")]
+    demo: Option<Option<PathBuf>>,
     /// Seed of the `--demo` demonstration.
     #[arg(long, default_value_t = 0, requires = "demo")]
     seed: u64,
@@ -71,16 +72,17 @@ pub fn load_networks(weights: Option<PathBuf>) -> Result<Networks> {
 }
 
 /// The plan `--demo` names (or the embedded default).
-pub fn demo_plan(path: &Path) -> Result<Structure> {
-    if path.as_os_str().is_empty() {
-        return Ok(lego::formats::read_str(
+fn demo_plan(path: Option<&Path>) -> Result<Structure> {
+    match path {
+        None => Ok(lego::formats::read_str(
             DEFAULT_DEMO,
             Format::TaskJson,
-            "examples/temple.json (embedded)",
+            "examples/spiral.json (embedded)",
             &ReadOptions::default(),
-        )?);
+        )?),
+        Some(path) => lego::formats::read_path(path, &ReadOptions::default())
+            .context("cannot read the --demo plan"),
     }
-    lego::formats::read_path(path, &ReadOptions::default()).context("cannot read the --demo plan")
 }
 
 fn progress_bar(frames: usize, method: Method) -> ProgressBar {
@@ -107,7 +109,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         None => Learner::baseline(info, options),
     };
     let (learned, truth) = if let Some(plan) = &args.demo {
-        let truth = demo_plan(plan)?;
+        let truth = demo_plan(plan.as_deref())?;
         let demo = Demonstration::new(
             &truth,
             DemoOptions {
