@@ -96,20 +96,13 @@ fn largest_group(set: &[bool], side: usize) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dataset::render_twin;
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
-    use twin::Scene;
-    use twin::render::{GBuffer, RenderOptions, Renderer};
+    use twin::Renderer;
 
+    /// The twin's clean render of `structure` through `camera`.
     fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
-        let mut frame = RgbdFrame::default();
-        Renderer::new().render_clean(
-            &Scene::of_structure(structure),
-            camera,
-            &mut GBuffer::default(),
-            &mut frame,
-            RenderOptions::default(),
-        );
-        frame
+        render_twin(structure, camera, &mut Renderer::new())
     }
 
     #[test]

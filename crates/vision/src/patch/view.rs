@@ -272,21 +272,14 @@ fn fill_holes(height: &mut [f32], colour: &mut [f32], n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dataset::render_twin;
     use crate::patch::{PATCH_STUDS, PIXELS_PER_STUD};
     use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-    use twin::Scene;
-    use twin::render::{GBuffer, RenderOptions, Renderer};
+    use twin::Renderer;
 
+    /// The twin's clean render of `structure` through `camera`.
     fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
-        let mut frame = RgbdFrame::default();
-        Renderer::new().render_clean(
-            &Scene::of_structure(structure),
-            camera,
-            &mut GBuffer::default(),
-            &mut frame,
-            RenderOptions::default(),
-        );
-        frame
+        render_twin(structure, camera, &mut Renderer::new())
     }
 
     #[test]
