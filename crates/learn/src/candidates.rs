@@ -123,24 +123,24 @@ impl NetworkSteps {
     }
 }
 
-/// The `n` most likely shapes (type index and task JSON `ori`) and colours (palette index) of
-/// `heads`.
-fn likely(heads: &HeadOutputs, n: usize) -> (Vec<(usize, u8)>, Vec<usize>) {
-    let mut shapes: Vec<((usize, u8), f32)> = Vec::new();
+/// The `shapes` most likely shapes (type index and task JSON `ori`) and the `colours` most likely
+/// colours (palette index) of `heads`.
+fn likely(heads: &HeadOutputs, shapes: usize, colours: usize) -> (Vec<(usize, u8)>, Vec<usize>) {
+    let mut by_shape: Vec<((usize, u8), f32)> = Vec::new();
     for (k, &kind) in BrickKind::ALL.iter().enumerate() {
         if kind.is_square() {
-            shapes.push(((k, 0), heads.kind[k]));
+            by_shape.push(((k, 0), heads.kind[k]));
         } else {
-            shapes.push(((k, 0), heads.kind[k] * heads.ori[0]));
-            shapes.push(((k, 1), heads.kind[k] * heads.ori[1]));
+            by_shape.push(((k, 0), heads.kind[k] * heads.ori[0]));
+            by_shape.push(((k, 1), heads.kind[k] * heads.ori[1]));
         }
     }
-    shapes.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let mut colours: Vec<usize> = (0..heads.colour.len()).collect();
-    colours.sort_by(|&a, &b| heads.colour[b].total_cmp(&heads.colour[a]));
+    by_shape.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut by_colour: Vec<usize> = (0..heads.colour.len()).collect();
+    by_colour.sort_by(|&a, &b| heads.colour[b].total_cmp(&heads.colour[a]));
     (
-        shapes.into_iter().take(n).map(|(s, _)| s).collect(),
-        colours.into_iter().take(n).collect(),
+        by_shape.into_iter().take(shapes).map(|(s, _)| s).collect(),
+        by_colour.into_iter().take(colours).collect(),
     )
 }
 
@@ -232,7 +232,7 @@ fn considered(
     ranked: Vec<Candidate>,
     context: &StepContext,
 ) -> Vec<CandidateRecord> {
-    let (shapes, colours) = (likely(heads, SHAPES).0, likely(heads, COLOURS).1);
+    let (shapes, colours) = likely(heads, SHAPES, COLOURS);
     let mut per_look = std::collections::HashMap::new();
     let mut candidates = Vec::new();
     let mut skipped_kept = 0;

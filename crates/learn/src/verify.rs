@@ -5,7 +5,7 @@
 
 use burn::tensor::{Tensor, TensorData};
 use lego::{Brick, Structure};
-use twin::{Camera, GBuffer, RecordingInfo, RenderOptions, Renderer, RgbdFrame, Scene};
+use twin::{Camera, RecordingInfo, Renderer};
 use vision::patch::{PATCH_SIZE, PlateView};
 use vision::{Verifier, VerifierInput};
 
@@ -81,14 +81,9 @@ impl TwinVerifier {
             intrinsics: k.scaled(k.width / 8, k.height / 8),
             pose: self.camera.pose,
         };
-        let mut frame = RgbdFrame::default();
-        self.renderer.render_clean(
-            &Scene::of_structure(&structure),
-            &small,
-            &mut GBuffer::default(),
-            &mut frame,
-            RenderOptions::default(),
-        );
-        Small::of(&frame, 1)
+        Small::of(
+            &vision::dataset::render_twin(&structure, &small, &mut self.renderer),
+            1,
+        )
     }
 }

@@ -84,6 +84,18 @@ impl DataConfig {
         camera
     }
 
+    /// A synthetic demonstration of a random structure through a random calibrated camera, with
+    /// its own seed; three times in ten the hand passes over without placing.
+    pub fn demonstration(&self, rng: &mut ChaCha8Rng) -> Demonstration {
+        let structure = self.structure(rng);
+        let mut options = DemoOptions::new(self.plate);
+        options.seed = rng.random();
+        options.calibration = self.camera(rng);
+        options.profile = self.profile.clone();
+        options.behaviour.pass_over_probability = 0.3;
+        Demonstration::new(&structure, options)
+    }
+
     /// A random buildable structure of 1 to `max_bricks` bricks: a region of random side
     /// within the middle `region` studs, then each brick of a random kind, colour and
     /// orientation at a random cell of it or (six times in ten) beside or across the last brick,
@@ -156,31 +168,38 @@ fn sample_rng(seed: u64, stream: u64, index: usize) -> ChaCha8Rng {
     rng
 }
 
+/// Frames `indices` of `demo`, rendered in order on this thread, as keyframe samples with the
+/// person's phase in each.
+pub fn demo_frames(
+    demo: &Demonstration,
+    indices: impl Iterator<Item = usize>,
+) -> Vec<(KeyframeSample, Phase)> {
+    let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
+    let serial = RenderOptions { parallel: false };
+    indices
+        .map(|i| {
+            let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
+            let phase = frame.label.phase;
+            let sample = KeyframeSample {
+                frame: patch::keyframe_input(&frame.rgbd),
+                operating: phase != Phase::Still,
+            };
+            (sample, phase)
+        })
+        .collect()
+}
+
 /// `count` keyframe samples from synthetic demonstrations, every `stride`-th frame of each
 /// (demonstrations rendered in parallel, taken in order).
 pub fn keyframe_samples(config: &DataConfig, count: usize, stride: usize) -> Vec<KeyframeSample> {
     let stride = stride.max(1);
     let demo = |index: usize| {
         let mut rng = sample_rng(config.seed, 0x4B_E7F2, index);
-        let structure = config.structure(&mut rng);
-        let mut options = DemoOptions::new(config.plate);
-        options.seed = rng.random();
-        options.calibration = config.camera(&mut rng);
-        options.profile = config.profile.clone();
-        options.behaviour.pass_over_probability = 0.3;
-        let demo = Demonstration::new(&structure, options);
+        let demo = config.demonstration(&mut rng);
         let offset = rng.random_range(0..stride);
-        let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
-        let serial = RenderOptions { parallel: false };
-        (offset..demo.len())
-            .step_by(stride)
-            .map(|i| {
-                let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
-                KeyframeSample {
-                    frame: patch::keyframe_input(&frame.rgbd),
-                    operating: frame.label.phase != Phase::Still,
-                }
-            })
+        demo_frames(&demo, (offset..demo.len()).step_by(stride))
+            .into_iter()
+            .map(|(sample, _)| sample)
             .collect::<Vec<_>>()
     };
     let mut samples = Vec::with_capacity(count);
@@ -208,9 +227,11 @@ pub struct PairSamples {
 /// When a frame is recorded: its index in the recording (which draws its noise) and its time
 /// (which sets the exposure and white-balance drift).
 #[derive(Debug, Clone, Copy)]
-struct Moment {
-    index: u64,
-    time_s: f64,
+pub(crate) struct Moment {
+    /// Frame number.
+    pub index: u64,
+    /// Seconds since the recording started.
+    pub time_s: f64,
 }
 
 impl Moment {
@@ -234,7 +255,7 @@ impl Moment {
 
 /// Renders `structure` as `real` records it at `moment`: the real camera and light, then the
 /// sensor model.
-fn observe(
+pub(crate) fn observe(
     structure: &Structure,
     real: &SimToReal,
     sensor: &SensorModel,

@@ -11,20 +11,19 @@
 
 use burn::tensor::activation::sigmoid;
 use lego::{Brick, BrickKind, Colour, Orientation};
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use twin::demo::Phase;
-use twin::render::{GBuffer, RenderOptions, Renderer};
-use twin::{DemoOptions, Demonstration};
 
-use crate::dataset::{DataConfig, pair_samples};
+use crate::dataset::{DataConfig, demo_frames, pair_samples};
 use crate::extract::HeadOutputs;
 use crate::metrics;
 use crate::ranking::RankingConfig;
 use crate::samples::{ExtractSample, KeyframeSample, VerifySample};
 use crate::sliding::SlidingFilter;
+use crate::train::{in_batches, values};
 use crate::{Extractor, KeyframeNet, Verifier};
 
 /// How much held-out data to make.
@@ -154,16 +153,11 @@ pub fn measure(
     let verify: Vec<VerifySample> = pairs.iter().flat_map(|p| p.verify.clone()).collect();
     let (top1, top5, heads, errors) = extraction(extractor, &extract);
     let device = crate::device();
-    let scores: Vec<f32> = verify
-        .chunks(64)
-        .flat_map(|chunk| {
-            let batch: Vec<&VerifySample> = chunk.iter().collect();
-            sigmoid(verifier.forward(VerifySample::input(&batch, &device)))
-                .into_data()
-                .try_into_vec::<f32>()
-                .expect("f32 output")
-        })
-        .collect();
+    let scores = in_batches(&verify, |batch| {
+        values(sigmoid(
+            verifier.forward(VerifySample::input(batch, &device)),
+        ))
+    });
     let labels: Vec<bool> = verify.iter().map(|s| s.matches).collect();
     HeldOut {
         keyframe_frame_accuracy: accuracy,
@@ -189,26 +183,8 @@ fn keyframes(net: &KeyframeNet, config: &HeldOutConfig) -> (f32, Vec<DemoKeyfram
         .map(|index| {
             let mut rng = ChaCha8Rng::seed_from_u64(data.seed ^ 0xDE_0050);
             rng.set_stream(index as u64);
-            let structure = data.structure(&mut rng);
-            let mut options = DemoOptions::new(data.plate);
-            options.seed = rng.random();
-            options.calibration = data.camera(&mut rng);
-            options.profile = data.profile.clone();
-            options.behaviour.pass_over_probability = 0.3;
-            let demo = Demonstration::new(&structure, options);
-            let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
-            let serial = RenderOptions { parallel: false };
-            (0..demo.len())
-                .map(|i| {
-                    let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
-                    let phase = frame.label.phase;
-                    let sample = KeyframeSample {
-                        frame: crate::patch::keyframe_input(&frame.rgbd),
-                        operating: phase != Phase::Still,
-                    };
-                    (sample, phase)
-                })
-                .unzip()
+            let demo = data.demonstration(&mut rng);
+            demo_frames(&demo, 0..demo.len()).into_iter().unzip()
         })
         .collect();
     let device = crate::device();
@@ -216,16 +192,9 @@ fn keyframes(net: &KeyframeNet, config: &HeldOutConfig) -> (f32, Vec<DemoKeyfram
     let figures = demos
         .iter()
         .map(|(samples, phases)| {
-            let p: Vec<f32> = samples
-                .chunks(64)
-                .flat_map(|chunk| {
-                    let batch: Vec<&KeyframeSample> = chunk.iter().collect();
-                    net.probability(KeyframeSample::frames(&batch, &device))
-                        .into_data()
-                        .try_into_vec::<f32>()
-                        .expect("f32 output")
-                })
-                .collect();
+            let p = in_batches(samples, |batch| {
+                values(net.probability(KeyframeSample::frames(batch, &device)))
+            });
             right += samples
                 .iter()
                 .zip(&p)
@@ -272,14 +241,10 @@ fn demo_keyframes(keyframes: &[crate::sliding::Keyframe], phases: &[Phase]) -> D
 /// Top-1 and top-5 exact-candidate accuracy, head accuracies and position errors.
 fn extraction(extractor: &Extractor, samples: &[ExtractSample]) -> (f32, f32, [f32; 3], Vec<f32>) {
     let device = crate::device();
-    let outputs: Vec<HeadOutputs> = samples
-        .chunks(64)
-        .flat_map(|chunk| {
-            let batch: Vec<&ExtractSample> = chunk.iter().collect();
-            let (before, after) = ExtractSample::patches(&batch, &device);
-            extractor.forward(before, after).into_outputs()
-        })
-        .collect();
+    let outputs: Vec<HeadOutputs> = in_batches(samples, |batch| {
+        let (before, after) = ExtractSample::patches(batch, &device);
+        extractor.forward(before, after).into_outputs()
+    });
     let ranking = RankingConfig::default();
     let plate = lego::Plate::STANDARD;
     let (mut top1, mut top5) = (0usize, 0usize);

@@ -175,14 +175,16 @@ fn binary_cross_entropy(logits: Tensor<1>, targets: Tensor<1>) -> Tensor<1> {
     (logits.clone().clamp_min(0.0) - logits * targets + softplus_tail).mean()
 }
 
-fn values(tensor: Tensor<1>) -> Vec<f32> {
+/// The values of a `[n]` network output.
+pub(crate) fn values(tensor: Tensor<1>) -> Vec<f32> {
     tensor
         .into_data()
         .try_into_vec::<f32>()
         .expect("network outputs are f32")
 }
 
-fn in_batches<S, T>(samples: &[S], mut run: impl FnMut(&[&S]) -> Vec<T>) -> Vec<T> {
+/// `run` on `samples` in batches of 64, the results in order.
+pub(crate) fn in_batches<S, T>(samples: &[S], mut run: impl FnMut(&[&S]) -> Vec<T>) -> Vec<T> {
     samples
         .chunks(64)
         .flat_map(|chunk| run(&chunk.iter().collect::<Vec<_>>()))

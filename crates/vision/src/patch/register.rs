@@ -138,9 +138,10 @@ fn standardised(colour: &[f32], n: usize) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dataset::{Moment, observe, render_twin};
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
-    use twin::render::{GBuffer, RenderOptions, Renderer};
-    use twin::{Lighting, Scene, SensorModel, SensorProfile, SimToReal};
+    use twin::render::{GBuffer, Renderer};
+    use twin::{Lighting, SensorModel, SensorProfile, SimToReal};
 
     /// Where `camera` rectified through `calibration` shows the plate point `p`.
     fn seen_at(p: DVec3, real: &Camera, calibration: &Camera) -> DVec3 {
@@ -173,25 +174,13 @@ mod tests {
         let (mut before, mut after) = (Vec::new(), Vec::new());
         for seed in 0..6 {
             let real = SimToReal::sample(&profile, &calibration, &Lighting::nominal(), seed);
-            let mut scene = Scene::of_structure(&structure);
-            scene.lighting = real.lighting;
-            renderer.render_into(&scene, &real.camera, &mut g, RenderOptions::default());
-            let mut observed = RgbdFrame::default();
-            SensorModel::new(profile.clone(), seed).apply(
-                &g,
-                0,
-                0.0,
-                &mut observed,
-                RenderOptions::default(),
-            );
-            let mut twin = RgbdFrame::default();
-            renderer.render_clean(
-                &Scene::of_structure(&structure),
-                &calibration,
-                &mut g,
-                &mut twin,
-                RenderOptions::default(),
-            );
+            let sensor = SensorModel::new(profile.clone(), seed);
+            let start = Moment {
+                index: 0,
+                time_s: 0.0,
+            };
+            let observed = observe(&structure, &real, &sensor, start, &mut renderer, &mut g);
+            let twin = render_twin(&structure, &calibration, &mut renderer);
             let corrected = register(&observed, &twin, &calibration, plate).corrected(&calibration);
             for p in [
                 DVec3::new(0.19, 0.19, 0.0),
