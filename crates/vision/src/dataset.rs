@@ -11,8 +11,8 @@
 //! - [`pair_samples`]: for a step of a structure, the noisy keyframes before and after, cut into
 //!   patches around the detected change ([`crate::patch`]) through the calibration registered
 //!   against the twin on the empty plate (as the pipeline does), labelled with the placed brick;
-//!   and for the verifier, the twin's clean rendering of the true brick (positive) and of three
-//!   hard negatives beside the observed patch: one at a neighbouring position (a stud or two
+//!   and for the verifier, the twin's clean rendering of the true brick (positive) and of four
+//!   hard negatives beside the observed patch: two at neighbouring positions (a stud or two
 //!   off, or a layer off), one of another shape (the other orientation or another type) and one
 //!   of another colour.
 //!
@@ -97,8 +97,11 @@ impl DataConfig {
     }
 
     /// A random buildable structure of 1 to `max_bricks` bricks: a region of random side
-    /// within the middle `region` studs, then each brick of a random kind, colour and
-    /// orientation at a random cell of it or (six times in ten) beside or across the last brick,
+    /// within the middle `region` studs and a palette of kinds and colours (three times in four
+    /// one to three of each, as people build: the examples repeat one brick in one colour),
+    /// then each brick of a random kind, colour and orientation from the palette at a random
+    /// cell of the region or (two times in three) following the last brick: beside it
+    /// (touching), across its top, or the same brick again right on top of it (a stack),
     /// resting on the highest brick under its footprint (or the plate).
     pub fn structure(&self, rng: &mut ChaCha8Rng) -> Structure {
         let n = rng.random_range(1..=self.max_bricks.max(1));
@@ -111,38 +114,56 @@ impl DataConfig {
         let side = rng.random_range(self.min_region.min(self.region)..=self.region);
         let low = outer + rng.random_range(0..=self.region - side);
         let region = side;
+        let kinds = palette(&BrickKind::ALL, rng);
+        let colours = palette(&Colour::ALL, rng);
         let mut structure = Structure::new(self.plate, Vec::new());
         let mut occupancy = Occupancy::new(self.plate);
         while structure.len() < n {
-            let kind = BrickKind::ALL[rng.random_range(0..BrickKind::ALL.len())];
-            let colour = Colour::ALL[rng.random_range(0..Colour::ALL.len())];
+            let kind = kinds[rng.random_range(0..kinds.len())];
+            let colour = colours[rng.random_range(0..colours.len())];
             let ori = if kind.is_square() || rng.random_bool(0.5) {
                 Orientation::AlongY
             } else {
                 Orientation::AlongX
             };
             let mut brick = Brick::new(kind, colour, 0, 0, 1, ori);
-            let span_x = region.saturating_sub(brick.extent_x()).max(1);
-            let span_y = region.saturating_sub(brick.extent_y()).max(1);
-            brick.x = low + rng.random_range(0..span_x);
-            brick.y = low + rng.random_range(0..span_y);
-            if let Some(last) = structure.bricks.last().filter(|_| rng.random_bool(0.6)) {
-                // As people build: beside the last brick (touching it) or across its top.
-                let (x, y) = (i64::from(last.x), i64::from(last.y));
-                let (w, d) = (i64::from(last.extent_x()), i64::from(last.extent_y()));
-                let (bw, bd) = (i64::from(brick.extent_x()), i64::from(brick.extent_y()));
-                let slide = |span: i64, own: i64, rng: &mut ChaCha8Rng| {
-                    rng.random_range(-(own - 1)..=span - 1)
-                };
-                let (nx, ny) = match rng.random_range(0..5) {
-                    0 => (x + w, y + slide(d, bd, rng)),
-                    1 => (x - bw, y + slide(d, bd, rng)),
-                    2 => (x + slide(w, bw, rng), y + d),
-                    3 => (x + slide(w, bw, rng), y - bd),
-                    _ => (x + slide(w, bw, rng), y + slide(d, bd, rng)),
-                };
-                brick.x = nx.max(0) as u32;
-                brick.y = ny.max(0) as u32;
+            // A cell of the region, moved in where a long brick would stick out of the middle.
+            let cell = |extent: u32, rng: &mut ChaCha8Rng| {
+                let start = low + rng.random_range(0..region.saturating_sub(extent).max(1));
+                start.min(outer + self.region - extent)
+            };
+            brick.x = cell(brick.extent_x(), rng);
+            brick.y = cell(brick.extent_y(), rng);
+            if let Some(last) = structure.bricks.last().filter(|_| rng.random_bool(0.67)) {
+                if rng.random_bool(0.3) {
+                    // The same brick again (its colour two times in three), on top of it.
+                    let colour = if rng.random_bool(0.67) {
+                        last.colour
+                    } else {
+                        colour
+                    };
+                    brick = Brick {
+                        colour,
+                        ..last.clone()
+                    };
+                } else {
+                    // Beside the last brick (touching it) or across its top.
+                    let (x, y) = (i64::from(last.x), i64::from(last.y));
+                    let (w, d) = (i64::from(last.extent_x()), i64::from(last.extent_y()));
+                    let (bw, bd) = (i64::from(brick.extent_x()), i64::from(brick.extent_y()));
+                    let slide = |span: i64, own: i64, rng: &mut ChaCha8Rng| {
+                        rng.random_range(-(own - 1)..=span - 1)
+                    };
+                    let (nx, ny) = match rng.random_range(0..5) {
+                        0 => (x + w, y + slide(d, bd, rng)),
+                        1 => (x - bw, y + slide(d, bd, rng)),
+                        2 => (x + slide(w, bw, rng), y + d),
+                        3 => (x + slide(w, bw, rng), y - bd),
+                        _ => (x + slide(w, bw, rng), y + slide(d, bd, rng)),
+                    };
+                    brick.x = nx.max(0) as u32;
+                    brick.y = ny.max(0) as u32;
+                }
             }
             let top = (1..=structure.top_layer())
                 .rev()
@@ -159,6 +180,21 @@ impl DataConfig {
         }
         structure
     }
+}
+
+/// A structure's palette drawn from `all`: one time in four all of them, else one to three.
+fn palette<T: Copy>(all: &[T], rng: &mut ChaCha8Rng) -> Vec<T> {
+    let mut items = all.to_vec();
+    if rng.random_bool(0.25) {
+        return items;
+    }
+    let n = rng.random_range(1..=3).min(items.len());
+    for i in 0..n {
+        let j = rng.random_range(i..items.len());
+        items.swap(i, j);
+    }
+    items.truncate(n);
+    items
 }
 
 /// The generator of sample `index` of the stream `stream` drawn from `seed`.
@@ -327,8 +363,18 @@ pub enum Negative {
 }
 
 impl Negative {
-    /// Every kind, in the order [`pair_samples`] makes them.
+    /// Every kind.
     pub const ALL: [Negative; 3] = [Negative::Position, Negative::Shape, Negative::Colour];
+
+    /// The negatives [`pair_samples`] makes for each step, in order: two at other positions
+    /// (a near miss along a stack of the same bricks is the verifier's hardest case), one of
+    /// another shape, one of another colour.
+    pub const PER_STEP: [Negative; 4] = [
+        Negative::Position,
+        Negative::Position,
+        Negative::Shape,
+        Negative::Colour,
+    ];
 }
 
 /// A hard negative of kind `negative` for `truth` (drawn until one differs from the truth and
@@ -446,7 +492,7 @@ fn pair_sample(
         ],
     };
     let candidates = std::iter::once(truth.clone()).chain(
-        Negative::ALL
+        Negative::PER_STEP
             .iter()
             .map(|&negative| hard_negative(truth, negative, config.plate, rng)),
     );
@@ -539,7 +585,7 @@ mod tests {
                 "{:?} {kind:?}",
                 pair.extract.position
             );
-            assert_eq!(pair.verify.len(), 1 + Negative::ALL.len());
+            assert_eq!(pair.verify.len(), 1 + Negative::PER_STEP.len());
             assert!(pair.verify[0].matches && pair.verify[1..].iter().all(|v| !v.matches));
             let positive = &pair.verify[0];
             for negative in &pair.verify[1..] {

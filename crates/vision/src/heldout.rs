@@ -6,7 +6,7 @@
 //! - Extraction: over held-out steps, how often the true brick is the top-ranked candidate
 //!   (top-1) or among the first five (top-5), the head accuracies, and the distribution of
 //!   ‖μ − p‖ (studs and layers).
-//! - Verification: ROC AUC over the truth and its three hard negatives per step, and the
+//! - Verification: ROC AUC over the truth and its four hard negatives per step, and the
 //!   accuracy at δ_s.
 
 use burn::tensor::activation::sigmoid;
@@ -130,7 +130,7 @@ pub struct HeldOut {
     pub extract_heads: [f32; 3],
     /// ‖μ − p‖ in studs and layers.
     pub position_error: Quantiles,
-    /// Verifier samples (the truth and three hard negatives per step).
+    /// Verifier samples (the truth and four hard negatives per step).
     pub verify_samples: usize,
     /// ROC AUC of the similarity.
     pub verify_roc_auc: f32,

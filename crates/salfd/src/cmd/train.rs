@@ -35,12 +35,12 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Training samples per network (a fifth as many more are made for validation); by default
-    /// 4000 frames for the keyframe network and 5000 steps for the extractor and the verifier
-    /// (the verifier sees each step's truth and three hard negatives).
+    /// 4000 frames for the keyframe network and 6000 steps for the extractor and the verifier
+    /// (the verifier sees each step's truth and four hard negatives).
     #[arg(long)]
     samples: Option<usize>,
-    /// Passes over the training set; by default 6 for the keyframe network, 16 for the
-    /// extractor and 4 for the verifier.
+    /// Passes over the training set; by default 6 for the keyframe network, 14 for the
+    /// extractor and 3 for the verifier.
     #[arg(long)]
     epochs: Option<usize>,
     /// Adam's learning rate.
@@ -87,7 +87,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         )?;
     }
     if matches!(args.network, Which::Extract | Which::Verify | Which::All) {
-        let n = args.samples.unwrap_or(5000);
+        let n = args.samples.unwrap_or(6000);
         let ((train_pairs, missed), (valid_pairs, _)) = made("keyframe pairs", || {
             (
                 dataset::pair_samples(&data(3), n),
@@ -104,7 +104,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 &objective,
                 &split(&train_pairs),
                 &split(&valid_pairs),
-                config(16),
+                config(14),
                 Network::Extractor,
                 &args.output,
             )?;
@@ -121,7 +121,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 &objective,
                 &split(&train_pairs),
                 &split(&valid_pairs),
-                config(4),
+                config(3),
                 Network::Verifier,
                 &args.output,
             )?;
