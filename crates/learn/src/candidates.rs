@@ -70,6 +70,10 @@ const SHAPES: usize = 4;
 const COLOURS: usize = 3;
 /// See [`SHAPES`].
 const POSITIONS: usize = 6;
+/// A change seen in the depth alone is a brick only where the accepted candidate's footprint
+/// rose by at least this many layers between the keyframes: a brick's top is a layer or more
+/// above what it covers, while depth noise moves a few scattered stud cells.
+const MIN_RISE: f32 = 0.6;
 /// Candidates that could not be placed kept for the report, at most.
 const SKIPPED_KEPT: usize = 20;
 
@@ -171,15 +175,22 @@ impl StepExtractor for NetworkSteps {
         before: &Keyframe,
         after: &Keyframe,
         context: &StepContext,
-    ) -> StepFinding {
+    ) -> Option<StepFinding> {
+        if self.verifier.is_none() {
+            // Without verification only a change in colour is trusted to be a brick.
+            context.change?;
+        }
         let plate = context.info.plate;
         let Some(origin) =
-            vision::patch::change_origin(&before.rgbd, &after.rgbd, &self.observing, plate)
+            vision::patch::changed_cells(&before.rgbd, &after.rgbd, &self.observing, plate)
+                .map(|c| c.origin)
         else {
-            return StepFinding::none(
-                "the keyframes differ, but no stud cell on the plate changed by half a layer or a \
-                 colour",
-            );
+            return context.change.map(|_| {
+                StepFinding::none(
+                    "the colour image changed, but no stud cell on the plate changed by half a \
+                     layer or a colour",
+                )
+            });
         };
         let view =
             |frame| PlateView::of(frame, &self.observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
@@ -194,34 +205,48 @@ impl StepExtractor for NetworkSteps {
                 .ok_or_else(|| {
                     "every candidate collides, floats or goes under a brick".to_string()
                 });
-            return StepFinding {
+            return Some(StepFinding {
                 brick,
                 candidates,
                 score: None,
                 unsure: false,
                 twin_view: None,
-            };
+            });
         };
         let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
+        if context.change.is_none() {
+            // Only the depth changed (a brick pressed onto one of its own colour, or sensor
+            // noise): a brick was placed only if the twin confirms one where the depth rose.
+            let risen = |&(i, _): &Scored| {
+                let brick = &candidates[i].brick;
+                let height = |view: &PlateView| view.footprint_height(brick);
+                height(&patch_after)
+                    .zip(height(&patch_before))
+                    .is_some_and(|(after, before)| after - before >= MIN_RISE)
+            };
+            if !accepted.as_ref().is_some_and(risen) {
+                return None;
+            }
+        }
         let unsure = accepted.is_none();
         let Some((chosen, score)) = accepted.or(best) else {
-            return StepFinding {
+            return Some(StepFinding {
                 brick: Err("every candidate collides, floats or goes under a brick".into()),
                 candidates,
                 score: None,
                 unsure: true,
                 twin_view: None,
-            };
+            });
         };
         let brick = candidates[chosen].brick.clone();
         let twin_view = Some(verifier.view(context.plan, &brick));
-        StepFinding {
+        Some(StepFinding {
             brick: Ok(brick),
             candidates,
             score: Some(score),
             unsure,
             twin_view,
-        }
+        })
     }
 }
 

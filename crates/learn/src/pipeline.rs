@@ -1,5 +1,11 @@
 //! The pipeline: frames in recording order → keyframes → one step per pair of consecutive
 //! keyframes that differ → the plan.
+//!
+//! Whether two keyframes differ is the step extractor's call: the baseline sees the colour
+//! image only; the networks' steps also look at the depth (a brick pressed onto one of its own
+//! colour barely changes the colour image), and SaLfD takes a change seen in the depth alone as
+//! a brick only when the twin confirms a candidate above δ_s (the depth is noisier than the
+//! colour: dropouts and flying pixels at edges move a few stud cells between still frames).
 
 use lego::{Brick, Occupancy, Plate, Structure};
 use twin::{Recording, RecordingInfo, RgbdFrame};
@@ -158,8 +164,8 @@ pub struct StepContext<'a> {
     pub plan: &'a Structure,
     /// Its occupancy.
     pub occupancy: &'a Occupancy,
-    /// The change between the keyframes.
-    pub change: &'a Change,
+    /// The change in the colour image between the keyframes, if it changed.
+    pub change: Option<&'a Change>,
     /// The options.
     pub options: &'a LearnOptions,
 }
@@ -196,21 +202,28 @@ pub trait StepExtractor {
     /// Sees the recording's first keyframe, showing `plan` (before any step is read).
     fn first_keyframe(&mut self, _keyframe: &Keyframe, _info: &RecordingInfo, _plan: &Structure) {}
 
-    /// The brick placed between `before` and `after`.
+    /// The brick placed between `before` and `after`, or `None` when they show the same state
+    /// (nothing was placed: the hand passed over, or the person paused).
     fn extract(
         &mut self,
         before: &Keyframe,
         after: &Keyframe,
         context: &StepContext,
-    ) -> StepFinding;
+    ) -> Option<StepFinding>;
 }
 
 /// The baseline as a step extractor.
 pub struct BaselineSteps;
 
 impl StepExtractor for BaselineSteps {
-    fn extract(&mut self, _: &Keyframe, _: &Keyframe, context: &StepContext) -> StepFinding {
-        let brick = brick_from_change(context.change, &context.info.camera, context.occupancy)
+    /// The baseline sees colour only: keyframes differ when the colour image changed.
+    fn extract(
+        &mut self,
+        _: &Keyframe,
+        _: &Keyframe,
+        context: &StepContext,
+    ) -> Option<StepFinding> {
+        let brick = brick_from_change(context.change?, &context.info.camera, context.occupancy)
             .and_then(|b| {
                 if context.occupancy.is_supported(&b) || b.z == 1 {
                     Ok(b)
@@ -218,13 +231,13 @@ impl StepExtractor for BaselineSteps {
                     Err(format!("{b} would float"))
                 }
             });
-        StepFinding {
+        Some(StepFinding {
             brick,
             candidates: Vec::new(),
             score: None,
             unsure: false,
             twin_view: None,
-        }
+        })
     }
 }
 
@@ -367,22 +380,22 @@ impl Learner {
             return;
         };
         let after = self.previous.as_ref().expect("just set");
-        let Some(change) = Change::between(
+        let change = Change::between(
             &before.rgbd,
             &after.rgbd,
             &self.options.change,
             Some(&self.watched),
-        ) else {
-            return;
-        };
+        );
         let context = StepContext {
             info: &self.info,
             plan: &self.plan,
             occupancy: &self.occupancy,
-            change: &change,
+            change: change.as_ref(),
             options: &self.options,
         };
-        let finding = self.steps_from.extract(&before, after, &context);
+        let Some(finding) = self.steps_from.extract(&before, after, &context) else {
+            return;
+        };
         let n = self.keyframes.len();
         match finding.brick {
             Ok(brick) => {

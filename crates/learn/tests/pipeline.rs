@@ -183,3 +183,44 @@ fn a_still_recording_has_nothing_to_learn() {
         "{err}"
     );
 }
+
+/// Three dark bluish grey 2x4s pressed one onto another: each press changes the colour image
+/// by less than the change threshold (the top face moves up a layer and looks the same).
+fn dark_stack() -> Structure {
+    let brick = |z| {
+        Brick::new(
+            BrickKind::B2x4,
+            Colour::DarkBluishGrey,
+            22,
+            16,
+            z,
+            Orientation::AlongY,
+        )
+    };
+    Structure::new(Plate::STANDARD, (1..=3).map(brick).collect())
+}
+
+fn learned_with(method: Method, demo: &Demonstration) -> learn::pipeline::Learned {
+    let nets =
+        learn::candidates::Networks::load(&vision::weights::WeightsSource::Embedded).unwrap();
+    let mut learner =
+        Learner::for_method(&info_of(demo), LearnOptions::new(method), &nets).unwrap();
+    for frame in demo.frames() {
+        learner.push(frame.label.index, frame.rgbd).unwrap();
+    }
+    learner.finish().unwrap()
+}
+
+#[test]
+fn salfd_learns_a_brick_pressed_onto_one_of_its_own_colour() {
+    let truth = dark_stack();
+    let demo = demo(&truth, 0);
+    let lfd = learned_with(Method::Lfd, &demo);
+    assert!(
+        lfd.steps.len() < truth.len(),
+        "the colour image alone should miss a press: {} steps",
+        lfd.steps.len()
+    );
+    let salfd = learned_with(Method::Salfd, &demo);
+    assert_eq!(salfd.plan().unwrap().bricks, truth.bricks);
+}

@@ -467,7 +467,7 @@ fn pair_sample(
     let second = first.later(rng.random_range(3.0..15.0));
     let before = observe(&before_structure, &real, &sensor, first, renderer, g);
     let after = observe(&after_structure, &real, &sensor, second, renderer, g);
-    let origin = patch::change_origin(&before, &after, &camera, config.plate)?;
+    let origin = patch::changed_cells(&before, &after, &camera, config.plate)?.origin;
     let view =
         |frame: &RgbdFrame| PlateView::of(frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
     let (before_view, after_view) = (view(&before), view(&after));

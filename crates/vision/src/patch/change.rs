@@ -5,23 +5,31 @@ use twin::{Camera, RgbdFrame};
 
 use super::{PATCH_STUDS, PlateView};
 
-/// Pixels per stud of the whole-plate views [`change_origin`] compares.
+/// Pixels per stud of the whole-plate views [`changed_cells`] compares.
 const CHANGE_PIXELS_PER_STUD: usize = 2;
 
-/// The origin of the patch around what changed between two keyframes, or `None` when nothing
-/// did.
+/// What changed between two keyframes: where to cut the patch, and how big the change is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChangedCells {
+    /// The origin of the patch around the change.
+    pub origin: [u32; 2],
+    /// The stud cells in the largest group of changed cells.
+    pub cells: usize,
+}
+
+/// What changed between two keyframes, or `None` when nothing did.
 ///
 /// Both keyframes are rectified over the whole plate at 2 pixels per stud and averaged per stud
 /// cell; a cell changed when its mean height moved by more than half a layer or its mean colour
 /// by more than 0.3 (summed over the channels). Noise leaves scattered changed cells; the brick
 /// is the largest 8-connected group of them, and the patch is centred on that group's centroid
 /// and kept on the plate.
-pub fn change_origin(
+pub fn changed_cells(
     before: &RgbdFrame,
     after: &RgbdFrame,
     camera: &Camera,
     plate: Plate,
-) -> Option<[u32; 2]> {
+) -> Option<ChangedCells> {
     let studs = plate.width.max(plate.depth) as usize;
     let cells = |frame: &RgbdFrame| {
         PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD).cell_means()
@@ -48,7 +56,10 @@ pub fn change_origin(
         let last = f64::from(size.saturating_sub(PATCH_STUDS as u32));
         (centre - half).round().clamp(0.0, last) as u32
     };
-    Some([clamp(cx, plate.width), clamp(cy, plate.depth)])
+    Some(ChangedCells {
+        origin: [clamp(cx, plate.width), clamp(cy, plate.depth)],
+        cells: group.len(),
+    })
 }
 
 /// The cells of the largest 8-connected group of `set` cells in a `side` x `side` grid.
@@ -130,11 +141,13 @@ mod tests {
         let (b, a) = (clean(&before, &camera), clean(&after, &camera));
         // The 1x4 covers x 30..34, y 25..26: centre (32, 25.5), patch origin 8 studs less (give
         // or take a stud: cells the brick hides from the camera change too).
-        let origin = change_origin(&b, &a, &camera, plate).expect("a change");
+        let origin = changed_cells(&b, &a, &camera, plate)
+            .expect("a change")
+            .origin;
         assert!(
             origin[0].abs_diff(24) <= 1 && origin[1].abs_diff(18) <= 1,
             "{origin:?}"
         );
-        assert_eq!(change_origin(&b, &b, &camera, plate), None);
+        assert_eq!(changed_cells(&b, &b, &camera, plate), None);
     }
 }

@@ -10,7 +10,7 @@
 //! unprojected with the camera into the plate frame and splatted into the window, the highest
 //! point winning (a height map with the colour of the surface seen there; cells no point fell in
 //! take a neighbour's value). Cutting the patch around the change between two keyframes
-//! ([`change_origin`]) does two things: it rectifies the view (a stud is the same number of
+//! ([`changed_cells`]) does two things: it rectifies the view (a stud is the same number of
 //! pixels wherever the brick is and however the camera is posed, so the networks need not learn
 //! the perspective), and it makes the position a network must regress small and local (studs
 //! from the patch origin rather than anywhere on a 48x48 plate).
@@ -26,7 +26,7 @@ mod change;
 mod register;
 mod view;
 
-pub use change::change_origin;
+pub use change::{ChangedCells, changed_cells};
 pub use register::{Registration, SEARCH_STUDS, register};
 pub use view::{Crop, PlateView, window};
 

@@ -104,6 +104,27 @@ impl PlateView {
         means
     }
 
+    /// The mean height (layers) over the part of `brick`'s footprint inside the window, or
+    /// `None` when none of it is.
+    pub fn footprint_height(&self, brick: &lego::Brick) -> Option<f32> {
+        let (n, k) = (self.size(), self.pixels_per_stud);
+        let span = |start: u32, extent: u32, origin: u32| {
+            let from = start.saturating_sub(origin) as usize * k;
+            let to = ((start + extent).saturating_sub(origin) as usize * k).min(n);
+            from..to.max(from)
+        };
+        let xs = span(brick.x, brick.extent_x(), self.origin[0]);
+        let ys = span(brick.y, brick.extent_y(), self.origin[1]);
+        let count = xs.len() * ys.len();
+        (count > 0).then(|| {
+            let sum: f32 = ys
+                .flat_map(|y| xs.clone().map(move |x| y * n + x))
+                .map(|i| self.height[i])
+                .sum();
+            sum / count as f32
+        })
+    }
+
     /// The view as an RGB-D patch `[4, n, n]`.
     pub fn rgbd(&self) -> Vec<f32> {
         let mut out = self.colour.clone();
