@@ -70,10 +70,15 @@ const SHAPES: usize = 4;
 const COLOURS: usize = 3;
 /// See [`SHAPES`].
 const POSITIONS: usize = 6;
-/// A change seen in the depth alone is a brick only where the accepted candidate's footprint
-/// rose by at least this many layers between the keyframes: a brick's top is a layer or more
-/// above what it covers, while depth noise moves a few scattered stud cells.
-const MIN_RISE: f32 = 0.6;
+/// A change seen in the depth alone is a brick only where the best candidate's footprint rose
+/// by at least this many layers (median) between the keyframes: a brick's top is a layer or
+/// more above what it covers, while depth noise moves a few scattered stud cells. Less than a
+/// layer because a dark brick's top loses depth pixels (a dark 2x4 pressed onto two others rose
+/// 0.5 layers in the twin's recording).
+const MIN_RISE: f32 = 0.4;
+/// ... and only when the twin's render of it scores above this (that dark 2x4 scored 0.75; at
+/// 0.5 and 0.3 layers one of three pyramid demonstrations came out with a wrong step).
+const DEPTH_ONLY_SCORE: f32 = 0.7;
 /// Candidates that could not be placed kept for the report, at most.
 const SKIPPED_KEPT: usize = 20;
 
@@ -216,15 +221,17 @@ impl StepExtractor for NetworkSteps {
         let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
         if context.change.is_none() {
             // Only the depth changed (a brick pressed onto one of its own colour, or sensor
-            // noise): a brick was placed only if the twin confirms one where the depth rose.
-            let risen = |&(i, _): &Scored| {
+            // noise): a brick was placed only if the best candidate's footprint rose and the
+            // twin's render of it matches better than not.
+            let confirmed = |&(i, score): &Scored| {
                 let brick = &candidates[i].brick;
                 let height = |view: &PlateView| view.footprint_height(brick);
-                height(&patch_after)
-                    .zip(height(&patch_before))
-                    .is_some_and(|(after, before)| after - before >= MIN_RISE)
+                score > DEPTH_ONLY_SCORE
+                    && height(&patch_after)
+                        .zip(height(&patch_before))
+                        .is_some_and(|(after, before)| after - before >= MIN_RISE)
             };
-            if !accepted.as_ref().is_some_and(risen) {
+            if !best.as_ref().is_some_and(confirmed) {
                 return None;
             }
         }

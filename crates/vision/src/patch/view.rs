@@ -104,8 +104,9 @@ impl PlateView {
         means
     }
 
-    /// The mean height (layers) over the part of `brick`'s footprint inside the window, or
-    /// `None` when none of it is.
+    /// The median height (layers) over the part of `brick`'s footprint inside the window, or
+    /// `None` when none of it is. The median, not the mean: a dark brick's top loses depth
+    /// pixels, and the holes take their neighbours' heights.
     pub fn footprint_height(&self, brick: &lego::Brick) -> Option<f32> {
         let (n, k) = (self.size(), self.pixels_per_stud);
         let span = |start: u32, extent: u32, origin: u32| {
@@ -116,13 +117,15 @@ impl PlateView {
         let xs = span(brick.x, brick.extent_x(), self.origin[0]);
         let ys = span(brick.y, brick.extent_y(), self.origin[1]);
         let count = xs.len() * ys.len();
-        (count > 0).then(|| {
-            let sum: f32 = ys
-                .flat_map(|y| xs.clone().map(move |x| y * n + x))
-                .map(|i| self.height[i])
-                .sum();
-            sum / count as f32
-        })
+        if count == 0 {
+            return None;
+        }
+        let mut heights: Vec<f32> = ys
+            .flat_map(|y| xs.clone().map(move |x| y * n + x))
+            .map(|i| self.height[i])
+            .collect();
+        let middle = count / 2;
+        Some(*heights.select_nth_unstable_by(middle, f32::total_cmp).1)
     }
 
     /// The view as an RGB-D patch `[4, n, n]`.
