@@ -70,8 +70,8 @@ const SHAPES: usize = 4;
 const COLOURS: usize = 3;
 /// See [`SHAPES`].
 const POSITIONS: usize = 6;
-/// A change seen in the depth alone is a brick only where the best candidate's footprint rose
-/// by at least this many layers (median) between the keyframes: a brick's top is a layer or
+/// A change seen in the depth alone is a brick only where a candidate's footprint rose by at
+/// least this many layers (median) between the keyframes: a brick's top is a layer or
 /// more above what it covers, while depth noise moves a few scattered stud cells. Less than a
 /// layer because a dark brick's top loses depth pixels (a dark 2x4 pressed onto two others rose
 /// 0.5 layers in the twin's recording).
@@ -218,25 +218,28 @@ impl StepExtractor for NetworkSteps {
                 twin_view: None,
             });
         };
-        let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
         if context.change.is_none() {
             // Only the depth changed (a brick pressed onto one of its own colour, or sensor
-            // noise): a brick was placed only if the best candidate's footprint rose and the
-            // twin's render of it matches better than not.
-            let confirmed = |&(i, score): &Scored| {
-                let brick = &candidates[i].brick;
-                let height = |view: &PlateView| view.footprint_height(brick);
-                score > DEPTH_ONLY_SCORE
-                    && height(&patch_after)
-                        .zip(height(&patch_before))
-                        .is_some_and(|(after, before)| after - before >= MIN_RISE)
-            };
-            if !best.as_ref().is_some_and(confirmed) {
-                return None;
+            // noise): a brick was placed only where the depth rose, so only candidates whose
+            // footprint rose are verified (noise is turned down without rendering).
+            for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
+                let height = |view: &PlateView| view.footprint_height(&candidate.brick);
+                let rose = height(&patch_after)
+                    .zip(height(&patch_before))
+                    .is_some_and(|(after, before)| after - before >= MIN_RISE);
+                if !rose {
+                    candidate.skipped = Some("its footprint did not rise");
+                }
             }
         }
+        let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
         let unsure = accepted.is_none();
-        let Some((chosen, score)) = accepted.or(best) else {
+        let taken = accepted.or(best);
+        // ... and the twin's render of the one taken matches well.
+        if context.change.is_none() && !taken.is_some_and(|(_, score)| score > DEPTH_ONLY_SCORE) {
+            return None;
+        }
+        let Some((chosen, score)) = taken else {
             return Some(StepFinding {
                 brick: Err("every candidate collides, floats or goes under a brick".into()),
                 candidates,

@@ -16,6 +16,11 @@ fn card() -> HeldOut {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
+/// Three standard errors of a rate `p` measured on `n` samples.
+fn three_standard_errors(p: f32, n: f32) -> f32 {
+    3.0 * (p * (1.0 - p) / n).sqrt()
+}
+
 fn mean(values: impl Iterator<Item = f32>) -> f32 {
     let values: Vec<f32> = values.collect();
     values.iter().sum::<f32>() / values.len().max(1) as f32
@@ -50,8 +55,15 @@ fn the_shipped_weights_reach_the_model_cards_figures() {
     let precision = |f: &HeldOut| mean(f.keyframe_demos.iter().map(|d| d.precision));
     assert!(recall(&now) >= recall(&card) - 0.1, "{report}");
     assert!(precision(&now) >= precision(&card) - 0.1, "{report}");
-    assert!(now.extract_top1 >= card.extract_top1 - 0.15, "{report}");
-    assert!(now.extract_top5 >= card.extract_top5 - 0.1, "{report}");
+    let steps = config.steps as f32;
+    assert!(
+        now.extract_top1 >= card.extract_top1 - three_standard_errors(card.extract_top1, steps),
+        "{report}"
+    );
+    assert!(
+        now.extract_top5 >= card.extract_top5 - three_standard_errors(card.extract_top5, steps),
+        "{report}"
+    );
     assert!(
         now.position_error.p50 <= card.position_error.p50 + 0.15,
         "{report}"
