@@ -4,8 +4,9 @@
 //! Whether two keyframes differ is the step extractor's call: the baseline sees the colour
 //! image only; the networks' steps also look at the depth (a brick pressed onto one of its own
 //! colour barely changes the colour image), and SaLfD takes a change seen in the depth alone as
-//! a brick only when the twin confirms a candidate above δ_s (the depth is noisier than the
-//! colour: dropouts and flying pixels at edges move a few stud cells between still frames).
+//! a brick only when the twin confirms a candidate whose footprint rose (the depth is noisier
+//! than the colour: dropouts and flying pixels at edges move a few stud cells between still
+//! frames; see `candidates`).
 
 use lego::{Brick, Occupancy, Plate, Structure};
 use twin::{Recording, RecordingInfo, RgbdFrame};
