@@ -1,9 +1,12 @@
 //! Stage 2 (and 3): the networks read the brick placed between two keyframes — the extractor's
-//! heads ranked into candidates by vision's ranking — and, for SaLfD, each candidate is verified
-//! in simulation ([`crate::verify`]).
+//! heads ranked into candidates by vision's ranking, joined by every brick resting where the
+//! depth rose ([`crate::explain`]) — and, for SaLfD, each candidate is verified in simulation
+//! ([`crate::verify`]).
+
+use std::collections::HashSet;
 
 use burn::tensor::{Tensor, TensorData};
-use lego::{Brick, BrickKind, Structure};
+use lego::{Brick, BrickKind, Colour, Orientation, Structure};
 use twin::{Camera, RecordingInfo, Renderer};
 use vision::extract::ExtractorConfig;
 use vision::keyframe::KeyframeNetConfig;
@@ -14,6 +17,7 @@ use vision::weights::{Network, WeightsSource};
 use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
 use crate::error::LearnError;
+use crate::explain::Rise;
 use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
 use crate::verify::TwinVerifier;
@@ -81,6 +85,16 @@ const MIN_RISE: f32 = 0.4;
 const DEPTH_ONLY_SCORE: f32 = 0.7;
 /// Candidates that could not be placed kept for the report, at most.
 const SKIPPED_KEPT: usize = 20;
+/// Candidates that explain where the depth rose less than this fraction as well as the best
+/// one are skipped ([`Rise::fit`]).
+const FIT_KEPT: f32 = 0.5;
+/// Candidates verified at most, in order.
+const MAX_VERIFIED: usize = 72;
+/// Added to a candidate's fit in the order: the ranking's candidates stay in play where the
+/// depth barely shows the brick (a black brick loses most of its depth returns).
+const FIT_FLOOR: f32 = 0.1;
+/// Palette colours nearest to what the risen cells show that the added candidates also take.
+const SEEN_COLOURS: usize = 3;
 
 /// The networks' steps: extraction and ranking, then the top valid candidate (LfD) or the first
 /// verified one (SaLfD).
@@ -202,6 +216,12 @@ impl StepExtractor for NetworkSteps {
         let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
         let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
         let mut candidates = considered(&heads, ranked, context);
+        explained(
+            &mut candidates,
+            &heads,
+            &Rise::between(&patch_before, &patch_after),
+            context,
+        );
         let Some(verifier) = &mut self.verifier else {
             let brick = candidates
                 .iter()
@@ -297,10 +317,141 @@ fn considered(
             skipped,
             brick: c.brick,
             confidence: c.confidence,
+            fit: None,
             score: None,
         });
     }
     candidates
+}
+
+/// The heads' confidence in `brick`'s type, orientation and colour (its position aside).
+fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
+    let kind = BrickKind::ALL
+        .iter()
+        .position(|&k| k == brick.kind)
+        .map_or(0.0, |k| heads.kind[k]);
+    let ori = if brick.kind.is_square() {
+        1.0
+    } else {
+        heads.ori[usize::from(brick.ori.ori())]
+    };
+    kind * ori * heads.colour[brick.colour.index()]
+}
+
+/// Adds to the ranked `candidates` every shape resting where the depth rose ([`Rise`]), in the
+/// [`COLOURS`] most likely colours and the [`SEEN_COLOURS`] the risen cells show nearest (the
+/// best-fitting placements in every colour: a colour the heads and the mean colour both miss
+/// is still verified; their confidence is the heads' class confidence), then orders the placeable ones by how well they explain the rise
+/// and how confident the heads are (fit² times the class confidence), skipping those that
+/// explain it less than [`FIT_KEPT`] as well as the best one and those beyond the first
+/// [`MAX_VERIFIED`]; of the skipped, the first [`SKIPPED_KEPT`] are kept for the report.
+/// Without a rise (a change in colour alone) the ranking's order stands.
+fn explained(
+    candidates: &mut Vec<CandidateRecord>,
+    heads: &HeadOutputs,
+    rise: &Rise,
+    context: &StepContext,
+) {
+    if rise.is_empty() {
+        return;
+    }
+    let (_, mut colours) = likely(heads, 0, COLOURS);
+    for seen in rise.colours(SEEN_COLOURS) {
+        if !colours.contains(&seen.index()) {
+            colours.push(seen.index());
+        }
+    }
+    let placements: Vec<(Brick, f32)> = BrickKind::ALL
+        .iter()
+        .flat_map(|&kind| {
+            let orientations: &[Orientation] = if kind.is_square() {
+                &[Orientation::AlongY]
+            } else {
+                &[Orientation::AlongY, Orientation::AlongX]
+            };
+            orientations
+                .iter()
+                .flat_map(move |&ori| rise.placements((kind, ori), context.occupancy))
+        })
+        .collect();
+    let best_placed = placements.iter().map(|(_, fit)| *fit).fold(0.0, f32::max);
+    let every_colour: Vec<usize> = (0..Colour::ALL.len()).collect();
+    let mut known: HashSet<PlacementKey> = candidates.iter().map(|c| key_of(&c.brick)).collect();
+    let mut added = Vec::new();
+    for (placed, fit) in placements {
+        let palette = if fit >= best_placed {
+            &every_colour
+        } else {
+            &colours
+        };
+        for &c in palette {
+            let brick = Brick {
+                colour: Colour::ALL[c],
+                ..placed.clone()
+            };
+            if known.insert(key_of(&brick)) {
+                added.push(CandidateRecord {
+                    skipped: placement_problem(&brick, context),
+                    confidence: class_confidence(heads, &brick),
+                    brick,
+                    fit: None,
+                    score: None,
+                });
+            }
+        }
+    }
+    for candidate in candidates.iter_mut().chain(&mut added) {
+        candidate.fit = Some(rise.fit(&candidate.brick));
+    }
+    let best = candidates
+        .iter()
+        .chain(&added)
+        .filter(|c| c.skipped.is_none())
+        .filter_map(|c| c.fit)
+        .fold(0.0, f32::max);
+    for candidate in &mut added {
+        if candidate.skipped.is_none() && candidate.fit.unwrap_or(0.0) < FIT_KEPT * best {
+            candidate.skipped = Some("explains less of where the depth rose");
+        }
+    }
+    candidates.append(&mut added);
+    let order = |c: &CandidateRecord| match c.skipped {
+        None => (FIT_FLOOR + c.fit.unwrap_or(0.0)).powi(2) * class_confidence(heads, &c.brick),
+        Some(_) => -1.0,
+    };
+    candidates.sort_by(|a, b| order(b).total_cmp(&order(a)));
+    let mut placeable = 0;
+    for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
+        if placeable == MAX_VERIFIED {
+            candidate.skipped = Some("ranked after the verified ones");
+        } else {
+            placeable += 1;
+        }
+    }
+    let mut skipped_kept = 0;
+    candidates.retain(|c| {
+        c.skipped.is_none() || {
+            skipped_kept += 1;
+            skipped_kept <= SKIPPED_KEPT
+        }
+    });
+}
+
+/// What makes two candidates the same placement (see [`Brick::same_placement`]).
+type PlacementKey = (usize, usize, u32, u32, u32, u8);
+
+/// The [`PlacementKey`] of `brick`.
+fn key_of(brick: &Brick) -> PlacementKey {
+    let kind = BrickKind::ALL
+        .iter()
+        .position(|&k| k == brick.kind)
+        .unwrap_or(0);
+    let ori = if brick.kind.is_square() {
+        0
+    } else {
+        brick.ori.ori()
+    };
+    (kind, brick.colour.index(), brick.x, brick.y, brick.z, ori)
 }
 
 /// Candidates verified together (the network runs on a batch; the paper's rule, the first above

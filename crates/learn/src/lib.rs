@@ -11,6 +11,7 @@ pub mod candidates;
 pub mod change;
 pub mod error;
 pub mod eval;
+pub mod explain;
 pub mod keyframes;
 pub mod observe;
 pub mod pipeline;

@@ -105,6 +105,9 @@ pub struct CandidateRecord {
     pub brick: Brick,
     /// Its ranking confidence.
     pub confidence: f32,
+    /// How well it explains where the depth rose ([`crate::explain::Rise::fit`]), when the
+    /// depth rose.
+    pub fit: Option<f32>,
     /// Its verification score, when it was verified.
     pub score: Option<f32>,
     /// Why it was skipped (collides, floats), if it was.

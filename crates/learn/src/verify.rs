@@ -7,6 +7,7 @@ use burn::tensor::{Tensor, TensorData};
 use lego::{Brick, Structure};
 use twin::{Camera, RecordingInfo, Renderer};
 use vision::patch::{PATCH_SIZE, PlateView};
+use vision::verify::relative_heights;
 use vision::{Verifier, VerifierInput};
 
 use crate::observe::Small;
@@ -37,7 +38,7 @@ impl TwinVerifier {
         observed: &PlateView,
     ) -> Vec<f32> {
         let n = candidates.len();
-        let (mut colour, mut height) = (Vec::new(), Vec::new());
+        let (mut colour, mut height, mut observed_height) = (Vec::new(), Vec::new(), Vec::new());
         let mut structure = plan.clone();
         for candidate in candidates {
             structure.bricks.push((*candidate).clone());
@@ -49,7 +50,8 @@ impl TwinVerifier {
             );
             structure.bricks.pop();
             colour.extend_from_slice(&twin.colour);
-            height.extend_from_slice(&twin.height);
+            height.extend(relative_heights(&twin.height, candidate.z));
+            observed_height.extend(relative_heights(&observed.height, candidate.z));
         }
         let device = vision::device();
         let tensor = |values: Vec<f32>, channels: usize| {
@@ -58,10 +60,9 @@ impl TwinVerifier {
                 &device,
             )
         };
-        let repeat = |values: &[f32]| values.repeat(n);
         let input = VerifierInput {
-            observed_colour: tensor(repeat(&observed.colour), 3),
-            observed_depth: tensor(repeat(&observed.height), 1),
+            observed_colour: tensor(observed.colour.repeat(n), 3),
+            observed_depth: tensor(observed_height, 1),
             twin_colour: tensor(colour, 3),
             twin_depth: tensor(height, 1),
         };

@@ -83,6 +83,15 @@ impl Occupancy {
         self.in_footprint(brick, brick.z + 1)
     }
 
+    /// The layer `brick` comes to rest on when pressed down at its cells: one above the highest
+    /// brick under its footprint, or 1 on the bare plate (its own `z` is ignored).
+    pub fn resting_layer(&self, brick: &Brick) -> u32 {
+        (1..=self.layers.len() as u32)
+            .rev()
+            .find(|&z| !self.in_footprint(brick, z).is_empty())
+            .map_or(1, |z| z + 1)
+    }
+
     /// True when the brick would connect to something: the plate (layer 1) or a brick directly
     /// below or above.
     pub fn is_supported(&self, brick: &Brick) -> bool {

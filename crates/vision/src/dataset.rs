@@ -33,6 +33,7 @@ use rayon::prelude::*;
 
 use crate::patch::{self, Crop, PATCH_STUDS, PIXELS_PER_STUD, PlateView};
 use crate::samples::{ExtractSample, KeyframeSample, VerifySample};
+use crate::verify::relative_heights;
 
 /// What the generated data covers.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,8 +102,9 @@ impl DataConfig {
     /// one to three of each, as people build: the examples repeat one brick in one colour),
     /// then each brick of a random kind, colour and orientation from the palette at a random
     /// cell of the region or (two times in three) following the last brick: beside it
-    /// (touching), across its top, or the same brick again right on top of it (a stack),
-    /// resting on the highest brick under its footprint (or the plate).
+    /// (touching), across its top, or the same brick again right on top of it (a stack: three
+    /// times in ten, seven in ten in one structure of three, towers), resting on the highest
+    /// brick under its footprint (or the plate).
     pub fn structure(&self, rng: &mut ChaCha8Rng) -> Structure {
         let n = rng.random_range(1..=self.max_bricks.max(1));
         let outer = (self
@@ -118,6 +120,8 @@ impl DataConfig {
         let colours = palette(&Colour::ALL, rng);
         let mut structure = Structure::new(self.plate, Vec::new());
         let mut occupancy = Occupancy::new(self.plate);
+        // One structure in three is mostly towers: people stack one brick on itself.
+        let stacking = if rng.random_bool(1.0 / 3.0) { 0.7 } else { 0.3 };
         while structure.len() < n {
             let kind = kinds[rng.random_range(0..kinds.len())];
             let colour = colours[rng.random_range(0..colours.len())];
@@ -135,7 +139,7 @@ impl DataConfig {
             brick.x = cell(brick.extent_x(), rng);
             brick.y = cell(brick.extent_y(), rng);
             if let Some(last) = structure.bricks.last().filter(|_| rng.random_bool(0.67)) {
-                if rng.random_bool(0.3) {
+                if rng.random_bool(stacking) {
                     // The same brick again (its colour two times in three), on top of it.
                     let colour = if rng.random_bool(0.67) {
                         last.colour
@@ -165,11 +169,7 @@ impl DataConfig {
                     brick.y = ny.max(0) as u32;
                 }
             }
-            let top = (1..=structure.top_layer())
-                .rev()
-                .find(|&z| !occupancy.in_footprint(&brick, z).is_empty())
-                .unwrap_or(0);
-            brick.z = top + 1;
+            brick.z = occupancy.resting_layer(&brick);
             let inside =
                 |start: u32, extent: u32| start >= outer && start + extent <= outer + self.region;
             if !inside(brick.x, brick.extent_x()) || !inside(brick.y, brick.extent_y()) {
@@ -354,7 +354,7 @@ pub fn twin_patch(
 /// What a hard negative changes about the true brick.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Negative {
-    /// A stud or two off along x or y, or a layer up or down.
+    /// A stud or two off along x or y.
     Position,
     /// The other orientation or another type.
     Shape,
@@ -377,12 +377,13 @@ impl Negative {
     ];
 }
 
-/// A hard negative of kind `negative` for `truth` (drawn until one differs from the truth and
-/// stays on the plate).
+/// A hard negative of kind `negative` for `truth`, resting where it would come to rest on
+/// `occupancy` (the state before the step: the pipeline verifies only bricks that could be
+/// placed there), drawn until one differs from the truth and stays on the plate.
 pub fn hard_negative(
     truth: &Brick,
     negative: Negative,
-    plate: Plate,
+    occupancy: &Occupancy,
     rng: &mut ChaCha8Rng,
 ) -> Brick {
     loop {
@@ -391,10 +392,10 @@ pub fn hard_negative(
             Negative::Position => {
                 let d: i64 = rng.random_range(1..=2) * if rng.random_bool(0.5) { 1 } else { -1 };
                 let shift = |v: u32, d: i64| (i64::from(v) + d).max(0) as u32;
-                match rng.random_range(0..5) {
-                    0 | 1 => b.x = shift(b.x, d),
-                    2 | 3 => b.y = shift(b.y, d),
-                    _ => b.z = shift(b.z, d.signum()).max(1),
+                if rng.random_bool(0.5) {
+                    b.x = shift(b.x, d);
+                } else {
+                    b.y = shift(b.y, d);
                 }
             }
             Negative::Shape => {
@@ -409,7 +410,8 @@ pub fn hard_negative(
             }
             Negative::Colour => b.colour = Colour::ALL[rng.random_range(0..Colour::ALL.len())],
         }
-        if !b.same_placement(truth) && plate.contains(&b) {
+        b.z = occupancy.resting_layer(&b);
+        if !b.same_placement(truth) && occupancy.plate().contains(&b) {
             return b;
         }
     }
@@ -491,22 +493,24 @@ fn pair_sample(
             truth.z as f32,
         ],
     };
+    let occupancy = Occupancy::of(&before_structure);
     let candidates = std::iter::once(truth.clone()).chain(
         Negative::PER_STEP
             .iter()
-            .map(|&negative| hard_negative(truth, negative, config.plate, rng)),
+            .map(|&negative| hard_negative(truth, negative, &occupancy, rng)),
     );
     let verify = candidates
         .map(|candidate| {
             let matches = candidate.same_placement(truth);
+            let layer = candidate.z;
             let mut end_state = before_structure.clone();
             end_state.bricks.push(candidate);
             let twin_view = twin_patch(&end_state, &calibration, origin, renderer);
             VerifySample {
                 observed_colour: after_view.colour.clone(),
-                observed_depth: after_view.height.clone(),
+                observed_depth: relative_heights(&after_view.height, layer),
                 twin_colour: twin_view.colour,
-                twin_depth: twin_view.height,
+                twin_depth: relative_heights(&twin_view.height, layer),
                 matches,
             }
         })
@@ -620,7 +624,8 @@ mod tests {
         let truth = Brick::new(BrickKind::B2x2, Colour::Red, 0, 0, 1, Orientation::AlongY);
         for kind in Negative::ALL {
             for _ in 0..50 {
-                let negative = hard_negative(&truth, kind, Plate::STANDARD, &mut rng);
+                let negative =
+                    hard_negative(&truth, kind, &Occupancy::new(Plate::STANDARD), &mut rng);
                 assert!(!negative.same_placement(&truth));
                 assert!(Plate::STANDARD.contains(&negative));
             }

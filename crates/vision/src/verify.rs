@@ -7,7 +7,10 @@
 //!
 //! # Input
 //! Four patches of [`PATCH_SIZE`] x [`PATCH_SIZE`] pixels cut around the same plate cell (see
-//! [`crate::patch`]): colours in [0, 1], depths as height above the plate in layers. The twin's
+//! [`crate::patch`]): colours in [0, 1], depths as height in layers above the bottom of the
+//! candidate ([`relative_heights`]: a brick on a tower of five reads as one on the plate, so
+//! what the network learns low down holds up there, and the tower's absolute height, the same
+//! in both pictures, is no information). The twin's
 //! towers also see the residual, observed minus twin, beside their own image (6 channels for
 //! colour, 2 for depth): the question is whether two aligned pictures agree everywhere, and the
 //! residual puts each pixel's answer where a convolution reads it instead of leaving the
@@ -20,6 +23,20 @@ use burn::tensor::{Device, Tensor};
 
 use crate::patch::PATCH_SIZE;
 use crate::tower::{ConvTower, ConvTowerConfig, Mlp, MlpConfig};
+
+/// Heights below the candidate's bottom read as this many layers under it, at most: how far
+/// the surroundings drop does not say whether the candidate matches.
+const RELATIVE_FLOOR: f32 = -2.0;
+
+/// `heights` (layers above the plate) as the verifier reads them for a candidate in `layer`:
+/// layers above the candidate's bottom (`layer − 1`), no lower than [`RELATIVE_FLOOR`].
+pub fn relative_heights(heights: &[f32], layer: u32) -> Vec<f32> {
+    let bottom = layer.saturating_sub(1) as f32;
+    heights
+        .iter()
+        .map(|h| (h - bottom).max(RELATIVE_FLOOR))
+        .collect()
+}
 
 /// Configuration of a [`Verifier`].
 #[derive(Config, Debug)]
@@ -47,11 +64,12 @@ pub struct Verifier {
 pub struct VerifierInput {
     /// Observed colour `[n, 3, PATCH_SIZE, PATCH_SIZE]`.
     pub observed_colour: Tensor<4>,
-    /// Observed height above the plate in layers, `[n, 1, PATCH_SIZE, PATCH_SIZE]`.
+    /// Observed height in layers above the candidate's bottom ([`relative_heights`]),
+    /// `[n, 1, PATCH_SIZE, PATCH_SIZE]`.
     pub observed_depth: Tensor<4>,
     /// The twin's colour rendering of the candidate's end state.
     pub twin_colour: Tensor<4>,
-    /// The twin's height rendering of the candidate's end state.
+    /// The twin's height rendering of the candidate's end state, as the observed one.
     pub twin_depth: Tensor<4>,
 }
 

@@ -128,7 +128,7 @@ pub fn html(learned: &Learned) -> String {
         }
         if !step.candidates.is_empty() {
             h += "<table class=\"candidates\"><tr><th>rank</th><th>candidate</th>\
-                  <th>confidence</th><th>verification</th><th>note</th></tr>";
+                  <th>confidence</th><th>fit</th><th>verification</th><th>note</th></tr>";
             for (r, c) in step.candidates.iter().enumerate() {
                 let chosen = c.brick == step.brick && c.skipped.is_none();
                 let class = if chosen {
@@ -140,10 +140,11 @@ pub fn html(learned: &Learned) -> String {
                 };
                 let _ = write!(
                     h,
-                    "<tr class=\"{class}\"><td>{}</td><td>{}</td><td>{:.4}</td><td>{}</td><td>{}</td></tr>",
+                    "<tr class=\"{class}\"><td>{}</td><td>{}</td><td>{:.4}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                     r + 1,
                     escape(&c.brick.to_string()),
                     c.confidence,
+                    c.fit.map_or("–".into(), |f| format!("{f:.2}")),
                     c.score.map_or("–".into(), |s| format!("{s:.3}")),
                     c.skipped.unwrap_or(if chosen { "taken" } else { "" })
                 );

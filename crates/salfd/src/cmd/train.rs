@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long)]
     samples: Option<usize>,
     /// Passes over the training set; by default 6 for the keyframe network, 14 for the
-    /// extractor and 3 for the verifier.
+    /// extractor and 4 for the verifier.
     #[arg(long)]
     epochs: Option<usize>,
     /// Adam's learning rate.
@@ -121,7 +121,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 &objective,
                 &split(&train_pairs),
                 &split(&valid_pairs),
-                config(3),
+                config(4),
                 Network::Verifier,
                 &args.output,
             )?;

@@ -84,7 +84,7 @@ impl PlateView {
     }
 
     /// The mean red, green, blue and height of every stud cell, row by row.
-    pub(crate) fn cell_means(&self) -> Vec<[f32; 4]> {
+    pub fn cell_means(&self) -> Vec<[f32; 4]> {
         let (n, k) = (self.size(), self.pixels_per_stud);
         let mut means = vec![[0.0; 4]; self.studs * self.studs];
         for y in 0..n {
@@ -136,6 +136,31 @@ impl PlateView {
     }
 }
 
+/// Depth pixels whose depth differs from a neighbour's by more than this, metres, are not
+/// splatted: they lie on a depth edge, where the sensor returns flying pixels (depths anywhere
+/// between the two sides, which unproject into the air beside a tall brick: a 1x8 on a tower of
+/// five read a stud and a half longer than the twin's) and where a slight misregistration moves
+/// a point from one side of the edge to the other. Under a layer (9.6 mm), well over the depth
+/// noise between neighbouring pixels at 0.5 m (2.1 mm); at 6 mm the baseplate's own low edge
+/// flickered in and out between frames and made changes of its own.
+const DEPTH_EDGE_M: f64 = 0.008;
+
+/// Whether pixel (u, v), at `depth` metres, lies on a depth edge ([`DEPTH_EDGE_M`]).
+fn at_depth_edge(frame: &RgbdFrame, u: u32, v: u32, depth: f64) -> bool {
+    let neighbours = [
+        (u.wrapping_sub(1), v),
+        (u + 1, v),
+        (u, v.wrapping_sub(1)),
+        (u, v + 1),
+    ];
+    neighbours.into_iter().any(|(x, y)| {
+        x < frame.width && y < frame.height && {
+            let d = frame.depth_m(x, y);
+            d > 0.0 && (d - depth).abs() > DEPTH_EDGE_M
+        }
+    })
+}
+
 /// A square grid laid on the plate: `side` pixels from the plate point `min` (studs, may be
 /// negative: off the plate), `pixels_per_stud` to a stud.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,7 +197,7 @@ impl Grid {
         for v in v0..v1 {
             for u in u0..u1 {
                 let depth = frame.depth_m(u, v);
-                if depth <= 0.0 {
+                if depth <= 0.0 || at_depth_edge(frame, u, v, depth) {
                     continue;
                 }
                 let p = camera.unproject(

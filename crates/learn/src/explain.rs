@@ -1,0 +1,231 @@
+//! Candidates from the observation itself: every placement whose footprint explains where the
+//! depth rose between two keyframes.
+//!
+//! The extractor's position mean μ is a regression and is off by a stud or more now and then
+//! (position error p90 1.1 studs on held-out data), and its colour and type heads are wrong one
+//! step in eight; a truth outside the ranked neighbourhood is never verified, and verification
+//! can then only pick the least wrong. The depth says directly where a brick went: the stud
+//! cells whose height rose, to the brick's top. So each step also considers every shape resting
+//! on the plan so far (its layer is the one above the highest brick under its footprint) whose
+//! footprint matches the risen cells, and [`Rise::fit`] (the intersection over union of
+//! footprint and risen cells, counting a footprint cell only where it rose to the brick's top)
+//! joins the networks' confidences in ordering the candidates for verification.
+
+use lego::{Brick, BrickKind, Occupancy, Orientation, Plate};
+use vision::patch::PlateView;
+
+/// A cell rose when its mean height grew by more than this many layers.
+const ROSE: f32 = 0.3;
+/// A footprint cell shows the brick's top when its height is no more than this many layers
+/// above it (the sensor reads each brick with its own offset of up to 0.4 layers) ...
+const ABOVE_TOP: f32 = 0.6;
+/// ... and no more than this many below: a top one stud wide (the back of the chair) shares
+/// its cells with the wall in front of it, whose points land on the same cells lower down
+/// (the back, at layer 7, read 6.1–6.3).
+const BELOW_TOP: f32 = 1.2;
+
+/// Where the depth rose between two views of the same window.
+#[derive(Debug, Clone)]
+pub struct Rise {
+    origin: [u32; 2],
+    studs: usize,
+    /// Per stud cell, row by row: the mean height after (layers), when the cell rose.
+    risen: Vec<Option<f32>>,
+    count: usize,
+    /// The mean colour of the risen cells after, in [0, 1].
+    colour: [f32; 3],
+}
+
+impl Rise {
+    /// The rise from `before` to `after` (views of the same window).
+    pub fn between(before: &PlateView, after: &PlateView) -> Rise {
+        let mut colour = [0.0; 3];
+        let risen: Vec<Option<f32>> = before
+            .cell_means()
+            .iter()
+            .zip(after.cell_means())
+            .map(|(b, a)| {
+                let rose = a[3] - b[3] > ROSE;
+                if rose {
+                    colour.iter_mut().zip(a).for_each(|(sum, v)| *sum += v);
+                }
+                rose.then_some(a[3])
+            })
+            .collect();
+        let count = risen.iter().flatten().count();
+        colour.iter_mut().for_each(|v| *v /= count.max(1) as f32);
+        Rise {
+            origin: after.origin,
+            studs: after.studs,
+            count,
+            risen,
+            colour,
+        }
+    }
+
+    /// The `n` palette colours nearest to the risen cells' mean colour (what the new brick's
+    /// top shows), nearest first; none when nothing rose.
+    pub fn colours(&self, n: usize) -> Vec<lego::Colour> {
+        if self.count == 0 {
+            return Vec::new();
+        }
+        let seen = self.colour.map(|v| v * 255.0);
+        let distance = |c: &lego::Colour| -> f32 {
+            c.rgb()
+                .iter()
+                .zip(seen)
+                .map(|(&a, b)| (f32::from(a) - b).powi(2))
+                .sum()
+        };
+        let mut palette = lego::Colour::ALL.to_vec();
+        palette.sort_by(|a, b| distance(a).total_cmp(&distance(b)));
+        palette.truncate(n);
+        palette
+    }
+
+    /// Whether no cell rose.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// How well `brick` explains the rise, in [0, 1]: footprint cells that rose to its top
+    /// (layer z, from [`BELOW_TOP`] under it to [`ABOVE_TOP`] over it) over the union of its
+    /// footprint and the risen cells.
+    pub fn fit(&self, brick: &Brick) -> f32 {
+        let top = brick.z as f32;
+        let (mut footprint, mut explained, mut risen_inside) = (0usize, 0usize, 0usize);
+        for (x, y) in brick.cells() {
+            footprint += 1;
+            let Some(cell) = self.cell(x, y) else {
+                continue;
+            };
+            if let Some(height) = self.risen[cell] {
+                risen_inside += 1;
+                if height < top + ABOVE_TOP && height > top - BELOW_TOP {
+                    explained += 1;
+                }
+            }
+        }
+        let union = footprint + self.count - risen_inside;
+        if union == 0 {
+            0.0
+        } else {
+            explained as f32 / union as f32
+        }
+    }
+
+    /// Every brick of `shape` (kind and orientation) resting on `occupancy` (on the plate or on
+    /// the highest brick under it) whose footprint covers a risen cell, with its
+    /// [`Rise::fit`] (colour the palette's first: the fit does not depend on it).
+    pub fn placements(
+        &self,
+        shape: (BrickKind, Orientation),
+        occupancy: &Occupancy,
+    ) -> Vec<(Brick, f32)> {
+        let Some([x0, y0, x1, y1]) = self.bounds() else {
+            return Vec::new();
+        };
+        let plate = occupancy.plate();
+        let colour = lego::Colour::ALL[0];
+        let probe = Brick::new(shape.0, colour, 0, 0, 1, shape.1);
+        let (w, d) = (probe.extent_x(), probe.extent_y());
+        let mut found = Vec::new();
+        for y in y0.saturating_sub(d - 1)..=y1 {
+            for x in x0.saturating_sub(w - 1)..=x1 {
+                let mut brick = Brick::new(shape.0, colour, x, y, 1, shape.1);
+                if !fits_on(&brick, plate) {
+                    continue;
+                }
+                brick.z = occupancy.resting_layer(&brick);
+                let fit = self.fit(&brick);
+                if fit > 0.0 {
+                    found.push((brick, fit));
+                }
+            }
+        }
+        found
+    }
+
+    /// The plate cells `[x0, y0, x1, y1]` (inclusive) bounding the risen cells.
+    fn bounds(&self) -> Option<[u32; 4]> {
+        let mut bounds: Option<[u32; 4]> = None;
+        for (i, _) in self.risen.iter().enumerate().filter(|(_, r)| r.is_some()) {
+            let x = self.origin[0] + (i % self.studs) as u32;
+            let y = self.origin[1] + (i / self.studs) as u32;
+            bounds = Some(match bounds {
+                None => [x, y, x, y],
+                Some([a, b, c, d]) => [a.min(x), b.min(y), c.max(x), d.max(y)],
+            });
+        }
+        bounds
+    }
+
+    /// The index of plate cell (x, y) in the window, if it is inside.
+    fn cell(&self, x: u32, y: u32) -> Option<usize> {
+        let (dx, dy) = (
+            x.checked_sub(self.origin[0])? as usize,
+            y.checked_sub(self.origin[1])? as usize,
+        );
+        (dx < self.studs && dy < self.studs).then_some(dy * self.studs + dx)
+    }
+}
+
+/// Whether `brick`'s footprint lies on `plate`.
+fn fits_on(brick: &Brick, plate: Plate) -> bool {
+    brick.x_end() <= plate.width && brick.y_end() <= plate.depth
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lego::{Colour, Structure};
+
+    /// A view of `studs` x `studs` cells at one pixel per stud with the given heights.
+    fn view(origin: [u32; 2], studs: usize, height: impl Fn(u32, u32) -> f32) -> PlateView {
+        let mut heights = Vec::new();
+        for y in 0..studs as u32 {
+            for x in 0..studs as u32 {
+                heights.push(height(origin[0] + x, origin[1] + y));
+            }
+        }
+        PlateView {
+            origin,
+            studs,
+            pixels_per_stud: 1,
+            colour: vec![0.5; 3 * studs * studs],
+            height: heights,
+        }
+    }
+
+    #[test]
+    fn the_brick_that_rose_fits_best_and_rests_on_the_one_below() {
+        let plate = Plate::STANDARD;
+        let below = Brick::new(BrickKind::B1x8, Colour::Red, 10, 12, 1, Orientation::AlongY);
+        let occupancy = Occupancy::of(&Structure::new(plate, vec![below.clone()]));
+        let inside = |x: u32, y: u32| (10..11).contains(&x) && (12..20).contains(&y);
+        // Before: the 1x8 at layer 1; after: a second one on it (a noisy top, 2.3 layers).
+        let before = view([4, 8], 16, |x, y| if inside(x, y) { 1.1 } else { 0.0 });
+        let after = view([4, 8], 16, |x, y| if inside(x, y) { 2.3 } else { 0.0 });
+        let rise = Rise::between(&before, &after);
+        let truth = Brick { z: 2, ..below.clone() };
+        assert_eq!(rise.fit(&truth), 1.0);
+        let shorter = Brick::new(BrickKind::B1x6, Colour::Red, 10, 12, 2, Orientation::AlongY);
+        assert!((rise.fit(&shorter) - 0.75).abs() < 1e-6);
+        let shifted = Brick { y: 13, ..truth.clone() };
+        assert!(rise.fit(&shifted) < rise.fit(&truth));
+        let placements = rise.placements((BrickKind::B1x8, Orientation::AlongY), &occupancy);
+        let best = placements
+            .iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("a placement");
+        assert_eq!((best.0.x, best.0.y, best.0.z), (truth.x, truth.y, truth.z));
+        // A 1x8 across the stack rests on it too, and explains one risen cell of eight.
+        let across = rise.placements((BrickKind::B1x8, Orientation::AlongX), &occupancy);
+        assert!(!across.is_empty());
+        for (brick, fit) in &across {
+            assert_eq!(brick.z, 2, "{brick:?}");
+            assert!((fit - 1.0 / 15.0).abs() < 1e-6, "{brick:?} {fit}");
+        }
+        assert!(Rise::between(&before, &before).is_empty());
+    }
+}
