@@ -207,11 +207,17 @@ mod tests {
         let before = view([4, 8], 16, |x, y| if inside(x, y) { 1.1 } else { 0.0 });
         let after = view([4, 8], 16, |x, y| if inside(x, y) { 2.3 } else { 0.0 });
         let rise = Rise::between(&before, &after);
-        let truth = Brick { z: 2, ..below.clone() };
+        let truth = Brick {
+            z: 2,
+            ..below.clone()
+        };
         assert_eq!(rise.fit(&truth), 1.0);
         let shorter = Brick::new(BrickKind::B1x6, Colour::Red, 10, 12, 2, Orientation::AlongY);
         assert!((rise.fit(&shorter) - 0.75).abs() < 1e-6);
-        let shifted = Brick { y: 13, ..truth.clone() };
+        let shifted = Brick {
+            y: 13,
+            ..truth.clone()
+        };
         assert!(rise.fit(&shifted) < rise.fit(&truth));
         let placements = rise.placements((BrickKind::B1x8, Orientation::AlongY), &occupancy);
         let best = placements

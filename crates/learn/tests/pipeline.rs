@@ -200,11 +200,17 @@ fn dark_stack() -> Structure {
     Structure::new(Plate::STANDARD, (1..=3).map(brick).collect())
 }
 
+/// The embedded networks, loaded once for every test of this file.
+fn networks() -> &'static learn::candidates::Networks {
+    static NETS: std::sync::OnceLock<learn::candidates::Networks> = std::sync::OnceLock::new();
+    NETS.get_or_init(|| {
+        learn::candidates::Networks::load(&vision::weights::WeightsSource::Embedded).unwrap()
+    })
+}
+
 fn learned_with(method: Method, demo: &Demonstration) -> learn::pipeline::Learned {
-    let nets =
-        learn::candidates::Networks::load(&vision::weights::WeightsSource::Embedded).unwrap();
     let mut learner =
-        Learner::for_method(&info_of(demo), LearnOptions::new(method), &nets).unwrap();
+        Learner::for_method(&info_of(demo), LearnOptions::new(method), networks()).unwrap();
     for frame in demo.frames() {
         learner.push(frame.label.index, frame.rgbd).unwrap();
     }
@@ -223,4 +229,21 @@ fn salfd_learns_a_brick_pressed_onto_one_of_its_own_colour() {
     );
     let salfd = learned_with(Method::Salfd, &demo);
     assert_eq!(salfd.plan().unwrap().bricks, truth.bricks);
+}
+
+/// Six red 1x8s one on another (the example `stack_1x8_red`): high up, the extractor's μ and the
+/// verifier's score of a near miss (a 1x6, or the 1x8 a stud along) are at their least
+/// reliable, and the candidates from where the depth rose carry the step.
+#[test]
+fn salfd_learns_a_tower_of_six_1x8s() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stack_1x8_red.json");
+    let truth = learn::eval::read_tasks(&[path])
+        .unwrap()
+        .remove(0)
+        .structure;
+    assert_eq!(truth.top_layer(), 6);
+    let salfd = learned_with(Method::Salfd, &demo(&truth, 3));
+    let comparison = lego::compare::compare(salfd.plan().unwrap(), &truth);
+    assert!(comparison.identical(), "{:?}", comparison.differences);
 }
