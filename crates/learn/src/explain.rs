@@ -2,8 +2,8 @@
 //! depth rose between two keyframes.
 //!
 //! The extractor's position mean μ is a regression and is off by a stud or more now and then
-//! (position error p90 1.1 studs on held-out data), and its colour and type heads are wrong one
-//! step in eight; a truth outside the ranked neighbourhood is never verified, and verification
+//! (about a stud at the 90th percentile on held-out data), and its colour and type heads are
+//! wrong now and then (colour in three held-out steps of ten); a truth outside the ranked neighbourhood is never verified, and verification
 //! can then only pick the least wrong. The depth says directly where a brick went: the stud
 //! cells whose height rose, to the brick's top. So each step also considers every shape resting
 //! on the plan so far (its layer is the one above the highest brick under its footprint) whose
@@ -11,7 +11,7 @@
 //! footprint and risen cells, counting a footprint cell only where it rose to the brick's top)
 //! joins the networks' confidences in ordering the candidates for verification.
 
-use lego::{Brick, BrickKind, Occupancy, Orientation, Plate};
+use lego::{Brick, BrickKind, Occupancy, Orientation};
 use vision::patch::PlateView;
 
 /// A cell rose when its mean height grew by more than this many layers.
@@ -133,7 +133,7 @@ impl Rise {
         for y in y0.saturating_sub(d - 1)..=y1 {
             for x in x0.saturating_sub(w - 1)..=x1 {
                 let mut brick = Brick::new(shape.0, colour, x, y, 1, shape.1);
-                if !fits_on(&brick, plate) {
+                if !plate.contains(&brick) {
                     continue;
                 }
                 brick.z = occupancy.resting_layer(&brick);
@@ -170,15 +170,10 @@ impl Rise {
     }
 }
 
-/// Whether `brick`'s footprint lies on `plate`.
-fn fits_on(brick: &Brick, plate: Plate) -> bool {
-    brick.x_end() <= plate.width && brick.y_end() <= plate.depth
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lego::{Colour, Structure};
+    use lego::{Colour, Plate, Structure};
 
     /// A view of `studs` x `studs` cells at one pixel per stud with the given heights.
     fn view(origin: [u32; 2], studs: usize, height: impl Fn(u32, u32) -> f32) -> PlateView {
