@@ -293,10 +293,7 @@ fn considered(
     let mut skipped_kept = 0;
     for c in ranked {
         let b = &c.brick;
-        let kind = BrickKind::ALL
-            .iter()
-            .position(|&k| k == b.kind)
-            .unwrap_or(0);
+        let kind = b.kind.index();
         let shape = (kind, if b.kind.is_square() { 0 } else { b.ori.ori() });
         if !shapes.contains(&shape) || !colours.contains(&b.colour.index()) {
             continue;
@@ -326,10 +323,7 @@ fn considered(
 
 /// The heads' confidence in `brick`'s type, orientation and colour (its position aside).
 fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
-    let kind = BrickKind::ALL
-        .iter()
-        .position(|&k| k == brick.kind)
-        .map_or(0.0, |k| heads.kind[k]);
+    let kind = heads.kind[brick.kind.index()];
     let ori = if brick.kind.is_square() {
         1.0
     } else {
@@ -442,10 +436,7 @@ type PlacementKey = (usize, usize, u32, u32, u32, u8);
 
 /// The [`PlacementKey`] of `brick`.
 fn key_of(brick: &Brick) -> PlacementKey {
-    let kind = BrickKind::ALL
-        .iter()
-        .position(|&k| k == brick.kind)
-        .unwrap_or(0);
+    let kind = brick.kind.index();
     let ori = if brick.kind.is_square() {
         0
     } else {

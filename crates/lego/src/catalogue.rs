@@ -52,6 +52,14 @@ impl BrickKind {
         BrickKind::B2x6,
     ];
 
+    /// Index of the kind in [`BrickKind::ALL`] (a class index for the networks).
+    pub fn index(self) -> usize {
+        BrickKind::ALL
+            .iter()
+            .position(|&k| k == self)
+            .expect("every kind is in ALL")
+    }
+
     /// The paper's seven standard bricks (the catalogue without the 1x1).
     pub const PAPER: [BrickKind; 7] = [
         BrickKind::B1x2,

@@ -477,10 +477,7 @@ fn pair_sample(
     let extract = ExtractSample {
         before: before_view.rgbd(),
         after: after_view.rgbd(),
-        kind: BrickKind::ALL
-            .iter()
-            .position(|&k| k == truth.kind)
-            .expect("catalogue kind"),
+        kind: truth.kind.index(),
         ori: if truth.kind.is_square() {
             0
         } else {

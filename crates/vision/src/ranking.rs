@@ -148,10 +148,7 @@ mod tests {
     /// Heads that are sure of a 2x4 red brick along x, with μ as given.
     fn sure_heads(position: [f32; 3]) -> HeadOutputs {
         let one_hot = |n: usize, i: usize| (0..n).map(|j| if j == i { 1.0 } else { 0.0 }).collect();
-        let kind = BrickKind::ALL
-            .iter()
-            .position(|&k| k == BrickKind::B2x4)
-            .unwrap();
+        let kind = BrickKind::B2x4.index();
         HeadOutputs {
             kind: one_hot(BrickKind::ALL.len(), kind),
             ori: [0.0, 1.0],
