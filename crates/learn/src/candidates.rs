@@ -293,8 +293,7 @@ fn considered(
     let mut skipped_kept = 0;
     for c in ranked {
         let b = &c.brick;
-        let kind = b.kind.index();
-        let shape = (kind, if b.kind.is_square() { 0 } else { b.ori.ori() });
+        let shape = shape_of(b);
         if !shapes.contains(&shape) || !colours.contains(&b.colour.index()) {
             continue;
         }
@@ -388,13 +387,13 @@ fn explained(
                     skipped: placement_problem(&brick, context),
                     confidence: class_confidence(heads, &brick),
                     brick,
-                    fit: None,
+                    fit: Some(fit),
                     score: None,
                 });
             }
         }
     }
-    for candidate in candidates.iter_mut().chain(&mut added) {
+    for candidate in candidates.iter_mut() {
         candidate.fit = Some(rise.fit(&candidate.brick));
     }
     let best = candidates
@@ -431,18 +430,29 @@ fn explained(
     });
 }
 
-/// What makes two candidates the same placement (see [`Brick::same_placement`]).
-type PlacementKey = (usize, usize, u32, u32, u32, u8);
-
-/// The [`PlacementKey`] of `brick`.
-fn key_of(brick: &Brick) -> PlacementKey {
-    let kind = brick.kind.index();
+/// A brick's shape: its type index and task JSON `ori` (0 for square bricks, whose orientation
+/// changes nothing).
+fn shape_of(brick: &Brick) -> (usize, u8) {
     let ori = if brick.kind.is_square() {
         0
     } else {
         brick.ori.ori()
     };
-    (kind, brick.colour.index(), brick.x, brick.y, brick.z, ori)
+    (brick.kind.index(), ori)
+}
+
+/// What makes two candidates the same placement (see [`Brick::same_placement`]).
+type PlacementKey = ((usize, u8), usize, u32, u32, u32);
+
+/// The [`PlacementKey`] of `brick`.
+fn key_of(brick: &Brick) -> PlacementKey {
+    (
+        shape_of(brick),
+        brick.colour.index(),
+        brick.x,
+        brick.y,
+        brick.z,
+    )
 }
 
 /// Candidates verified together (the network runs on a batch; the paper's rule, the first above
