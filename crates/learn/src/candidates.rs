@@ -93,6 +93,11 @@ const MAX_VERIFIED: usize = 72;
 /// Added to a candidate's fit in the order: the ranking's candidates stay in play where the
 /// depth barely shows the brick (a black brick loses most of its depth returns).
 const FIT_FLOOR: f32 = 0.1;
+/// The power of the fit in a candidate's weight ([`fit_weight`]): high enough that the heads'
+/// class confidences, which fall apart on the human's arms eight layers up (the 2x2 whose top
+/// was the only one to rise ranked 22nd), order mainly candidates that explain the rise
+/// about as well.
+const FIT_POWER: i32 = 4;
 /// Palette colours nearest to what the risen cells show that the added candidates also take.
 const SEEN_COLOURS: usize = 3;
 
@@ -335,7 +340,8 @@ fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
 /// [`COLOURS`] most likely colours and the [`SEEN_COLOURS`] the risen cells show nearest (the
 /// best-fitting placements in every colour: a colour the heads and the mean colour both miss
 /// is still verified; their confidence is the heads' class confidence), then orders the placeable ones by how well they explain the rise
-/// and how confident the heads are (fit² times the class confidence), skipping those that
+/// and how confident the heads are ([`fit_weight`] times the class confidence, which becomes the
+/// candidate's confidence), skipping those that
 /// explain it less than [`FIT_KEPT`] as well as the best one and those beyond the first
 /// [`MAX_VERIFIED`]; of the skipped, the first [`SKIPPED_KEPT`] are kept for the report.
 /// Without a rise (a change in colour alone) the ranking's order stands.
@@ -408,8 +414,11 @@ fn explained(
         }
     }
     candidates.append(&mut added);
+    for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
+        candidate.confidence = fit_weight(candidate) * class_confidence(heads, &candidate.brick);
+    }
     let order = |c: &CandidateRecord| match c.skipped {
-        None => (FIT_FLOOR + c.fit.unwrap_or(0.0)).powi(2) * class_confidence(heads, &c.brick),
+        None => c.confidence,
         Some(_) => -1.0,
     };
     candidates.sort_by(|a, b| order(b).total_cmp(&order(a)));
@@ -428,6 +437,15 @@ fn explained(
             skipped_kept <= SKIPPED_KEPT
         }
     });
+}
+
+/// How much a candidate's explaining the rise counts, in its order for verification and in the
+/// choice when no candidate passes δ_s: (fit + [`FIT_FLOOR`])^[`FIT_POWER`]; 1 where the depth
+/// did not rise (a change in colour alone).
+fn fit_weight(candidate: &CandidateRecord) -> f32 {
+    candidate
+        .fit
+        .map_or(1.0, |fit| (FIT_FLOOR + fit).powi(FIT_POWER))
 }
 
 /// A brick's shape: its type index and task JSON `ori` (0 for square bricks, whose orientation
@@ -458,34 +476,56 @@ fn key_of(brick: &Brick) -> PlacementKey {
 /// Candidates verified together (the network runs on a batch; the paper's rule, the first above
 /// δ_s in ranking order, is kept by scanning each batch in order).
 const VERIFY_BATCH: usize = 6;
+/// A candidate above δ_s gives way to a later one above δ_s that explains where the depth rose
+/// by more than this much better ([`Rise::fit`]): a brick covering part of the one placed (a
+/// 1x2 where a 2x2 went) can look like it to the verifier, and the heads may prefer it; and
+/// to one verified with it that explains it about as well (within this much) and scores higher.
+const FIT_MARGIN: f32 = 0.1;
 
 /// A candidate's index and its verification score.
 type Scored = (usize, f32);
 
-/// Verifies the placeable `candidates` in ranking order until one scores above δ_s; returns that
-/// one, if any, and the best-scoring one seen.
+/// Verifies the placeable `candidates` in order, a batch at a time, until one scores above δ_s,
+/// then only those that explain the rise better than it by [`FIT_MARGIN`]. Returns the one
+/// taken above δ_s, if any (of those above, the one that explains the rise best, then scores
+/// best: [`FIT_MARGIN`]), and the one taken
+/// otherwise: the best score weighted by how well the candidate explains the rise
+/// ([`fit_weight`]; the score alone let a 1x2 scoring 0.89 beat the 2x2 placed at 0.87, which
+/// explained the rise twice as well).
 fn verify_in_order(
     verifier: &mut TwinVerifier,
     candidates: &mut [CandidateRecord],
     context: &StepContext,
     observed: &PlateView,
 ) -> (Option<Scored>, Option<Scored>) {
-    let placeable: Vec<usize> = (0..candidates.len())
+    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
+    let mut queue: Vec<usize> = (0..candidates.len())
         .filter(|&i| candidates[i].skipped.is_none())
         .collect();
-    let mut best: Option<Scored> = None;
-    for chunk in placeable.chunks(VERIFY_BATCH) {
+    let mut accepted: Option<Scored> = None;
+    let mut best: Option<(Scored, f32)> = None;
+    while !queue.is_empty() {
+        let chunk: Vec<usize> = queue.drain(..queue.len().min(VERIFY_BATCH)).collect();
         let bricks: Vec<&Brick> = chunk.iter().map(|&i| &candidates[i].brick).collect();
         let scores = verifier.scores(context.plan, &bricks, observed);
         for (&i, s) in chunk.iter().zip(scores) {
             candidates[i].score = Some(s);
-            if best.is_none_or(|(_, b)| s > b) {
-                best = Some((i, s));
+            let weighted = s * fit_weight(&candidates[i]);
+            if best.is_none_or(|(_, w)| weighted > w) {
+                best = Some(((i, s), weighted));
             }
-            if s > context.options.delta_s {
-                return (Some((i, s)), best);
+            let preferred = |(a, score): Scored| {
+                let (new, old) = (fit(&candidates[i]), fit(&candidates[a]));
+                new > old + FIT_MARGIN || (new >= old - FIT_MARGIN && s > score)
+            };
+            if s > context.options.delta_s && accepted.is_none_or(preferred) {
+                accepted = Some((i, s));
             }
         }
+        if let Some((a, _)) = accepted {
+            let bar = fit(&candidates[a]) + FIT_MARGIN;
+            queue.retain(|&i| fit(&candidates[i]) > bar);
+        }
     }
-    (None, best)
+    (accepted, best.map(|(scored, _)| scored))
 }

@@ -24,13 +24,26 @@ const ABOVE_TOP: f32 = 0.6;
 /// (the back, at layer 7, read 6.1–6.3).
 const BELOW_TOP: f32 = 1.2;
 
+/// What the depth did in one stud cell between two views.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Cell {
+    /// One of the views saw too little of it ([`PlateView::cell_seen_means`]): out of the
+    /// camera's sight behind a tall brick, or on depth edges.
+    Unseen,
+    /// It did not rise.
+    Stayed,
+    /// It rose, to this height (layers).
+    Rose(f32),
+}
+
 /// Where the depth rose between two views of the same window.
 #[derive(Debug, Clone)]
 pub struct Rise {
     origin: [u32; 2],
     studs: usize,
-    /// Per stud cell, row by row: the mean height after (layers), when the cell rose.
-    risen: Vec<Option<f32>>,
+    /// Per stud cell, row by row.
+    cells: Vec<Cell>,
+    /// How many rose.
     count: usize,
     /// The mean colour of the risen cells after, in [0, 1].
     colour: [f32; 3],
@@ -40,25 +53,26 @@ impl Rise {
     /// The rise from `before` to `after` (views of the same window).
     pub fn between(before: &PlateView, after: &PlateView) -> Rise {
         let mut colour = [0.0; 3];
-        let risen: Vec<Option<f32>> = before
-            .cell_means()
+        let cells: Vec<Cell> = before
+            .cell_seen_means()
             .iter()
-            .zip(after.cell_means())
-            .map(|(b, a)| {
-                let rose = a[3] - b[3] > ROSE;
-                if rose {
+            .zip(after.cell_seen_means())
+            .map(|(b, a)| match (b, a) {
+                (Some(b), Some(a)) if a[3] - b[3] > ROSE => {
                     colour.iter_mut().zip(a).for_each(|(sum, v)| *sum += v);
+                    Cell::Rose(a[3])
                 }
-                rose.then_some(a[3])
+                (Some(_), Some(_)) => Cell::Stayed,
+                _ => Cell::Unseen,
             })
             .collect();
-        let count = risen.iter().flatten().count();
+        let count = cells.iter().filter(|c| matches!(c, Cell::Rose(_))).count();
         colour.iter_mut().for_each(|v| *v /= count.max(1) as f32);
         Rise {
             origin: after.origin,
             studs: after.studs,
             count,
-            risen,
+            cells,
             colour,
         }
     }
@@ -90,21 +104,23 @@ impl Rise {
 
     /// How well `brick` explains the rise, in [0, 1]: footprint cells that rose to its top
     /// (layer z, from [`BELOW_TOP`] under it to [`ABOVE_TOP`] over it) over the union of its
-    /// footprint and the risen cells.
+    /// footprint and the risen cells, leaving out the footprint cells not seen (the far end of
+    /// a 1x8 on the human's shoulder was hidden behind it: the 1x6 then fitted better).
     pub fn fit(&self, brick: &Brick) -> f32 {
         let top = brick.z as f32;
         let (mut footprint, mut explained, mut risen_inside) = (0usize, 0usize, 0usize);
         for (x, y) in brick.cells() {
-            footprint += 1;
-            let Some(cell) = self.cell(x, y) else {
-                continue;
-            };
-            if let Some(height) = self.risen[cell] {
-                risen_inside += 1;
-                if height < top + ABOVE_TOP && height > top - BELOW_TOP {
-                    explained += 1;
+            match self.cell(x, y).map(|i| self.cells[i]) {
+                Some(Cell::Unseen) => continue,
+                Some(Cell::Rose(height)) => {
+                    risen_inside += 1;
+                    if height < top + ABOVE_TOP && height > top - BELOW_TOP {
+                        explained += 1;
+                    }
                 }
+                Some(Cell::Stayed) | None => {}
             }
+            footprint += 1;
         }
         let union = footprint + self.count - risen_inside;
         if union == 0 {
@@ -149,7 +165,12 @@ impl Rise {
     /// The plate cells `[x0, y0, x1, y1]` (inclusive) bounding the risen cells.
     fn bounds(&self) -> Option<[u32; 4]> {
         let mut bounds: Option<[u32; 4]> = None;
-        for (i, _) in self.risen.iter().enumerate().filter(|(_, r)| r.is_some()) {
+        for (i, _) in self
+            .cells
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| matches!(c, Cell::Rose(_)))
+        {
             let x = self.origin[0] + (i % self.studs) as u32;
             let y = self.origin[1] + (i / self.studs) as u32;
             bounds = Some(match bounds {
@@ -189,6 +210,7 @@ mod tests {
             pixels_per_stud: 1,
             colour: vec![0.5; 3 * studs * studs],
             height: heights,
+            seen: vec![true; studs * studs],
         }
     }
 

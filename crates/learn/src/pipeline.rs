@@ -103,7 +103,9 @@ pub struct KeyframeRecord {
 pub struct CandidateRecord {
     /// The candidate brick.
     pub brick: Brick,
-    /// Its ranking confidence.
+    /// Its confidence before verification, which orders the candidates: the ranking's
+    /// (Gaussian times class confidences), or where the depth rose, the fit's weight times the
+    /// class confidences ([`crate::candidates`]).
     pub confidence: f32,
     /// How well it explains where the depth rose ([`crate::explain::Rise::fit`]), when the
     /// depth rose.

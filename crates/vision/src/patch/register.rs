@@ -67,7 +67,7 @@ pub fn register(
         pixels_per_stud: PIXELS_PER_STUD,
     };
     let luminance = |frame: &RgbdFrame| {
-        let (colour, _) = grid.splat(frame, Crop::default(), calibration);
+        let (colour, ..) = grid.splat(frame, Crop::default(), calibration);
         standardised(&colour, grid.side)
     };
     let (o, t) = (luminance(observed), luminance(twin));

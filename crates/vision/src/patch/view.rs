@@ -25,6 +25,9 @@ pub struct PlateView {
     pub colour: Vec<f32>,
     /// `[n, n]` height above the plate in layers.
     pub height: Vec<f32>,
+    /// `[n, n]` whether a depth point fell in the pixel; the others (out of the camera's sight,
+    /// or on a depth edge) took a neighbour's colour and height.
+    pub seen: Vec<bool>,
 }
 
 /// Where a frame's pixels sit in the camera's image: a frame may be a crop of it (the twin
@@ -73,11 +76,12 @@ impl PlateView {
             side: studs * pixels_per_stud,
             pixels_per_stud,
         };
-        let (colour, height) = grid.splat(frame, crop, camera);
+        let (colour, height, seen) = grid.splat(frame, crop, camera);
         PlateView {
             origin,
             studs,
             pixels_per_stud,
+            seen,
             colour,
             height,
         }
@@ -102,6 +106,41 @@ impl PlateView {
             mean.iter_mut().for_each(|v| *v /= per_cell);
         }
         means
+    }
+
+    /// The mean red, green, blue and height of every stud cell over its pixels the camera saw
+    /// ([`PlateView::seen`]), row by row; `None` for a cell it saw less than half of. Beside a
+    /// tall brick the camera cannot see the plate behind it, and those pixels take the highest
+    /// neighbour's height, which pixels that is changing from frame to frame with the depth noise
+    /// (beside the human's one-stud arms, cells read 2.3 to 5.4 layers and moved by up to 1.3
+    /// layers between two still keyframes).
+    pub fn cell_seen_means(&self) -> Vec<Option<[f32; 4]>> {
+        let (n, k) = (self.size(), self.pixels_per_stud);
+        let mut cells = vec![([0.0; 3], Vec::new()); self.studs * self.studs];
+        for y in 0..n {
+            for x in 0..n {
+                let i = y * n + x;
+                if !self.seen[i] {
+                    continue;
+                }
+                let (sum, heights) = &mut cells[(y / k) * self.studs + x / k];
+                for (c, value) in sum.iter_mut().enumerate() {
+                    *value += self.colour[c * n * n + i];
+                }
+                heights.push(self.height[i]);
+            }
+        }
+        cells
+            .into_iter()
+            .map(|(sum, mut heights)| {
+                let count = heights.len();
+                (4 * count >= k * k).then(|| {
+                    let h = *heights.select_nth_unstable_by(count / 2, f32::total_cmp).1;
+                    let [r, g, b] = sum.map(|v| v / count as f32);
+                    [r, g, b, h]
+                })
+            })
+            .collect()
     }
 
     /// The median height (layers) over the part of `brick`'s footprint inside the window, or
@@ -173,8 +212,14 @@ pub(crate) struct Grid {
 impl Grid {
     /// The colour `[3, n, n]` and height `[n, n]` (layers) of what `camera` sees in the grid's
     /// cells: each depth pixel is unprojected and dropped into the cell under it, and a cell
-    /// holds the mean of its points; cells no pixel fell in take a neighbour's value.
-    pub fn splat(&self, frame: &RgbdFrame, crop: Crop, camera: &Camera) -> (Vec<f32>, Vec<f32>) {
+    /// holds the mean of its points; cells no pixel fell in take a neighbour's value. Also which
+    /// cells a point fell in.
+    pub fn splat(
+        &self,
+        frame: &RgbdFrame,
+        crop: Crop,
+        camera: &Camera,
+    ) -> (Vec<f32>, Vec<f32>, Vec<bool>) {
         let n = self.side;
         let scale = self.pixels_per_stud as f64 / STUD_PITCH;
         let (gx0, gy0) = (
@@ -230,7 +275,7 @@ impl Grid {
             }
         }
         fill_holes(&mut height, &mut colour, n);
-        (colour, height)
+        (colour, height, count.iter().map(|&k| k > 0).collect())
     }
 
     /// The rectangle of `camera`'s image (min u, min v, max u, max v, clamped to the image)
@@ -400,5 +445,38 @@ mod tests {
             PIXELS_PER_STUD,
         );
         assert_eq!(part, whole);
+    }
+
+    #[test]
+    fn cells_hidden_behind_a_tower_are_unseen_and_its_top_reads_its_height() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let tower: Vec<Brick> = (1..=8)
+            .map(|z| {
+                Brick::new(
+                    BrickKind::B2x2,
+                    Colour::White,
+                    20,
+                    22,
+                    z,
+                    Orientation::AlongY,
+                )
+            })
+            .collect();
+        let frame = clean(&Structure::new(plate, tower), &camera);
+        let view = PlateView::of(&frame, &camera, [16, 16], PATCH_STUDS, PIXELS_PER_STUD);
+        let seen = view.cell_seen_means();
+        let mut hidden = 0;
+        for (i, cell) in seen.iter().enumerate() {
+            let (x, y) = (16 + i % PATCH_STUDS, 16 + i / PATCH_STUDS);
+            let on_tower = (20..22).contains(&x) && (22..24).contains(&y);
+            match cell {
+                Some(mean) if on_tower => assert!((mean[3] - 8.0).abs() < 0.35, "top {mean:?}"),
+                Some(mean) => assert!(mean[3] < 1.0, "cell ({x}, {y}) reads {mean:?}"),
+                None if on_tower => panic!("the top of the tower at ({x}, {y}) was not seen"),
+                None => hidden += 1,
+            }
+        }
+        assert!(hidden > 0, "a tower eight layers high hides no plate cell");
     }
 }
