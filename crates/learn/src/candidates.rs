@@ -439,9 +439,9 @@ fn explained(
     });
 }
 
-/// How much a candidate's explaining the rise counts, in its order for verification and in the
-/// choice when no candidate passes δ_s: (fit + [`FIT_FLOOR`])^[`FIT_POWER`]; 1 where the depth
-/// did not rise (a change in colour alone).
+/// How much a candidate's explaining the rise counts, in its confidence and in the choice when
+/// no candidate passes δ_s: (fit + [`FIT_FLOOR`])^[`FIT_POWER`]; 1 where the depth did not rise
+/// (a change in colour alone).
 fn fit_weight(candidate: &CandidateRecord) -> f32 {
     candidate
         .fit
@@ -488,10 +488,11 @@ type Scored = (usize, f32);
 /// Verifies the placeable `candidates` in order, a batch at a time, until one scores above δ_s,
 /// then only those that explain the rise better than it by [`FIT_MARGIN`]. Returns the one
 /// taken above δ_s, if any (of those above, the one that explains the rise best, then scores
-/// best: [`FIT_MARGIN`]), and the one taken
-/// otherwise: the best score weighted by how well the candidate explains the rise
-/// ([`fit_weight`]; the score alone let a 1x2 scoring 0.89 beat the 2x2 placed at 0.87, which
-/// explained the rise twice as well).
+/// best: [`FIT_MARGIN`]), and the one taken otherwise: the best score weighted by how well the
+/// candidate explains the rise ([`fit_weight`]). The score alone let a 1x2 scoring 0.89 beat
+/// the 2x2 placed at 0.87, which explained the rise twice as well; weighting by the whole
+/// confidence instead (the heads' class confidences too) lost nine of 110 evaluation trials and
+/// won one back, mostly on colour: the verifier tells colours apart better than the heads do.
 fn verify_in_order(
     verifier: &mut TwinVerifier,
     candidates: &mut [CandidateRecord],
