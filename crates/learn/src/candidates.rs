@@ -485,6 +485,14 @@ const FIT_MARGIN: f32 = 0.1;
 /// A candidate's index and its verification score.
 type Scored = (usize, f32);
 
+/// Whether a candidate above δ_s with fit and score `new` is taken over the one above δ_s so
+/// far, `old`: it explains the rise better by more than [`FIT_MARGIN`], or about as well and
+/// scores higher.
+fn preferred(new: (f32, f32), old: (f32, f32)) -> bool {
+    let ((new_fit, new_score), (old_fit, old_score)) = (new, old);
+    new_fit > old_fit + FIT_MARGIN || (new_fit >= old_fit - FIT_MARGIN && new_score > old_score)
+}
+
 /// Verifies the placeable `candidates` in order, a batch at a time, until one scores above δ_s,
 /// then only those that explain the rise better than it by [`FIT_MARGIN`]. Returns the one
 /// taken above δ_s, if any (of those above, the one that explains the rise best, then scores
@@ -515,11 +523,10 @@ fn verify_in_order(
             if best.is_none_or(|(_, w)| weighted > w) {
                 best = Some(((i, s), weighted));
             }
-            let preferred = |(a, score): Scored| {
-                let (new, old) = (fit(&candidates[i]), fit(&candidates[a]));
-                new > old + FIT_MARGIN || (new >= old - FIT_MARGIN && s > score)
+            let over = |(a, score): Scored| {
+                preferred((fit(&candidates[i]), s), (fit(&candidates[a]), score))
             };
-            if s > context.options.delta_s && accepted.is_none_or(preferred) {
+            if s > context.options.delta_s && accepted.is_none_or(over) {
                 accepted = Some((i, s));
             }
         }
@@ -529,4 +536,20 @@ fn verify_in_order(
         }
     }
     (accepted, best.map(|(scored, _)| scored))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn above_delta_s_the_brick_that_explains_the_rise_wins_then_the_better_score() {
+        // The pyramid's 2x4 (fit 0.875) after the 1x4 covering half of it (0.57, scored 0.98).
+        assert!(preferred((0.875, 0.96), (0.57, 0.98)));
+        assert!(!preferred((0.57, 0.98), (0.875, 0.96)));
+        // The human's 1x8 and the 1x6 inside it, explaining the rise as well: the score decides.
+        assert!(preferred((0.75, 0.968), (0.75, 0.961)));
+        assert!(!preferred((0.75, 0.961), (0.75, 0.968)));
+        assert!(preferred((0.70, 0.99), (0.75, 0.96)));
+    }
 }

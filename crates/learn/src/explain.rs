@@ -14,7 +14,8 @@
 use lego::{Brick, BrickKind, Occupancy, Orientation};
 use vision::patch::PlateView;
 
-/// A cell rose when its mean height grew by more than this many layers.
+/// A cell rose when its height (the median of the tops of the pixels the camera saw in it,
+/// [`PlateView::seen_cells`]) grew by more than this many layers.
 const ROSE: f32 = 0.3;
 /// A footprint cell shows the brick's top when its height is no more than this many layers
 /// above it (the sensor reads each brick with its own offset of up to 0.4 layers) ...
@@ -27,7 +28,7 @@ const BELOW_TOP: f32 = 1.2;
 /// What the depth did in one stud cell between two views.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Cell {
-    /// One of the views saw too little of it ([`PlateView::cell_seen_means`]): out of the
+    /// One of the views saw too little of it ([`PlateView::seen_cells`]): out of the
     /// camera's sight behind a tall brick, or on depth edges.
     Unseen,
     /// It did not rise.
@@ -54,9 +55,9 @@ impl Rise {
     pub fn between(before: &PlateView, after: &PlateView) -> Rise {
         let mut colour = [0.0; 3];
         let cells: Vec<Cell> = before
-            .cell_seen_means()
+            .seen_cells()
             .iter()
-            .zip(after.cell_seen_means())
+            .zip(after.seen_cells())
             .map(|(b, a)| match (b, a) {
                 (Some(b), Some(a)) if a[3] - b[3] > ROSE => {
                     colour.iter_mut().zip(a).for_each(|(sum, v)| *sum += v);
@@ -209,8 +210,8 @@ mod tests {
             studs,
             pixels_per_stud: 1,
             colour: vec![0.5; 3 * studs * studs],
+            top: heights.iter().copied().map(Some).collect(),
             height: heights,
-            seen: vec![true; studs * studs],
         }
     }
 
@@ -250,5 +251,22 @@ mod tests {
             assert!((fit - 1.0 / 15.0).abs() < 1e-6, "{brick:?} {fit}");
         }
         assert!(Rise::between(&before, &before).is_empty());
+    }
+
+    #[test]
+    fn a_footprint_cell_the_camera_did_not_see_counts_neither_way() {
+        let inside = |x: u32, y: u32| x == 10 && (12..20).contains(&y);
+        let before = view([4, 8], 16, |_, _| 0.0);
+        let mut after = view([4, 8], 16, |x, y| if inside(x, y) { 1.0 } else { 0.0 });
+        // The far end of the new 1x8 is hidden (behind a tower, say): its cell holds whatever
+        // height the neighbours lent it.
+        let hidden = (19 - 8) * 16 + (10 - 4);
+        after.top[hidden] = None;
+        after.height[hidden] = 4.0;
+        let rise = Rise::between(&before, &after);
+        let placed = Brick::new(BrickKind::B1x8, Colour::Red, 10, 12, 1, Orientation::AlongY);
+        let shorter = Brick::new(BrickKind::B1x6, Colour::Red, 10, 12, 1, Orientation::AlongY);
+        assert_eq!(rise.fit(&placed), 1.0);
+        assert!((rise.fit(&shorter) - 6.0 / 7.0).abs() < 1e-6);
     }
 }

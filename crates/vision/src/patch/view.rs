@@ -2,7 +2,8 @@
 //! camera into the plate frame and dropped into the grid cell under it; a cell holds the mean
 //! height and colour of the points in it (a mean, not the highest point: with 1.5 mm of depth
 //! noise the highest of a few points is a stud top in one frame and the plate between studs
-//! in the next, and its colour flickers with it).
+//! in the next, and its colour flickers with it). Each cell's highest point is kept beside the
+//! mean, for reading where the depth rose ([`PlateView::seen_cells`]).
 
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
@@ -25,9 +26,12 @@ pub struct PlateView {
     pub colour: Vec<f32>,
     /// `[n, n]` height above the plate in layers.
     pub height: Vec<f32>,
-    /// `[n, n]` whether a depth point fell in the pixel; the others (out of the camera's sight,
-    /// or on a depth edge) took a neighbour's colour and height.
-    pub seen: Vec<bool>,
+    /// `[n, n]` the highest point that fell in each pixel (layers), `None` where none did (out
+    /// of the camera's sight, or on a depth edge: such pixels took a neighbour's colour and
+    /// height). Where the camera sees two surfaces over one pixel (the plate under a brick
+    /// that overhangs, seen from the side, or the points down a wall) `height` holds their
+    /// mean and this the top.
+    pub top: Vec<Option<f32>>,
 }
 
 /// Where a frame's pixels sit in the camera's image: a frame may be a crop of it (the twin
@@ -76,12 +80,12 @@ impl PlateView {
             side: studs * pixels_per_stud,
             pixels_per_stud,
         };
-        let (colour, height, seen) = grid.splat(frame, crop, camera);
+        let (colour, height, top) = grid.splat(frame, crop, camera);
         PlateView {
             origin,
             studs,
             pixels_per_stud,
-            seen,
+            top,
             colour,
             height,
         }
@@ -108,34 +112,36 @@ impl PlateView {
         means
     }
 
-    /// The mean red, green, blue and height of every stud cell over its pixels the camera saw
-    /// ([`PlateView::seen`]), row by row; `None` for a cell it saw less than half of. Beside a
-    /// tall brick the camera cannot see the plate behind it, and those pixels take the highest
-    /// neighbour's height, which pixels that is changing from frame to frame with the depth noise
-    /// (beside the human's one-stud arms, cells read 2.3 to 5.4 layers and moved by up to 1.3
-    /// layers between two still keyframes).
-    pub fn cell_seen_means(&self) -> Vec<Option<[f32; 4]>> {
+    /// The mean red, green and blue and the median top ([`PlateView::top`]) of every stud cell
+    /// over its pixels the camera saw, row by row; `None` for a cell it saw less than a quarter
+    /// of. Beside a tall brick the camera cannot see the plate behind it, and those pixels take
+    /// the highest neighbour's height, which pixels that is changing from frame to frame with the
+    /// depth noise (beside the human's one-stud arms, cells read 2.3 to 5.4 layers and moved by
+    /// up to 1.3 layers between two still keyframes); the human's hands, on the ends of arms
+    /// that overhang, read 4–6 layers instead of 8 in the mean height (the camera sees the
+    /// plate under them).
+    pub fn seen_cells(&self) -> Vec<Option<[f32; 4]>> {
         let (n, k) = (self.size(), self.pixels_per_stud);
         let mut cells = vec![([0.0; 3], Vec::new()); self.studs * self.studs];
         for y in 0..n {
             for x in 0..n {
                 let i = y * n + x;
-                if !self.seen[i] {
+                let Some(top) = self.top[i] else {
                     continue;
-                }
-                let (sum, heights) = &mut cells[(y / k) * self.studs + x / k];
+                };
+                let (sum, tops) = &mut cells[(y / k) * self.studs + x / k];
                 for (c, value) in sum.iter_mut().enumerate() {
                     *value += self.colour[c * n * n + i];
                 }
-                heights.push(self.height[i]);
+                tops.push(top);
             }
         }
         cells
             .into_iter()
-            .map(|(sum, mut heights)| {
-                let count = heights.len();
+            .map(|(sum, mut tops)| {
+                let count = tops.len();
                 (4 * count >= k * k).then(|| {
-                    let h = *heights.select_nth_unstable_by(count / 2, f32::total_cmp).1;
+                    let h = *tops.select_nth_unstable_by(count / 2, f32::total_cmp).1;
                     let [r, g, b] = sum.map(|v| v / count as f32);
                     [r, g, b, h]
                 })
@@ -212,14 +218,14 @@ pub(crate) struct Grid {
 impl Grid {
     /// The colour `[3, n, n]` and height `[n, n]` (layers) of what `camera` sees in the grid's
     /// cells: each depth pixel is unprojected and dropped into the cell under it, and a cell
-    /// holds the mean of its points; cells no pixel fell in take a neighbour's value. Also which
-    /// cells a point fell in.
+    /// holds the mean of its points; cells no pixel fell in take a neighbour's value. Also each
+    /// cell's highest point.
     pub fn splat(
         &self,
         frame: &RgbdFrame,
         crop: Crop,
         camera: &Camera,
-    ) -> (Vec<f32>, Vec<f32>, Vec<bool>) {
+    ) -> (Vec<f32>, Vec<f32>, Vec<Option<f32>>) {
         let n = self.side;
         let scale = self.pixels_per_stud as f64 / STUD_PITCH;
         let (gx0, gy0) = (
@@ -229,6 +235,7 @@ impl Grid {
         let mut height = vec![0.0f32; n * n];
         let mut colour = vec![0.0f32; 3 * n * n];
         let mut count = vec![0u32; n * n];
+        let mut top = vec![None::<f32>; n * n];
         let [u0, v0, u1, v1] = self.window(camera);
         let local = |image: u32, offset: u32, size: u32| image.saturating_sub(offset).min(size);
         let (u0, u1) = (
@@ -255,7 +262,9 @@ impl Grid {
                     continue;
                 }
                 let i = gy as usize * n + gx as usize;
-                height[i] += (p.z / BRICK_HEIGHT) as f32;
+                let layers = (p.z / BRICK_HEIGHT) as f32;
+                height[i] += layers;
+                top[i] = Some(top[i].map_or(layers, |t| t.max(layers)));
                 count[i] += 1;
                 let rgb = frame.colour_at(u, v);
                 for c in 0..3 {
@@ -275,7 +284,7 @@ impl Grid {
             }
         }
         fill_holes(&mut height, &mut colour, n);
-        (colour, height, count.iter().map(|&k| k > 0).collect())
+        (colour, height, top)
     }
 
     /// The rectangle of `camera`'s image (min u, min v, max u, max v, clamped to the image)
@@ -465,7 +474,7 @@ mod tests {
             .collect();
         let frame = clean(&Structure::new(plate, tower), &camera);
         let view = PlateView::of(&frame, &camera, [16, 16], PATCH_STUDS, PIXELS_PER_STUD);
-        let seen = view.cell_seen_means();
+        let seen = view.seen_cells();
         let mut hidden = 0;
         for (i, cell) in seen.iter().enumerate() {
             let (x, y) = (16 + i % PATCH_STUDS, 16 + i / PATCH_STUDS);
