@@ -339,12 +339,12 @@ fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
 /// Adds to the ranked `candidates` every shape resting where the depth rose ([`Rise`]), in the
 /// [`COLOURS`] most likely colours and the [`SEEN_COLOURS`] the risen cells show nearest (the
 /// best-fitting placements in every colour: a colour the heads and the mean colour both miss
-/// is still verified; their confidence is the heads' class confidence), then orders the placeable ones by how well they explain the rise
-/// and how confident the heads are ([`fit_weight`] times the class confidence, which becomes the
-/// candidate's confidence), skipping those that
-/// explain it less than [`FIT_KEPT`] as well as the best one and those beyond the first
-/// [`MAX_VERIFIED`]; of the skipped, the first [`SKIPPED_KEPT`] are kept for the report.
-/// Without a rise (a change in colour alone) the ranking's order stands.
+/// is still verified), then orders the placeable ones by how well they explain the rise and how
+/// confident the heads are ([`fit_weight`] times the class confidence, which becomes each
+/// candidate's confidence), skipping those that explain it less than [`FIT_KEPT`] as well as
+/// the best one and those beyond the first [`MAX_VERIFIED`]; of the skipped, the first
+/// [`SKIPPED_KEPT`] are kept for the report. Without a rise (a change in colour alone) the
+/// ranking's order stands.
 fn explained(
     candidates: &mut Vec<CandidateRecord>,
     heads: &HeadOutputs,
