@@ -92,7 +92,7 @@ impl PlateView {
     }
 
     /// The mean red, green, blue and height of every stud cell, row by row.
-    pub fn cell_means(&self) -> Vec<[f32; 4]> {
+    pub(crate) fn cell_means(&self) -> Vec<[f32; 4]> {
         let (n, k) = (self.size(), self.pixels_per_stud);
         let mut means = vec![[0.0; 4]; self.studs * self.studs];
         for y in 0..n {
