@@ -17,7 +17,7 @@ use vision::weights::{Network, WeightsSource};
 use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
 use crate::error::LearnError;
-use crate::explain::Rise;
+use crate::explain::{Rise, saw_past};
 use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
 use crate::verify::TwinVerifier;
@@ -221,12 +221,10 @@ impl StepExtractor for NetworkSteps {
         let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
         let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
         let mut candidates = considered(&heads, ranked, context);
-        explained(
-            &mut candidates,
-            &heads,
-            &Rise::between(&patch_before, &patch_after),
-            context,
-        );
+        let rise = Rise::between(&patch_before, &patch_after, |p| {
+            saw_past(&after.rgbd, &self.observing, p)
+        });
+        explained(&mut candidates, &heads, &rise, context);
         let Some(verifier) = &mut self.verifier else {
             let brick = candidates
                 .iter()

@@ -11,19 +11,57 @@
 //! footprint and risen cells, counting a footprint cell only where it rose to the brick's top)
 //! joins the networks' confidences in ordering the candidates for verification.
 
+use glam::DVec3;
+use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Occupancy, Orientation};
+use twin::{Camera, RgbdFrame};
 use vision::patch::PlateView;
 
 /// A cell rose when its height (the median of the tops of the pixels the camera saw in it,
 /// [`PlateView::seen_cells`]) grew by more than this many layers.
 const ROSE: f32 = 0.3;
 /// A footprint cell shows the brick's top when its height is no more than this many layers
-/// above it (the sensor reads each brick with its own offset of up to 0.4 layers) ...
-const ABOVE_TOP: f32 = 0.6;
+/// above it: a top's cells read its studs (the twin's own render reads 0.17 layers over the
+/// top) and the sensor reads each brick with its own offset of up to 0.4 layers, on what the
+/// calibration's error leaves (the human's hand at layer 9 read 9.64 and 9.73) ...
+const ABOVE_TOP: f32 = 0.8;
 /// ... and no more than this many below: a top one stud wide (the back of the chair) shares
 /// its cells with the wall in front of it, whose points land on the same cells lower down
 /// (the back, at layer 7, read 6.1–6.3).
 const BELOW_TOP: f32 = 1.2;
+
+/// The layers up to which a cell the camera did not see is asked whether the camera saw past
+/// a brick's top there ([`Rise::between`]); above them it counts neither way.
+const SIGHT_LAYERS: u32 = 32;
+
+/// Depth beyond a point, metres, at which a camera is taken to have seen past it: well over
+/// the depth noise (1.5 mm), a brick's own depth offset (up to 4 mm) and what the calibration's
+/// error leaves, together; a point a layer and a half over what the camera sees behind it.
+const PAST_M: f64 = 0.012;
+
+/// Whether `camera` saw past the plate-frame point `p` (metres) in `frame`: the median depth
+/// measured around the pixel `p` projects to (3x3 pixels, at least five with a depth: a
+/// flying pixel on an edge is not the scene) is more than [`PAST_M`] beyond `p`'s own, so a
+/// brick's top there would have stopped the ray. Too few depths there say nothing.
+pub fn saw_past(frame: &RgbdFrame, camera: &Camera, p: DVec3) -> bool {
+    let Some((u, v, depth)) = camera.project(p) else {
+        return false;
+    };
+    let (u, v) = (u.floor() as i64, v.floor() as i64);
+    let mut measured: Vec<f64> = (v - 1..=v + 1)
+        .flat_map(|y| (u - 1..=u + 1).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            (0..i64::from(frame.width)).contains(&x) && (0..i64::from(frame.height)).contains(&y)
+        })
+        .map(|(x, y)| frame.depth_m(x as u32, y as u32))
+        .filter(|&d| d > 0.0)
+        .collect();
+    if measured.len() < 5 {
+        return false;
+    }
+    let middle = measured.len() / 2;
+    *measured.select_nth_unstable_by(middle, f64::total_cmp).1 > depth + PAST_M
+}
 
 /// What the depth did in one stud cell between two views.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,11 +86,20 @@ pub struct Rise {
     count: usize,
     /// The mean colour of the risen cells after, in [0, 1].
     colour: [f32; 3],
+    /// Per stud cell, bit `z − 1` set where the cell is [`Cell::Unseen`] and the camera saw
+    /// past the middle of a brick's top at layer z there (so no brick's top is there).
+    seen_past: Vec<u32>,
 }
 
 impl Rise {
-    /// The rise from `before` to `after` (views of the same window).
-    pub fn between(before: &PlateView, after: &PlateView) -> Rise {
+    /// The rise from `before` to `after` (views of the same window); `sees_past(p)` says
+    /// whether the camera, in the frame of `after`, saw past the plate-frame point `p` (metres):
+    /// the depth it measured along the ray through `p` is well beyond it.
+    pub fn between(
+        before: &PlateView,
+        after: &PlateView,
+        sees_past: impl Fn(DVec3) -> bool,
+    ) -> Rise {
         let mut colour = [0.0; 3];
         let cells: Vec<Cell> = before
             .seen_cells()
@@ -69,12 +116,31 @@ impl Rise {
             .collect();
         let count = cells.iter().filter(|c| matches!(c, Cell::Rose(_))).count();
         colour.iter_mut().for_each(|v| *v /= count.max(1) as f32);
+        let seen_past = cells
+            .iter()
+            .enumerate()
+            .map(|(i, cell)| {
+                if *cell != Cell::Unseen {
+                    return 0;
+                }
+                let centre =
+                    |cell: usize, origin: u32| (cell as f64 + f64::from(origin) + 0.5) * STUD_PITCH;
+                let (cx, cy) = (
+                    centre(i % after.studs, after.origin[0]),
+                    centre(i / after.studs, after.origin[1]),
+                );
+                (1..=SIGHT_LAYERS)
+                    .filter(|&z| sees_past(DVec3::new(cx, cy, f64::from(z) * BRICK_HEIGHT)))
+                    .fold(0, |mask, z| mask | 1 << (z - 1))
+            })
+            .collect();
         Rise {
             origin: after.origin,
             studs: after.studs,
             count,
             cells,
             colour,
+            seen_past,
         }
     }
 
@@ -106,20 +172,27 @@ impl Rise {
     /// How well `brick` explains the rise, in [0, 1]: footprint cells that rose to its top
     /// (layer z, from [`BELOW_TOP`] under it to [`ABOVE_TOP`] over it) over the union of its
     /// footprint and the risen cells, leaving out the footprint cells not seen (the far end of
-    /// a 1x8 on the human's shoulder was hidden behind it: the 1x6 then fitted better).
+    /// a 1x8 on the human's shoulder was hidden behind his head, the end of a one-stud arm
+    /// lost its pixels to depth edges: the 1x6 then fitted better) unless the camera saw past
+    /// the brick's top there: then it counts against (a 2x2 on the human's hand, half over the
+    /// plate hidden behind his body, fitted as well as the 1x2 placed).
     pub fn fit(&self, brick: &Brick) -> f32 {
         let top = brick.z as f32;
+        let seen_past = |i: usize| {
+            (1..=SIGHT_LAYERS).contains(&brick.z) && self.seen_past[i] & 1 << (brick.z - 1) != 0
+        };
         let (mut footprint, mut explained, mut risen_inside) = (0usize, 0usize, 0usize);
         for (x, y) in brick.cells() {
-            match self.cell(x, y).map(|i| self.cells[i]) {
-                Some(Cell::Unseen) => continue,
+            let cell = self.cell(x, y);
+            match cell.map(|i| self.cells[i]) {
+                Some(Cell::Unseen) if !cell.is_some_and(seen_past) => continue,
                 Some(Cell::Rose(height)) => {
                     risen_inside += 1;
                     if height < top + ABOVE_TOP && height > top - BELOW_TOP {
                         explained += 1;
                     }
                 }
-                Some(Cell::Stayed) | None => {}
+                Some(Cell::Stayed | Cell::Unseen) | None => {}
             }
             footprint += 1;
         }
@@ -197,6 +270,11 @@ mod tests {
     use super::*;
     use lego::{Colour, Plate, Structure};
 
+    /// A camera that saw past no point: whatever it did not see, something hid.
+    fn saw_past_nothing(_: DVec3) -> bool {
+        false
+    }
+
     /// A view of `studs` x `studs` cells at one pixel per stud with the given heights.
     fn view(origin: [u32; 2], studs: usize, height: impl Fn(u32, u32) -> f32) -> PlateView {
         let mut heights = Vec::new();
@@ -224,7 +302,7 @@ mod tests {
         // Before: the 1x8 at layer 1; after: a second one on it (a noisy top, 2.3 layers).
         let before = view([4, 8], 16, |x, y| if inside(x, y) { 1.1 } else { 0.0 });
         let after = view([4, 8], 16, |x, y| if inside(x, y) { 2.3 } else { 0.0 });
-        let rise = Rise::between(&before, &after);
+        let rise = Rise::between(&before, &after, saw_past_nothing);
         let truth = Brick {
             z: 2,
             ..below.clone()
@@ -250,11 +328,11 @@ mod tests {
             assert_eq!(brick.z, 2, "{brick:?}");
             assert!((fit - 1.0 / 15.0).abs() < 1e-6, "{brick:?} {fit}");
         }
-        assert!(Rise::between(&before, &before).is_empty());
+        assert!(Rise::between(&before, &before, saw_past_nothing).is_empty());
     }
 
     #[test]
-    fn a_footprint_cell_the_camera_did_not_see_counts_neither_way() {
+    fn a_footprint_cell_out_of_sight_counts_neither_way() {
         let inside = |x: u32, y: u32| x == 10 && (12..20).contains(&y);
         let before = view([4, 8], 16, |_, _| 0.0);
         let mut after = view([4, 8], 16, |x, y| if inside(x, y) { 1.0 } else { 0.0 });
@@ -263,10 +341,55 @@ mod tests {
         let hidden = (19 - 8) * 16 + (10 - 4);
         after.top[hidden] = None;
         after.height[hidden] = 4.0;
-        let rise = Rise::between(&before, &after);
+        let rise = Rise::between(&before, &after, saw_past_nothing);
         let placed = Brick::new(BrickKind::B1x8, Colour::Red, 10, 12, 1, Orientation::AlongY);
         let shorter = Brick::new(BrickKind::B1x6, Colour::Red, 10, 12, 1, Orientation::AlongY);
         assert_eq!(rise.fit(&placed), 1.0);
         assert!((rise.fit(&shorter) - 6.0 / 7.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_footprint_cell_not_seen_in_plain_sight_counts_against() {
+        // A 1x2 rose on cells (10, 12) and (11, 12); the row behind it, away from the camera,
+        // was out of sight before and after (the plate there hidden behind something), and the
+        // camera saw past any point over it: through the air to farther down.
+        let rose = |_: u32, y: u32| if y == 12 { 1.0 } else { 0.0 };
+        let mut before = view([4, 8], 16, |_, _| 0.0);
+        let mut after = view([4, 8], 16, |x, y| {
+            if x == 10 || x == 11 { rose(x, y) } else { 0.0 }
+        });
+        for x in [10, 11] {
+            let behind = (11 - 8) * 16 + (x - 4);
+            before.top[behind] = None;
+            after.top[behind] = None;
+        }
+        let rise = Rise::between(&before, &after, |p| p.y < 12.0 * STUD_PITCH);
+        let placed = Brick::new(BrickKind::B1x2, Colour::Red, 10, 12, 1, Orientation::AlongX);
+        // A 2x2 over the placed 1x2 and the row behind: its top would show there.
+        let wider = Brick::new(BrickKind::B2x2, Colour::Red, 10, 11, 1, Orientation::AlongX);
+        assert_eq!(rise.fit(&placed), 1.0);
+        assert_eq!(rise.fit(&wider), 0.5);
+    }
+
+    #[test]
+    fn the_camera_sees_past_a_point_in_the_air_but_not_a_top_or_what_a_tower_hides() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let mut tower = Structure::new(plate, Vec::new());
+        for z in 1..=8 {
+            let kind = BrickKind::B2x4;
+            let brick = Brick::new(kind, Colour::Red, 20, 22, z, Orientation::AlongX);
+            tower.bricks.push(brick);
+        }
+        let frame = vision::dataset::render_twin(&tower, &camera, &mut twin::Renderer::new());
+        let top_of = |x: f64, y: f64, layer: f64| {
+            DVec3::new(x * STUD_PITCH, y * STUD_PITCH, layer * BRICK_HEIGHT)
+        };
+        // Over an empty cell in plain sight, two layers up: the ray goes on to the plate.
+        assert!(saw_past(&frame, &camera, top_of(30.5, 30.5, 2.0)));
+        // The tower's own top (cells 20..24 x 22..24).
+        assert!(!saw_past(&frame, &camera, top_of(22.0, 23.0, 8.0)));
+        // The plate right behind the tower (the camera sits on the plate's +y side).
+        assert!(!saw_past(&frame, &camera, top_of(22.0, 21.5, 0.0)));
     }
 }

@@ -7,9 +7,9 @@
 //! # Patches
 //! A patch ([`PlateView`]) is a square window of the plate, [`PATCH_STUDS`] studs on a side at
 //! [`PIXELS_PER_STUD`] pixels per stud, seen from straight above: every depth pixel is
-//! unprojected with the camera into the plate frame and splatted into the window, the highest
-//! point winning (a height map with the colour of the surface seen there; cells no point fell in
-//! take a neighbour's value). Cutting the patch around the change between two keyframes
+//! unprojected with the camera into the plate frame and splatted into the window, each pixel the
+//! mean of its points on the highest surface there (a height map with the colour of the surface
+//! seen there; pixels no point fell in take a neighbour's value). Cutting the patch around the change between two keyframes
 //! ([`changed_cells`]) does two things: it rectifies the view (a stud is the same number of
 //! pixels wherever the brick is and however the camera is posed, so the networks need not learn
 //! the perspective), and it makes the position a network must regress small and local (studs

@@ -1,9 +1,10 @@
 //! Rectified top-down views of the plate: every depth pixel unprojected with the calibrated
 //! camera into the plate frame and dropped into the grid cell under it; a cell holds the mean
-//! height and colour of the points in it (a mean, not the highest point: with 1.5 mm of depth
-//! noise the highest of a few points is a stud top in one frame and the plate between studs
-//! in the next, and its colour flickers with it). Each cell's highest point is kept beside the
-//! mean, for reading where the depth rose ([`PlateView::seen_cells`]).
+//! height and colour of its points on the highest surface seen there (a mean, not the highest
+//! point: with 1.5 mm of depth noise the highest of a few points is a stud top in one frame and
+//! the plate between studs in the next, and its colour flickers with it; the highest surface,
+//! not all points: see [`SURFACE_LAYERS`]). Each cell's highest point is kept beside the mean,
+//! for reading where the depth rose ([`PlateView::seen_cells`]).
 
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
@@ -28,9 +29,7 @@ pub struct PlateView {
     pub height: Vec<f32>,
     /// `[n, n]` the highest point that fell in each pixel (layers), `None` where none did (out
     /// of the camera's sight, or on a depth edge: such pixels took a neighbour's colour and
-    /// height). Where the camera sees two surfaces over one pixel (the plate under a brick
-    /// that overhangs, seen from the side, or the points down a wall) `height` holds their
-    /// mean and this the top.
+    /// height).
     pub top: Vec<Option<f32>>,
 }
 
@@ -112,14 +111,13 @@ impl PlateView {
         means
     }
 
-    /// The mean red, green and blue and the median top ([`PlateView::top`]) of every stud cell
-    /// over its pixels the camera saw, row by row; `None` for a cell it saw less than a quarter
-    /// of. Beside a tall brick the camera cannot see the plate behind it, and those pixels take
-    /// the highest neighbour's height, which pixels that is changing from frame to frame with the
+    /// The mean red, green and blue and the median top ([`PlateView::top`]; of an even count
+    /// the lower middle: a cell reads high only where most of it is) of every stud cell over
+    /// its pixels the camera saw, row by row; `None` for a cell it saw less than a quarter of.
+    /// Beside a tall brick the camera cannot see the plate behind it, and those pixels take the
+    /// highest neighbour's height, which pixels that is changing from frame to frame with the
     /// depth noise (beside the human's one-stud arms, cells read 2.3 to 5.4 layers and moved by
-    /// up to 1.3 layers between two still keyframes); the human's hands, on the ends of arms
-    /// that overhang, read 4–6 layers instead of 8 in the mean height (the camera sees the
-    /// plate under them).
+    /// up to 1.3 layers between two still keyframes).
     pub fn seen_cells(&self) -> Vec<Option<[f32; 4]>> {
         let (n, k) = (self.size(), self.pixels_per_stud);
         let mut cells = vec![([0.0; 3], Vec::new()); self.studs * self.studs];
@@ -141,7 +139,9 @@ impl PlateView {
             .map(|(sum, mut tops)| {
                 let count = tops.len();
                 (4 * count >= k * k).then(|| {
-                    let h = *tops.select_nth_unstable_by(count / 2, f32::total_cmp).1;
+                    let h = *tops
+                        .select_nth_unstable_by((count - 1) / 2, f32::total_cmp)
+                        .1;
                     let [r, g, b] = sum.map(|v| v / count as f32);
                     [r, g, b, h]
                 })
@@ -206,6 +206,14 @@ fn at_depth_edge(frame: &RgbdFrame, u: u32, v: u32, depth: f64) -> bool {
     })
 }
 
+/// A pixel's points more than this many layers below its highest point are left out of its
+/// mean: they lie on another surface (the plate seen under a brick that overhangs, or down a
+/// wall), and mixing them in reads a hand eight layers up as four to six, in a colour between its
+/// own and the plate's. Three quarters of a layer (7.2 mm) keeps a surface's spread of depth
+/// noise (1.5 mm at 0.5 m) and its studs (1.7 mm above it); the nearest other surface under an
+/// overhang is a layer down.
+const SURFACE_LAYERS: f32 = 0.75;
+
 /// A square grid laid on the plate: `side` pixels from the plate point `min` (studs, may be
 /// negative: off the plate), `pixels_per_stud` to a stud.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,8 +226,8 @@ pub(crate) struct Grid {
 impl Grid {
     /// The colour `[3, n, n]` and height `[n, n]` (layers) of what `camera` sees in the grid's
     /// cells: each depth pixel is unprojected and dropped into the cell under it, and a cell
-    /// holds the mean of its points; cells no pixel fell in take a neighbour's value. Also each
-    /// cell's highest point.
+    /// holds the mean of its points within [`SURFACE_LAYERS`] of its highest; cells no pixel
+    /// fell in take a neighbour's value. Also each cell's highest point.
     pub fn splat(
         &self,
         frame: &RgbdFrame,
@@ -246,6 +254,7 @@ impl Grid {
             local(v0, crop.offset[1], frame.height),
             local(v1, crop.offset[1], frame.height),
         );
+        let mut points = Vec::new();
         for v in v0..v1 {
             for u in u0..u1 {
                 let depth = frame.depth_m(u, v);
@@ -263,13 +272,18 @@ impl Grid {
                 }
                 let i = gy as usize * n + gx as usize;
                 let layers = (p.z / BRICK_HEIGHT) as f32;
-                height[i] += layers;
                 top[i] = Some(top[i].map_or(layers, |t| t.max(layers)));
-                count[i] += 1;
-                let rgb = frame.colour_at(u, v);
-                for c in 0..3 {
-                    colour[c * n * n + i] += f32::from(rgb[c]) / 255.0;
-                }
+                points.push((i, layers, frame.colour_at(u, v)));
+            }
+        }
+        for (i, layers, rgb) in points {
+            if top[i].is_some_and(|t| layers < t - SURFACE_LAYERS) {
+                continue;
+            }
+            height[i] += layers;
+            count[i] += 1;
+            for c in 0..3 {
+                colour[c * n * n + i] += f32::from(rgb[c]) / 255.0;
             }
         }
         for (i, &k) in count.iter().enumerate() {
@@ -487,5 +501,64 @@ mod tests {
             }
         }
         assert!(hidden > 0, "a tower eight layers high hides no plate cell");
+    }
+
+    #[test]
+    fn a_hand_at_the_end_of_an_overhanging_arm_reads_its_own_height_and_colour() {
+        // The human's right arm: a 1x8 at layer 7 on a two-stud shoulder, overhanging it by
+        // five studs, with a yellow 1x2 hand on its far end.
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let mut bricks: Vec<Brick> = (1..=6)
+            .map(|z| {
+                Brick::new(
+                    BrickKind::B2x2,
+                    Colour::Blue,
+                    23,
+                    21,
+                    z,
+                    Orientation::AlongX,
+                )
+            })
+            .collect();
+        for x in [23, 24] {
+            bricks.push(Brick::new(
+                BrickKind::B1x8,
+                Colour::White,
+                x,
+                20,
+                7,
+                Orientation::AlongY,
+            ));
+        }
+        let hand = Brick::new(
+            BrickKind::B1x2,
+            Colour::Yellow,
+            23,
+            27,
+            8,
+            Orientation::AlongX,
+        );
+        bricks.push(hand.clone());
+        let frame = clean(&Structure::new(plate, bricks), &camera);
+        let origin = [16, 16];
+        let view = PlateView::of(&frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let (n, k) = (view.size(), PIXELS_PER_STUD);
+        for (x, y) in hand.cells() {
+            let (px, py) = ((x - origin[0]) as usize * k, (y - origin[1]) as usize * k);
+            for i in (py + 1..py + k - 1).flat_map(|y| (px + 1..px + k - 1).map(move |x| y * n + x))
+            {
+                let [r, g, b] = [0, 1, 2].map(|c| view.colour[c * n * n + i]);
+                assert!(
+                    (view.height[i] - 8.0).abs() < 0.35,
+                    "hand cell ({x}, {y}) pixel {i} reads {} layers",
+                    view.height[i]
+                );
+                assert!(
+                    r > 0.75 && g > 0.55 && b < 0.2,
+                    "hand pixel {i} reads {r} {g} {b}"
+                );
+            }
+        }
     }
 }
