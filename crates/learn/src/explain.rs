@@ -3,13 +3,14 @@
 //!
 //! The extractor's position mean μ is a regression and is off by a stud or more now and then
 //! (about a stud at the 90th percentile on held-out data), and its colour and type heads are
-//! wrong now and then (colour in three held-out steps of ten); a truth outside the ranked neighbourhood is never verified, and verification
-//! can then only pick the least wrong. The depth says directly where a brick went: the stud
-//! cells whose height rose, to the brick's top. So each step also considers every shape resting
-//! on the plan so far (its layer is the one above the highest brick under its footprint) whose
-//! footprint matches the risen cells, and [`Rise::fit`] (the intersection over union of
-//! footprint and risen cells, counting a footprint cell only where it rose to the brick's top)
-//! joins the networks' confidences in ordering the candidates for verification.
+//! wrong now and then (colour in three held-out steps of ten); a truth outside the ranked
+//! neighbourhood is never verified, and verification can then only pick the least wrong. The
+//! depth says directly where a brick went: the stud cells whose height rose, to the brick's top.
+//! So each step also considers every shape resting on the plan so far (its layer is the one
+//! above the highest brick under its footprint) whose footprint matches the risen cells, and
+//! [`Rise::fit`] (the intersection over union of footprint and risen cells, counting a footprint
+//! cell only where it rose to the brick's top) joins the networks' confidences in ordering the
+//! candidates for verification.
 
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
@@ -353,11 +354,9 @@ mod tests {
         // A 1x2 rose on cells (10, 12) and (11, 12); the row behind it, away from the camera,
         // was out of sight before and after (the plate there hidden behind something), and the
         // camera saw past any point over it: through the air to farther down.
-        let rose = |_: u32, y: u32| if y == 12 { 1.0 } else { 0.0 };
+        let placed_cells = |x: u32, y: u32| (x == 10 || x == 11) && y == 12;
         let mut before = view([4, 8], 16, |_, _| 0.0);
-        let mut after = view([4, 8], 16, |x, y| {
-            if x == 10 || x == 11 { rose(x, y) } else { 0.0 }
-        });
+        let mut after = view([4, 8], 16, |x, y| f32::from(u8::from(placed_cells(x, y))));
         for x in [10, 11] {
             let behind = (11 - 8) * 16 + (x - 4);
             before.top[behind] = None;

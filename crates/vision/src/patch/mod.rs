@@ -9,11 +9,11 @@
 //! [`PIXELS_PER_STUD`] pixels per stud, seen from straight above: every depth pixel is
 //! unprojected with the camera into the plate frame and splatted into the window, each pixel the
 //! mean of its points on the highest surface there (a height map with the colour of the surface
-//! seen there; pixels no point fell in take a neighbour's value). Cutting the patch around the change between two keyframes
-//! ([`changed_cells`]) does two things: it rectifies the view (a stud is the same number of
-//! pixels wherever the brick is and however the camera is posed, so the networks need not learn
-//! the perspective), and it makes the position a network must regress small and local (studs
-//! from the patch origin rather than anywhere on a 48x48 plate).
+//! seen there; pixels no point fell in take a neighbour's value). Cutting the patch around the
+//! change between two keyframes ([`changed_cells`]) does two things: it rectifies the view (a
+//! stud is the same number of pixels wherever the brick is and however the camera is posed, so
+//! the networks need not learn the perspective), and it makes the position a network must
+//! regress small and local (studs from the patch origin rather than anywhere on a 48x48 plate).
 //!
 //! Observed frames are rectified through the calibration refined against the twin
 //! ([`register`]), so that an observed patch and the twin's patch of the same state line up to a
