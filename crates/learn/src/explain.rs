@@ -184,16 +184,17 @@ impl Rise {
         };
         let (mut footprint, mut explained, mut risen_inside) = (0usize, 0usize, 0usize);
         for (x, y) in brick.cells() {
-            let cell = self.cell(x, y);
-            match cell.map(|i| self.cells[i]) {
-                Some(Cell::Unseen) if !cell.is_some_and(seen_past) => continue,
-                Some(Cell::Rose(height)) => {
-                    risen_inside += 1;
-                    if height < top + ABOVE_TOP && height > top - BELOW_TOP {
-                        explained += 1;
+            if let Some(i) = self.cell(x, y) {
+                match self.cells[i] {
+                    Cell::Unseen if !seen_past(i) => continue,
+                    Cell::Rose(height) => {
+                        risen_inside += 1;
+                        if height < top + ABOVE_TOP && height > top - BELOW_TOP {
+                            explained += 1;
+                        }
                     }
+                    Cell::Stayed | Cell::Unseen => {}
                 }
-                Some(Cell::Stayed | Cell::Unseen) | None => {}
             }
             footprint += 1;
         }
