@@ -20,6 +20,7 @@ use crate::error::LearnError;
 use crate::explain::{Rise, saw_past};
 use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
+use crate::top_colour;
 use crate::verify::TwinVerifier;
 
 /// The three networks.
@@ -224,6 +225,12 @@ impl StepExtractor for NetworkSteps {
         let rise = Rise::between(&patch_before, &patch_after, |p| {
             saw_past(&after.rgbd, &self.observing, p)
         });
+        if context.change.is_none() && rise.is_empty() {
+            // Only the depth changed, and no cell the camera saw in both keyframes rose: depth
+            // noise beside a tall structure (the cells it hides take their neighbours' heights,
+            // which move between still frames), not a brick.
+            return None;
+        }
         explained(&mut candidates, &heads, &rise, context);
         let Some(verifier) = &mut self.verifier else {
             let brick = candidates
@@ -256,13 +263,13 @@ impl StepExtractor for NetworkSteps {
             }
         }
         let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
-        let unsure = accepted.is_none();
+        let mut unsure = accepted.is_none();
         let taken = accepted.or(best);
         // ... and the twin's render of the one taken matches well.
         if context.change.is_none() && !taken.is_some_and(|(_, score)| score > DEPTH_ONLY_SCORE) {
             return None;
         }
-        let Some((chosen, score)) = taken else {
+        let Some((mut chosen, mut score)) = taken else {
             return Some(StepFinding {
                 brick: Err("every candidate collides, floats or goes under a brick".into()),
                 candidates,
@@ -271,6 +278,12 @@ impl StepExtractor for NetworkSteps {
                 twin_view: None,
             });
         };
+        if let Some(recoloured) =
+            recoloured(verifier, &mut candidates, chosen, context, &patch_after)
+        {
+            (chosen, score) = recoloured;
+            unsure = score <= context.options.delta_s;
+        }
         let brick = candidates[chosen].brick.clone();
         let twin_view = Some(verifier.view(context.plan, &brick));
         Some(StepFinding {
@@ -318,6 +331,7 @@ fn considered(
             confidence: c.confidence,
             fit: None,
             score: None,
+            agreement: None,
         });
     }
     candidates
@@ -393,6 +407,7 @@ fn explained(
                     brick,
                     fit: Some(fit),
                     score: None,
+                    agreement: None,
                 });
             }
         }
@@ -471,6 +486,48 @@ fn key_of(brick: &Brick) -> PlacementKey {
     )
 }
 
+/// The candidate `chosen` in the colour its top shows ([`top_colour::read`]) and that one's
+/// verification score, when that colour is another: among `candidates` (scored now if it was
+/// not verified), or added to them.
+fn recoloured(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    context: &StepContext,
+    observed: &PlateView,
+) -> Option<Scored> {
+    let taken = &candidates[chosen];
+    let twin = verifier.patch(context.plan, &taken.brick, observed.origin);
+    let colour = top_colour::read(observed, &twin, &taken.brick)?;
+    if colour == taken.brick.colour {
+        return None;
+    }
+    let brick = Brick {
+        colour,
+        ..taken.brick.clone()
+    };
+    let index = match candidates.iter().position(|c| c.brick == brick) {
+        Some(i) => i,
+        None => {
+            candidates.push(CandidateRecord {
+                brick,
+                skipped: None,
+                score: None,
+                ..taken.clone()
+            });
+            candidates.len() - 1
+        }
+    };
+    let candidate = &mut candidates[index];
+    candidate.skipped = None;
+    if candidate.score.is_none() {
+        let verdict = verifier.scores(context.plan, &[&candidate.brick], observed)[0];
+        candidate.score = Some(verdict.score);
+        candidate.agreement = verdict.agreement;
+    }
+    Some((index, candidate.score.expect("verified")))
+}
+
 /// Candidates verified together (the network runs on a batch; the paper's rule, the first above
 /// δ_s in ranking order, is kept by scanning each batch in order).
 const VERIFY_BATCH: usize = 6;
@@ -514,9 +571,11 @@ fn verify_in_order(
     while !queue.is_empty() {
         let chunk: Vec<usize> = queue.drain(..queue.len().min(VERIFY_BATCH)).collect();
         let bricks: Vec<&Brick> = chunk.iter().map(|&i| &candidates[i].brick).collect();
-        let scores = verifier.scores(context.plan, &bricks, observed);
-        for (&i, s) in chunk.iter().zip(scores) {
+        let verdicts = verifier.scores(context.plan, &bricks, observed);
+        for (&i, verdict) in chunk.iter().zip(verdicts) {
+            let s = verdict.score;
             candidates[i].score = Some(s);
+            candidates[i].agreement = verdict.agreement;
             let weighted = s * fit_weight(&candidates[i]);
             if best.is_none_or(|(_, w)| weighted > w) {
                 best = Some(((i, s), weighted));

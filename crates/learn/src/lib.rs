@@ -6,6 +6,7 @@
 //! last few frames, the keyframes of the current step and small thumbnails are kept, so a live
 //! camera could feed it.
 
+pub mod agreement;
 pub mod baseline;
 pub mod candidates;
 pub mod change;
@@ -16,6 +17,7 @@ pub mod keyframes;
 pub mod observe;
 pub mod pipeline;
 pub mod report;
+pub mod top_colour;
 pub mod verify;
 
 pub use error::LearnError;

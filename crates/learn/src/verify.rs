@@ -17,6 +17,18 @@ pub struct TwinVerifier {
     net: Verifier,
     camera: Camera,
     renderer: Renderer,
+    /// The last plan rendered alone and the window: its view.
+    plan_view: Option<(Vec<Brick>, PlateView)>,
+}
+
+/// What verification says of one candidate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Verdict {
+    /// The verifier network's similarity in [0, 1].
+    pub score: f32,
+    /// How well the render agrees with the observation in height where either shows something
+    /// the plan so far does not ([`crate::agreement`]).
+    pub agreement: Option<f32>,
 }
 
 impl TwinVerifier {
@@ -26,29 +38,25 @@ impl TwinVerifier {
             net,
             camera: info.camera,
             renderer: Renderer::new(),
+            plan_view: None,
         }
     }
 
-    /// The similarity s in [0, 1] to the `observed` view of `plan` with each of `candidates`
-    /// added (one batch through the network).
+    /// The verdicts on the `observed` view of `plan` with each of `candidates` added (one
+    /// batch through the network).
     pub fn scores(
         &mut self,
         plan: &Structure,
         candidates: &[&Brick],
         observed: &PlateView,
-    ) -> Vec<f32> {
+    ) -> Vec<Verdict> {
         let n = candidates.len();
         let (mut colour, mut height, mut observed_height) = (Vec::new(), Vec::new(), Vec::new());
-        let mut structure = plan.clone();
+        let mut agreements = Vec::new();
         for candidate in candidates {
-            structure.bricks.push((*candidate).clone());
-            let twin = vision::dataset::twin_patch(
-                &structure,
-                &self.camera,
-                observed.origin,
-                &mut self.renderer,
-            );
-            structure.bricks.pop();
+            let twin = self.patch(plan, candidate, observed.origin);
+            let alone = self.plan_view(plan, observed.origin);
+            agreements.push(crate::agreement::agreement(observed, alone, &twin));
             colour.extend_from_slice(&twin.colour);
             height.extend(relative_heights(&twin.height, candidate.z));
             observed_height.extend(relative_heights(&observed.height, candidate.z));
@@ -66,11 +74,38 @@ impl TwinVerifier {
             twin_colour: tensor(colour, 3),
             twin_depth: tensor(height, 1),
         };
-        self.net
+        let scores = self
+            .net
             .similarity(input)
             .into_data()
             .try_into_vec::<f32>()
-            .expect("f32 output")
+            .expect("f32 output");
+        scores
+            .into_iter()
+            .zip(agreements)
+            .map(|(score, agreement)| Verdict { score, agreement })
+            .collect()
+    }
+
+    /// The twin's view of the window at `origin` of `plan` alone (rendered once a plan and
+    /// window).
+    fn plan_view(&mut self, plan: &Structure, origin: [u32; 2]) -> &PlateView {
+        let stale = self
+            .plan_view
+            .as_ref()
+            .is_none_or(|(bricks, view)| *bricks != plan.bricks || view.origin != origin);
+        if stale {
+            let view = vision::dataset::twin_patch(plan, &self.camera, origin, &mut self.renderer);
+            self.plan_view = Some((plan.bricks.clone(), view));
+        }
+        &self.plan_view.as_ref().expect("just rendered").1
+    }
+
+    /// The twin's view of the window at `origin` of `plan` with `brick` added.
+    pub fn patch(&mut self, plan: &Structure, brick: &Brick, origin: [u32; 2]) -> PlateView {
+        let mut structure = plan.clone();
+        structure.bricks.push(brick.clone());
+        vision::dataset::twin_patch(&structure, &self.camera, origin, &mut self.renderer)
     }
 
     /// A thumbnail of the whole view of `plan` with `brick` added (an eighth of the size).

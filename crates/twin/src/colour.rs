@@ -6,7 +6,11 @@ use glam::Vec3;
 
 /// Linear value of an 8-bit sRGB channel.
 pub fn srgb_to_linear(c: u8) -> f32 {
-    let c = f32::from(c) / 255.0;
+    srgb_unit_to_linear(f32::from(c) / 255.0)
+}
+
+/// Linear value of an sRGB channel in [0, 1] (a mean of 8-bit values, say).
+pub fn srgb_unit_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
         c / 12.92
     } else {

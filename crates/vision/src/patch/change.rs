@@ -13,17 +13,26 @@ const CHANGE_PIXELS_PER_STUD: usize = 2;
 pub struct ChangedCells {
     /// The origin of the patch around the change.
     pub origin: [u32; 2],
-    /// The stud cells in the largest group of changed cells.
+    /// The stud cells in the heaviest group of changed cells.
     pub cells: usize,
 }
+
+/// A changed cell the camera saw in both keyframes whose top rose by more than this many
+/// layers ([`PlateView::seen_cells`]) counts [`RISEN_WEIGHT`] times in its group's weight.
+const RISEN: f32 = 0.5;
+/// See [`RISEN`]: beside a tall structure the camera sees little of the plate, its cells take
+/// their neighbours' heights, and a group of them changes between still keyframes by depth
+/// noise alone (six cells beside the human outweighed the two of a 1x2 pressed onto his
+/// yellow hand, which changed in height only); a brick's top rises where it is seen.
+const RISEN_WEIGHT: usize = 4;
 
 /// What changed between two keyframes, or `None` when nothing did.
 ///
 /// Both keyframes are rectified over the whole plate at 2 pixels per stud and averaged per stud
 /// cell; a cell changed when its mean height moved by more than half a layer or its mean colour
 /// by more than 0.3 (summed over the channels). Noise leaves scattered changed cells; the brick
-/// is the largest 8-connected group of them, and the patch is centred on that group's centroid
-/// and kept on the plate.
+/// is the heaviest 8-connected group of them (a cell weighs one, a cell whose seen top rose
+/// [`RISEN_WEIGHT`]), and the patch is centred on that group's centroid and kept on the plate.
 pub fn changed_cells(
     before: &RgbdFrame,
     after: &RgbdFrame,
@@ -31,10 +40,11 @@ pub fn changed_cells(
     plate: Plate,
 ) -> Option<ChangedCells> {
     let studs = plate.width.max(plate.depth) as usize;
-    let cells = |frame: &RgbdFrame| {
-        PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD).cell_means()
+    let view = |frame: &RgbdFrame| {
+        let view = PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD);
+        (view.cell_means(), view.seen_cells())
     };
-    let (a, b) = (cells(before), cells(after));
+    let ((a, seen_a), (b, seen_b)) = (view(before), view(after));
     let changed: Vec<bool> = a
         .iter()
         .zip(&b)
@@ -43,7 +53,11 @@ pub fn changed_cells(
             (a[3] - b[3]).abs() > 0.5 || colour > 0.3
         })
         .collect();
-    let group = largest_group(&changed, studs);
+    let weight = |i: usize| match (seen_a[i], seen_b[i]) {
+        (Some(a), Some(b)) if b[3] - a[3] > RISEN => RISEN_WEIGHT,
+        _ => 1,
+    };
+    let group = heaviest_group(&changed, studs, weight);
     if group.is_empty() {
         return None;
     }
@@ -62,10 +76,11 @@ pub fn changed_cells(
     })
 }
 
-/// The cells of the largest 8-connected group of `set` cells in a `side` x `side` grid.
-fn largest_group(set: &[bool], side: usize) -> Vec<usize> {
+/// The cells of the 8-connected group of `set` cells in a `side` x `side` grid whose cells'
+/// `weight`s sum highest.
+fn heaviest_group(set: &[bool], side: usize, weight: impl Fn(usize) -> usize) -> Vec<usize> {
     let mut seen = vec![false; set.len()];
-    let mut best = Vec::new();
+    let (mut best, mut heaviest) = (Vec::new(), 0);
     for start in 0..set.len() {
         if !set[start] || seen[start] {
             continue;
@@ -97,8 +112,9 @@ fn largest_group(set: &[bool], side: usize) -> Vec<usize> {
                 }
             }
         }
-        if group.len() > best.len() {
-            best = group;
+        let weight: usize = group.iter().map(|&i| weight(i)).sum();
+        if weight > heaviest {
+            (best, heaviest) = (group, weight);
         }
     }
     best
@@ -114,6 +130,21 @@ mod tests {
     /// The twin's clean render of `structure` through `camera`.
     fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
         render_twin(structure, camera, &mut Renderer::new())
+    }
+
+    #[test]
+    fn two_cells_whose_seen_tops_rose_outweigh_six_that_only_changed() {
+        // A 10 x 10 grid: six changed cells in a row at y = 1 (noise beside a tall structure),
+        // two at y = 8 whose seen tops rose (a 1x2 pressed onto a brick of its own colour).
+        let side = 10;
+        let mut set = vec![false; side * side];
+        (2..8).for_each(|x| set[side + x] = true);
+        let rose = [8 * side + 4, 8 * side + 5];
+        rose.iter().for_each(|&i| set[i] = true);
+        let weight = |i: usize| if rose.contains(&i) { RISEN_WEIGHT } else { 1 };
+        assert_eq!(heaviest_group(&set, side, weight), rose.to_vec());
+        // By count alone the six win.
+        assert_eq!(heaviest_group(&set, side, |_| 1).len(), 6);
     }
 
     #[test]

@@ -1,0 +1,209 @@
+//! The colour of the brick a step placed, read off its top in the observation against the
+//! twin's render of it.
+//!
+//! The verifier network tells near colours apart poorly (yellow from medium lime, light from
+//! dark bluish grey: seven of the 35 trials SaLfD failed in session 6's evaluation failed on
+//! colour alone), while the twin knows how its light falls: it shades Lambertian surfaces, so a
+//! pixel's linear colour is the surface's albedo times the irradiance there, and under the
+//! twin's nominal (white) light the render of the brick gives that irradiance pixel by pixel,
+//! shadows included. The room differs from the twin by the light's intensity, ambient and tint
+//! and by the camera's exposure and white balance: a gain per channel, the median ratio of
+//! observed to rendered colour over the window's pixels where the plan so far and the
+//! observation agree, takes them out. Each pixel of the brick's top then estimates its albedo;
+//! the median over them names the palette colour nearest in log space (ratios, as light
+//! scales colours).
+
+use glam::Vec3;
+use lego::{Brick, Colour};
+use twin::colour::{srgb_to_linear_rgb, srgb_unit_to_linear};
+use vision::patch::PlateView;
+
+/// Pixels of the brick's top, both seen and away from its edges, below which the observation
+/// says nothing of the colour (the top is hidden, or a dark brick lost its depth there).
+const MIN_TOP_PIXELS: usize = 6;
+/// Pixels agreeing between the twin and the observation below which no gain is estimated
+/// (taken as one).
+const MIN_REFERENCE_PIXELS: usize = 32;
+/// A pixel's twin and observed heights agree within this many layers, for the gain.
+const SAME_HEIGHT: f32 = 0.3;
+/// A pixel shows the brick's top in the twin's render when its height is within these layers
+/// of the top (its studs read up to 0.17 over it) ...
+const TWIN_TOP: [f32; 2] = [-0.25, 0.5];
+/// ... and in the observation within these (each brick reads with its own depth offset of up
+/// to 0.4 layers, on what the calibration's error leaves; see `explain`).
+const OBSERVED_TOP: [f32; 2] = [-0.6, 0.8];
+/// Added to linear values before taking logs: a channel a colour lacks (yellow's blue) is then
+/// compared in absolute terms, not as a ratio of two noisy near-zeros.
+const DARK: f32 = 0.02;
+/// Light per unit of linear colour, for the irradiance of a shaded pixel.
+const LUMA: Vec3 = Vec3::new(0.2126, 0.7152, 0.0722);
+
+/// The palette colour of `brick`'s top as `observed` shows it, judged against `twin`, the
+/// twin's view of the same window with `brick` placed (in whatever colour); `None` when too
+/// little of its top is seen.
+pub fn read(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<Colour> {
+    let albedo = albedo_seen(observed, twin, brick)?;
+    let distance = |c: &Colour| -> f32 {
+        let log = |v: Vec3| (v + Vec3::splat(DARK)).to_array().map(f32::ln);
+        let (a, b) = (log(albedo), log(srgb_to_linear_rgb(c.rgb())));
+        a.iter().zip(b).map(|(a, b)| (a - b).powi(2)).sum()
+    };
+    Colour::ALL
+        .iter()
+        .copied()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+}
+
+/// The linear albedo `observed` shows over `brick`'s top (median per channel), the room's
+/// gain taken out; `None` with fewer than [`MIN_TOP_PIXELS`] top pixels.
+fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<Vec3> {
+    let n = observed.studs * observed.pixels_per_stud;
+    let linear = |view: &PlateView, i: usize| {
+        Vec3::from_array([0, 1, 2].map(|c| srgb_unit_to_linear(view.colour[c * n * n + i])))
+    };
+    let inside = on_footprint(observed, brick, 1);
+    let near = on_footprint(observed, brick, -1);
+    let top = brick.z as f32;
+    let within = |h: f32, [below, above]: [f32; 2]| h > top + below && h < top + above;
+    let mut reference = Vec::new();
+    let mut samples = Vec::new();
+    let brick_luma = srgb_to_linear_rgb(brick.colour.rgb()).dot(LUMA);
+    for i in 0..n * n {
+        let (Some(seen), Some(rendered)) = (observed.top[i], twin.top[i]) else {
+            continue;
+        };
+        let (o, t) = (linear(observed, i), linear(twin, i));
+        if inside(i) {
+            if within(rendered, TWIN_TOP) && within(seen, OBSERVED_TOP) {
+                // Irradiance under the twin's white light: the render's light over the albedo's.
+                let irradiance = t.dot(LUMA) / brick_luma.max(1e-4);
+                if irradiance > 0.05 {
+                    samples.push(o / irradiance);
+                }
+            }
+        } else if !near(i) && (seen - rendered).abs() < SAME_HEIGHT && t.min_element() > 0.005 {
+            reference.push(o / t);
+        }
+    }
+    if samples.len() < MIN_TOP_PIXELS {
+        return None;
+    }
+    let gain = if reference.len() < MIN_REFERENCE_PIXELS {
+        Vec3::ONE
+    } else {
+        median(&mut reference)
+    };
+    Some(median(&mut samples) / gain)
+}
+
+/// Whether pixel `i` of `view`'s grid lies on `brick`'s footprint shrunk by `inset` pixels on
+/// every side (grown where negative): edge pixels mix the top with what lies beside it, and
+/// the gain is taken away from the brick, whose rendered colour may be the wrong one.
+fn on_footprint(view: &PlateView, brick: &Brick, inset: i64) -> impl Fn(usize) -> bool {
+    let (n, p) = (
+        (view.studs * view.pixels_per_stud) as i64,
+        view.pixels_per_stud as i64,
+    );
+    let span = |start: u32, extent: u32, origin: u32| {
+        let lo = (i64::from(start) - i64::from(origin)) * p;
+        (lo + inset, lo + i64::from(extent) * p - inset)
+    };
+    let (x0, x1) = span(brick.x, brick.extent_x(), view.origin[0]);
+    let (y0, y1) = span(brick.y, brick.extent_y(), view.origin[1]);
+    move |i| {
+        let (x, y) = (i as i64 % n, i as i64 / n);
+        (x0..x1).contains(&x) && (y0..y1).contains(&y)
+    }
+}
+
+/// The per-channel median of `values`.
+fn median(values: &mut [Vec3]) -> Vec3 {
+    let middle = values.len() / 2;
+    Vec3::from_array([0, 1, 2].map(|c| {
+        values.select_nth_unstable_by(middle, |a, b| a[c].total_cmp(&b[c]));
+        values[middle][c]
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lego::{BrickKind, Orientation, Plate, Structure};
+    use twin::{DemoOptions, Demonstration, Renderer};
+    use vision::dataset::{render_twin, twin_patch};
+    use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD};
+
+    /// Four bricks on the plate, each in a colour the verifier confuses with the one beside it
+    /// in the palette.
+    fn plan() -> Structure {
+        let brick = |kind, colour, x, y| Brick::new(kind, colour, x, y, 1, Orientation::AlongY);
+        Structure::new(
+            Plate::STANDARD,
+            vec![
+                brick(BrickKind::B2x4, Colour::LightBluishGrey, 20, 20),
+                brick(BrickKind::B2x2, Colour::Yellow, 24, 20),
+                brick(BrickKind::B1x4, Colour::MediumLime, 20, 25),
+                brick(BrickKind::B2x2, Colour::DarkBluishGrey, 24, 25),
+            ],
+        )
+    }
+
+    /// The colour confused with `colour`.
+    fn confused(colour: Colour) -> Colour {
+        match colour {
+            Colour::LightBluishGrey => Colour::DarkBluishGrey,
+            Colour::DarkBluishGrey => Colour::LightBluishGrey,
+            Colour::Yellow => Colour::MediumLime,
+            _ => Colour::Yellow,
+        }
+    }
+
+    #[test]
+    fn a_top_reads_its_own_colour_under_the_rooms_light_not_the_twins_near_one() {
+        let plan = plan();
+        let mut renderer = Renderer::new();
+        for seed in 1..=3 {
+            // Each demonstration has its own light, exposure, white balance and calibration
+            // error; the pipeline's registration against the twin takes out the last.
+            let demo = Demonstration::new(
+                &plan,
+                DemoOptions {
+                    seed,
+                    ..DemoOptions::new(plan.plate)
+                },
+            );
+            let calibration = *demo.calibration();
+            let empty = Structure::new(plan.plate, Vec::new());
+            let twin_empty = render_twin(&empty, &calibration, &mut renderer);
+            let observing =
+                vision::patch::register(&demo.frame(0).rgbd, &twin_empty, &calibration, plan.plate)
+                    .corrected(&calibration);
+            let last = demo.frame(demo.len() - 1).rgbd;
+            let origin = [16, 16];
+            let observed = PlateView::of(&last, &observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
+            for (i, truth) in plan.bricks.iter().enumerate() {
+                let mut wrong = plan.clone();
+                wrong.bricks[i].colour = confused(truth.colour);
+                let twin = twin_patch(&wrong, &calibration, origin, &mut renderer);
+                assert_eq!(
+                    read(&observed, &twin, &wrong.bricks[i]),
+                    Some(truth.colour),
+                    "seed {seed}, brick {i}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_top_out_of_sight_reads_nothing() {
+        let plan = plan();
+        let mut renderer = Renderer::new();
+        let camera = *Demonstration::new(&plan, DemoOptions::new(plan.plate)).calibration();
+        let origin = [16, 16];
+        let twin = twin_patch(&plan, &camera, origin, &mut renderer);
+        let mut unseen = twin.clone();
+        unseen.top.iter_mut().for_each(|t| *t = None);
+        assert_eq!(read(&unseen, &twin, &plan.bricks[1]), None);
+        assert_eq!(read(&twin, &twin, &plan.bricks[1]), Some(Colour::Yellow));
+    }
+}
