@@ -331,7 +331,6 @@ fn considered(
             confidence: c.confidence,
             fit: None,
             score: None,
-            agreement: None,
         });
     }
     candidates
@@ -407,7 +406,6 @@ fn explained(
                     brick,
                     fit: Some(fit),
                     score: None,
-                    agreement: None,
                 });
             }
         }
@@ -521,9 +519,7 @@ fn recoloured(
     let candidate = &mut candidates[index];
     candidate.skipped = None;
     if candidate.score.is_none() {
-        let verdict = verifier.scores(context.plan, &[&candidate.brick], observed)[0];
-        candidate.score = Some(verdict.score);
-        candidate.agreement = verdict.agreement;
+        candidate.score = Some(verifier.scores(context.plan, &[&candidate.brick], observed)[0]);
     }
     Some((index, candidate.score.expect("verified")))
 }
@@ -571,11 +567,9 @@ fn verify_in_order(
     while !queue.is_empty() {
         let chunk: Vec<usize> = queue.drain(..queue.len().min(VERIFY_BATCH)).collect();
         let bricks: Vec<&Brick> = chunk.iter().map(|&i| &candidates[i].brick).collect();
-        let verdicts = verifier.scores(context.plan, &bricks, observed);
-        for (&i, verdict) in chunk.iter().zip(verdicts) {
-            let s = verdict.score;
+        let scores = verifier.scores(context.plan, &bricks, observed);
+        for (&i, s) in chunk.iter().zip(scores) {
             candidates[i].score = Some(s);
-            candidates[i].agreement = verdict.agreement;
             let weighted = s * fit_weight(&candidates[i]);
             if best.is_none_or(|(_, w)| weighted > w) {
                 best = Some(((i, s), weighted));

@@ -6,7 +6,6 @@
 //! last few frames, the keyframes of the current step and small thumbnails are kept, so a live
 //! camera could feed it.
 
-pub mod agreement;
 pub mod baseline;
 pub mod candidates;
 pub mod change;

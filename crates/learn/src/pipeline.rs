@@ -112,9 +112,6 @@ pub struct CandidateRecord {
     pub fit: Option<f32>,
     /// Its verification score, when it was verified.
     pub score: Option<f32>,
-    /// How well its render agrees with the observation in height, when it was verified
-    /// ([`crate::agreement`]).
-    pub agreement: Option<f32>,
     /// Why it was skipped (collides, floats), if it was.
     pub skipped: Option<&'static str>,
 }

@@ -17,18 +17,6 @@ pub struct TwinVerifier {
     net: Verifier,
     camera: Camera,
     renderer: Renderer,
-    /// The last plan rendered alone and the window: its view.
-    plan_view: Option<(Vec<Brick>, PlateView)>,
-}
-
-/// What verification says of one candidate.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Verdict {
-    /// The verifier network's similarity in [0, 1].
-    pub score: f32,
-    /// How well the render agrees with the observation in height where either shows something
-    /// the plan so far does not ([`crate::agreement`]).
-    pub agreement: Option<f32>,
 }
 
 impl TwinVerifier {
@@ -38,25 +26,21 @@ impl TwinVerifier {
             net,
             camera: info.camera,
             renderer: Renderer::new(),
-            plan_view: None,
         }
     }
 
-    /// The verdicts on the `observed` view of `plan` with each of `candidates` added (one
-    /// batch through the network).
+    /// The similarity s in [0, 1] to the `observed` view of `plan` with each of `candidates`
+    /// added (one batch through the network).
     pub fn scores(
         &mut self,
         plan: &Structure,
         candidates: &[&Brick],
         observed: &PlateView,
-    ) -> Vec<Verdict> {
+    ) -> Vec<f32> {
         let n = candidates.len();
         let (mut colour, mut height, mut observed_height) = (Vec::new(), Vec::new(), Vec::new());
-        let mut agreements = Vec::new();
         for candidate in candidates {
             let twin = self.patch(plan, candidate, observed.origin);
-            let alone = self.plan_view(plan, observed.origin);
-            agreements.push(crate::agreement::agreement(observed, alone, &twin));
             colour.extend_from_slice(&twin.colour);
             height.extend(relative_heights(&twin.height, candidate.z));
             observed_height.extend(relative_heights(&observed.height, candidate.z));
@@ -74,31 +58,11 @@ impl TwinVerifier {
             twin_colour: tensor(colour, 3),
             twin_depth: tensor(height, 1),
         };
-        let scores = self
-            .net
+        self.net
             .similarity(input)
             .into_data()
             .try_into_vec::<f32>()
-            .expect("f32 output");
-        scores
-            .into_iter()
-            .zip(agreements)
-            .map(|(score, agreement)| Verdict { score, agreement })
-            .collect()
-    }
-
-    /// The twin's view of the window at `origin` of `plan` alone (rendered once a plan and
-    /// window).
-    fn plan_view(&mut self, plan: &Structure, origin: [u32; 2]) -> &PlateView {
-        let stale = self
-            .plan_view
-            .as_ref()
-            .is_none_or(|(bricks, view)| *bricks != plan.bricks || view.origin != origin);
-        if stale {
-            let view = vision::dataset::twin_patch(plan, &self.camera, origin, &mut self.renderer);
-            self.plan_view = Some((plan.bricks.clone(), view));
-        }
-        &self.plan_view.as_ref().expect("just rendered").1
+            .expect("f32 output")
     }
 
     /// The twin's view of the window at `origin` of `plan` with `brick` added.
