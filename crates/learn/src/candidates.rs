@@ -1,7 +1,7 @@
 //! Stage 2 (and 3): the networks read the brick placed between two keyframes — the extractor's
 //! heads ranked into candidates by vision's ranking, joined by every brick resting where the
 //! depth rose ([`crate::explain`]) — and, for SaLfD, each candidate is verified in simulation
-//! ([`crate::verify`]).
+//! ([`crate::verify`]) and the one taken gets the colour its top shows ([`crate::top_colour`]).
 
 use std::collections::HashSet;
 

@@ -236,14 +236,40 @@ fn salfd_learns_a_brick_pressed_onto_one_of_its_own_colour() {
 /// reliable, and the candidates from where the depth rose carry the step.
 #[test]
 fn salfd_learns_a_tower_of_six_1x8s() {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stack_1x8_red.json");
-    let truth = learn::eval::read_tasks(&[path])
+    let truth = example("stack_1x8_red");
+    assert_eq!(truth.top_layer(), 6);
+    assert_salfd_learns(&truth, 3);
+}
+
+/// The example plan `name`.
+fn example(name: &str) -> Structure {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../examples/{name}.json"));
+    learn::eval::read_tasks(&[path])
         .unwrap()
         .remove(0)
-        .structure;
-    assert_eq!(truth.top_layer(), 6);
-    let salfd = learned_with(Method::Salfd, &demo(&truth, 3));
-    let comparison = lego::compare::compare(salfd.plan().unwrap(), &truth);
+        .structure
+}
+
+/// SaLfD learns `truth` exactly from the twin's demonstration with `seed`.
+fn assert_salfd_learns(truth: &Structure, seed: u64) {
+    let salfd = learned_with(Method::Salfd, &demo(truth, seed));
+    let comparison = lego::compare::compare(salfd.plan().unwrap(), truth);
     assert!(comparison.identical(), "{:?}", comparison.differences);
+}
+
+/// The evaluation's trial 9 of the 2x6 tower (seed 0): between two still stretches of the same
+/// state the depth beside the tower "rose" under a 1x1 (cells the tower hides take their
+/// neighbours' heights, which move with the depth noise), and SaLfD took it, putting every
+/// later step one out. No cell the camera saw in both keyframes rose.
+#[test]
+fn salfd_takes_no_step_for_depth_noise_beside_a_tower() {
+    assert_salfd_learns(&example("stack_2x6_red"), 1_570_731_569_212_790_704);
+}
+
+/// The evaluation's trial 13 of the yellow 1x6 tower (seed 0): the verifier scored the first
+/// 1x6 higher in orange than in yellow; its top, against the twin's render, reads yellow.
+#[test]
+fn salfd_reads_a_yellow_brick_yellow() {
+    assert_salfd_learns(&example("stack_1x6_yellow"), 11_553_639_375_162_667_176);
 }
