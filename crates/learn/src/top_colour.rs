@@ -15,7 +15,7 @@
 
 use glam::Vec3;
 use lego::{Brick, Colour};
-use twin::colour::{srgb_to_linear_rgb, srgb_unit_to_linear};
+use twin::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
 use vision::patch::PlateView;
 
 /// Pixels of the brick's top, both seen and away from its edges, below which the observation
@@ -35,8 +35,6 @@ const OBSERVED_TOP: [f32; 2] = [-0.6, 0.8];
 /// Added to linear values before taking logs: a channel a colour lacks (yellow's blue) is then
 /// compared in absolute terms, not as a ratio of two noisy near-zeros.
 const DARK: f32 = 0.02;
-/// Light per unit of linear colour, for the irradiance of a shaded pixel.
-const LUMA: Vec3 = Vec3::new(0.2126, 0.7152, 0.0722);
 
 /// The palette colour of `brick`'s top as `observed` shows it, judged against `twin`, the
 /// twin's view of the same window with `brick` placed (in whatever colour); `None` when too

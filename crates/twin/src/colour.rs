@@ -4,6 +4,9 @@ use std::sync::LazyLock;
 
 use glam::Vec3;
 
+/// Luminance weights of linear sRGB.
+pub const LUMA: Vec3 = Vec3::new(0.2126, 0.7152, 0.0722);
+
 /// Linear value of an 8-bit sRGB channel.
 pub fn srgb_to_linear(c: u8) -> f32 {
     srgb_unit_to_linear(f32::from(c) / 255.0)

@@ -7,11 +7,9 @@ use super::gbuffer::Sample;
 use super::ground::{GroundHit, ground_hit};
 use super::items::Items;
 use super::shadow::ShadowGrid;
+use crate::colour::LUMA;
 use crate::geometry::{Hit, Ray};
 use crate::scene::{Scene, Surface};
-
-/// Luminance weights of linear sRGB.
-const LUMA: Vec3 = Vec3::new(0.2126, 0.7152, 0.0722);
 
 pub(super) struct Tracer<'a> {
     pub(super) scene: &'a Scene,
