@@ -1,13 +1,14 @@
 //! Stage 2 (and 3): the networks read the brick placed between two keyframes — the extractor's
 //! heads ranked into candidates by vision's ranking, joined by every brick resting where the
 //! depth rose ([`crate::explain`]) — and, for SaLfD, each candidate is verified in simulation
-//! ([`crate::verify`]) and the one taken gets the colour its top shows ([`crate::top_colour`]).
+//! ([`crate::verify`]), the one taken duels its rivals in shape on the observed depth
+//! ([`crate::duel`]) and gets the colour its top shows ([`crate::top_colour`]).
 
 use std::collections::HashSet;
 
 use burn::tensor::{Tensor, TensorData};
 use lego::{Brick, BrickKind, Colour, Orientation, Structure};
-use twin::{Camera, RecordingInfo, Renderer};
+use twin::{Camera, RecordingInfo, Renderer, RgbdFrame};
 use vision::extract::ExtractorConfig;
 use vision::keyframe::KeyframeNetConfig;
 use vision::patch::{PATCH_SIZE, PATCH_STUDS, PIXELS_PER_STUD, PlateView, RGBD_CHANNELS};
@@ -16,6 +17,7 @@ use vision::verify::VerifierConfig;
 use vision::weights::{Network, WeightsSource};
 use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
+use crate::duel::{Scene, Votes};
 use crate::error::LearnError;
 use crate::explain::{Rise, saw_past};
 use crate::keyframes::Keyframe;
@@ -91,6 +93,8 @@ const SKIPPED_KEPT: usize = 20;
 const FIT_KEPT: f32 = 0.5;
 /// Candidates verified at most, in order.
 const MAX_VERIFIED: usize = 72;
+/// Why a candidate after the first [`MAX_VERIFIED`] is skipped.
+const RANKED_AFTER: &str = "ranked after the verified ones";
 /// Added to a candidate's fit in the order: the ranking's candidates stay in play where the
 /// depth barely shows the brick (a black brick loses most of its depth returns).
 const FIT_FLOOR: f32 = 0.1;
@@ -278,6 +282,21 @@ impl StepExtractor for NetworkSteps {
                 twin_view: None,
             });
         };
+        // The verifier tells shapes that cover one another apart poorly (a 2x2 where a 1x2 went
+        // scored 0.97): the depth where they differ decides.
+        if !rise.is_empty()
+            && let Some(duelled) = duelled(
+                verifier,
+                &mut candidates,
+                chosen,
+                context,
+                (&patch_before, &patch_after),
+                (&after.rgbd, &self.observing),
+            )
+        {
+            (chosen, score) = duelled;
+            unsure = score <= context.options.delta_s;
+        }
         if let Some(recoloured) =
             recoloured(verifier, &mut candidates, chosen, context, &patch_after)
         {
@@ -436,7 +455,7 @@ fn explained(
     let mut placeable = 0;
     for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
         if placeable == MAX_VERIFIED {
-            candidate.skipped = Some("ranked after the verified ones");
+            candidate.skipped = Some(RANKED_AFTER);
         } else {
             placeable += 1;
         }
@@ -504,6 +523,21 @@ fn recoloured(
         colour,
         ..taken.brick.clone()
     };
+    Some(scored(
+        verifier, candidates, brick, chosen, context, observed,
+    ))
+}
+
+/// `brick`'s index among `candidates` (added, like candidate `like` otherwise) and its
+/// verification score (verified now if it was not).
+fn scored(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    brick: Brick,
+    like: usize,
+    context: &StepContext,
+    observed: &PlateView,
+) -> Scored {
     let index = match candidates.iter().position(|c| c.brick == brick) {
         Some(i) => i,
         None => {
@@ -511,7 +545,7 @@ fn recoloured(
                 brick,
                 skipped: None,
                 score: None,
-                ..taken.clone()
+                ..candidates[like].clone()
             });
             candidates.len() - 1
         }
@@ -521,7 +555,113 @@ fn recoloured(
     if candidate.score.is_none() {
         candidate.score = Some(verifier.scores(context.plan, &[&candidate.brick], observed)[0]);
     }
-    Some((index, candidate.score.expect("verified")))
+    (index, candidate.score.expect("verified"))
+}
+
+/// Rivals in shape a chosen candidate duels ([`crate::duel`]), at most: the placeable
+/// placements (type, orientation, position; colour aside) that explain the rise best ...
+const RIVALS: usize = 10;
+/// ... of those explaining it at least this fraction as well as the best one, or covering
+/// part of the chosen one's footprint; when the chosen one scored above δ_s, only those
+/// scoring above this.
+const RIVAL_FIT: f32 = 0.5;
+/// See [`RIVAL_FIT`].
+const RIVAL_SCORE: f32 = 0.5;
+
+/// The candidate `chosen` replaced by the rival in shape the observed depth prefers, in the
+/// chosen one's colour, and its verification score, when a rival wins. The chosen one and its
+/// rivals — up to [`RIVALS`] placements that explain the rise best ([`RIVAL_FIT`]; only those
+/// the verifier scored above [`RIVAL_SCORE`] when it accepted the chosen one) — duel each
+/// other ([`Votes`]); the one with the most votes over all its duels wins if it beats the
+/// chosen one in theirs clearly ([`Votes::second_wins`]). All against all, not one after the
+/// other: which rival a one-stud brick meets first must not decide (its top loses its edge
+/// rows to depth edges, and a duel over a stud cell may have two pixels to go on).
+fn duelled(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    context: &StepContext,
+    (before, observed): (&PlateView, &PlateView),
+    (after_frame, observing): (&RgbdFrame, &Camera),
+) -> Option<Scored> {
+    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
+    let accepted = |c: &CandidateRecord| c.score.is_some_and(|s| s > context.options.delta_s);
+    // When the verifier accepted the chosen one, only a rival it finds plausible too may win.
+    let plausible = |c: &CandidateRecord| {
+        !accepted(&candidates[chosen]) || c.score.is_some_and(|s| s > RIVAL_SCORE)
+    };
+    let eligible = |c: &CandidateRecord| {
+        (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && plausible(c)
+    };
+    let best = candidates
+        .iter()
+        .filter(|c| eligible(c))
+        .map(fit)
+        .fold(0.0, f32::max);
+    let mut rivals: Vec<usize> = (0..candidates.len())
+        .filter(|&i| {
+            let c = &candidates[i];
+            eligible(c)
+                && (fit(c) >= RIVAL_FIT * best
+                    || c.brick.overlaps_footprint(&candidates[chosen].brick))
+        })
+        .collect();
+    rivals.sort_by(|&a, &b| {
+        let (a, b) = (&candidates[a], &candidates[b]);
+        fit(b)
+            .total_cmp(&fit(a))
+            .then(b.confidence.total_cmp(&a.confidence))
+    });
+    let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
+    rivals.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
+    rivals.truncate(RIVALS);
+    if rivals.is_empty() {
+        return None;
+    }
+    let plan_view = verifier.plan_patch(context.plan, observed.origin);
+    let sees_past = |p| saw_past(after_frame, observing, p);
+    let scene = Scene {
+        before,
+        after: observed,
+        plan: &plan_view,
+        sees_past: &sees_past,
+    };
+    let entrants: Vec<usize> = std::iter::once(chosen).chain(rivals).collect();
+    let views: Vec<PlateView> = entrants
+        .iter()
+        .map(|&i| verifier.patch(context.plan, &candidates[i].brick, observed.origin))
+        .collect();
+    let entrant = |k: usize| (&views[k], &candidates[entrants[k]].brick);
+    let mut net = vec![0i64; entrants.len()];
+    let mut against_chosen = vec![None; entrants.len()];
+    for a in 0..entrants.len() {
+        for b in a + 1..entrants.len() {
+            let votes = Votes::between(&scene, entrant(a), entrant(b));
+            let lead = votes.first as i64 - votes.second as i64;
+            net[a] += lead;
+            net[b] -= lead;
+            if a == 0 {
+                against_chosen[b] = Some(votes);
+            }
+        }
+    }
+    let winner = (1..entrants.len()).max_by_key(|&k| net[k])?;
+    if net[winner] <= net[0] || !against_chosen[winner].is_some_and(|v| v.second_wins()) {
+        return None;
+    }
+    let champion = entrants[winner];
+    let brick = Brick {
+        colour: candidates[chosen].brick.colour,
+        ..candidates[champion].brick.clone()
+    };
+    Some(scored(
+        verifier, candidates, brick, champion, context, observed,
+    ))
+}
+
+/// A brick's placement, its colour aside: shape and position.
+fn placement_of(brick: &Brick) -> ((usize, u8), u32, u32, u32) {
+    (shape_of(brick), brick.x, brick.y, brick.z)
 }
 
 /// Candidates verified together (the network runs on a batch; the paper's rule, the first above

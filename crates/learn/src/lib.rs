@@ -9,6 +9,7 @@
 pub mod baseline;
 pub mod candidates;
 pub mod change;
+pub mod duel;
 pub mod error;
 pub mod eval;
 pub mod explain;

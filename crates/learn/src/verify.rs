@@ -69,7 +69,12 @@ impl TwinVerifier {
     pub fn patch(&mut self, plan: &Structure, brick: &Brick, origin: [u32; 2]) -> PlateView {
         let mut structure = plan.clone();
         structure.bricks.push(brick.clone());
-        vision::dataset::twin_patch(&structure, &self.camera, origin, &mut self.renderer)
+        self.plan_patch(&structure, origin)
+    }
+
+    /// The twin's view of the window at `origin` of `plan`.
+    pub fn plan_patch(&mut self, plan: &Structure, origin: [u32; 2]) -> PlateView {
+        vision::dataset::twin_patch(plan, &self.camera, origin, &mut self.renderer)
     }
 
     /// A thumbnail of the whole view of `plan` with `brick` added (an eighth of the size).

@@ -273,3 +273,18 @@ fn salfd_takes_no_step_for_depth_noise_beside_a_tower() {
 fn salfd_reads_a_yellow_brick_yellow() {
     assert_salfd_learns(&example("stack_1x6_yellow"), 11_553_639_375_162_667_176);
 }
+
+/// The evaluation's trial 15 of ri (seed 0): the verifier accepted a blue 2x2 (0.97) where a 1x2
+/// went, the cell in front of the 1x2 reading its wall half a layer up; where the two renders
+/// differ, the depth reads the plate.
+#[test]
+fn salfd_takes_the_1x2_placed_not_the_2x2_the_verifier_liked() {
+    assert_salfd_learns(&example("ri"), 17_094_337_999_376_543_708);
+}
+
+/// The evaluation's trial 4 of the human (seed 0): the verifier accepted a 1x4 (0.965) over the
+/// 1x2 placed on his hand nine layers up (0.94); the depth past the 1x2's end reads the hand.
+#[test]
+fn salfd_takes_the_1x2_on_the_humans_hand_not_the_1x4_over_it() {
+    assert_salfd_learns(&example("human"), 6_084_641_473_692_424_953);
+}

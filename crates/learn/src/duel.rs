@@ -1,0 +1,373 @@
+//! Stage 3's check between rivals in shape: two candidates' renders differ only where one puts
+//! a brick's top and the other does not (the second row of a 2x2 over a 1x2, the last two
+//! studs of a 1x8 over a 1x6, a stud's offset), and the observed depth on exactly those pixels
+//! says which of the two was placed. What the renders share — the plan so far, and with it
+//! every brick's own depth offset and what the calibration's error leaves — cancels, where a
+//! score of each candidate against the whole observation counts it against both alike; and
+//! each render's prediction is made in the sensor's terms: the brick under it as the camera
+//! read it before, the new brick's top with the offset the camera reads it with.
+
+use glam::DVec3;
+use lego::Brick;
+use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
+use vision::patch::PlateView;
+
+/// Pixels where two renders' tops differ by more than this many layers are where the rivals
+/// disagree: a brick's top is a layer over what it covers, the twin's studs 0.17 over its top.
+const DIFFER: f32 = 0.5;
+/// Pixels this close to the footprint both rivals cover (Chebyshev distance, pixels) vote for
+/// neither: the sensor reads each brick with its own depth offset along the camera's rays, which
+/// moves a brick's top and its wall toward the camera (a 1x2 on the human's hand, nine layers up
+/// and read 0.6 layers high, spilled over half of the stud cell in front of it) or away.
+const SPILL_PX: f64 = 2.0;
+/// Pixels this close to either footprint's edge vote for neither: a brick's top reads its wall
+/// and what lies beside it on its outermost pixels.
+const EDGE_PX: f64 = 1.0;
+/// The new brick's offset is measured over at least this many pixels, else taken as none.
+const MIN_OFFSET_PIXELS: usize = 4;
+
+/// Which of two renders the observed change is nearer to, pixel by pixel, where they differ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Votes {
+    /// Pixels nearer to the first render.
+    pub first: usize,
+    /// Pixels nearer to the second render.
+    pub second: usize,
+}
+
+/// What a duel compares: the window before and after the step (observed) and the twin's render
+/// of the plan so far, all of the same window and resolution, and whether the camera, in the
+/// frame after, saw past a plate-frame point (metres): [`crate::explain::saw_past`].
+pub struct Scene<'a> {
+    /// The observed view before the step.
+    pub before: &'a PlateView,
+    /// The observed view after it.
+    pub after: &'a PlateView,
+    /// The twin's view of the plan so far.
+    pub plan: &'a PlateView,
+    /// Whether the camera saw past a point in the frame after.
+    pub sees_past: &'a dyn Fn(DVec3) -> bool,
+}
+
+/// A rectangle of a window's pixels: min x, max x, min y, max y (pixel edges).
+type Rect = [f64; 4];
+
+/// `brick`'s footprint in the pixels of `view`'s window.
+fn footprint(brick: &Brick, view: &PlateView) -> Rect {
+    let k = view.pixels_per_stud as f64;
+    let at = |cell: u32, origin: u32| (f64::from(cell) - f64::from(origin)) * k;
+    [
+        at(brick.x, view.origin[0]),
+        at(brick.x_end(), view.origin[0]),
+        at(brick.y, view.origin[1]),
+        at(brick.y_end(), view.origin[1]),
+    ]
+}
+
+/// How far the point `(x, y)` lies outside `rect` (Chebyshev distance; 0 inside).
+fn outside(rect: &Rect, (x, y): (f64, f64)) -> f64 {
+    let gap = |p: f64, lo: f64, hi: f64| (lo - p).max(p - hi).max(0.0);
+    gap(x, rect[0], rect[1]).max(gap(y, rect[2], rect[3]))
+}
+
+/// Whether the point `(x, y)` lies within `margin` of `rect`'s edge, inside or out.
+fn on_edge(rect: &Rect, (x, y): (f64, f64), margin: f64) -> bool {
+    let grown = [
+        rect[0] - margin,
+        rect[1] + margin,
+        rect[2] - margin,
+        rect[3] + margin,
+    ];
+    let shrunk = [
+        rect[0] + margin,
+        rect[1] - margin,
+        rect[2] + margin,
+        rect[3] - margin,
+    ];
+    outside(&grown, (x, y)) == 0.0
+        && (shrunk[0] >= shrunk[1] || shrunk[2] >= shrunk[3] || outside(&shrunk, (x, y)) > 0.0)
+}
+
+impl Votes {
+    /// The votes between the renders `first` and `second` of the plan with one brick added
+    /// (each with its brick). Each render predicts what the camera reads: where it leaves the
+    /// plan's top, what the camera read there before (the brick under it with its own depth
+    /// offset); where it puts the new brick's top, that top shifted by the offset the camera
+    /// reads the new brick with (measured where both renders put it). Over the pixels where
+    /// the renders' tops differ by more than [`DIFFER`], not within [`SPILL_PX`] of the
+    /// footprint both bricks cover nor within [`EDGE_PX`] of either footprint's edge:
+    /// - where both show a top and the camera saw one, the render whose prediction it is
+    ///   nearer to;
+    /// - where one shows the new brick's top and the other none (its brick hides the pixel):
+    ///   the other when the camera saw past that top, the one when it read it (within
+    ///   [`DIFFER`] of the prediction). A pixel the camera read no depth for says nothing (dark
+    ///   bricks lose most of their returns), nor one where a render shows the plan's own top
+    ///   that the other's brick hides: where a brick's shadow ends depends on where the camera
+    ///   really is, which the calibration knows only to its error.
+    pub fn between(
+        scene: &Scene,
+        first: (&PlateView, &Brick),
+        second: (&PlateView, &Brick),
+    ) -> Votes {
+        let after = scene.after;
+        let n = after.size();
+        let (fa, fb) = (footprint(first.1, after), footprint(second.1, after));
+        let shared = [
+            fa[0].max(fb[0]),
+            fa[1].min(fb[1]),
+            fa[2].max(fb[2]),
+            fa[3].min(fb[3]),
+        ];
+        let any_shared = shared[0] < shared[1] && shared[2] < shared[3];
+        let centre = |i: usize| ((i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
+        let differs_from_plan =
+            |i: usize, top: f32| scene.plan.top[i].is_none_or(|plan| (top - plan).abs() > DIFFER);
+        // The offset the camera reads the new brick's top with, over the footprint both cover.
+        let mut offsets: Vec<f32> = (0..n * n)
+            .filter(|&i| any_shared && outside(&shared, centre(i)) == 0.0)
+            .filter(|&i| !on_edge(&shared, centre(i), EDGE_PX))
+            .filter_map(|i| {
+                let (seen, a, b) = (after.top[i]?, first.0.top[i]?, second.0.top[i]?);
+                ((a - b).abs() <= DIFFER && differs_from_plan(i, a)).then_some(seen - a)
+            })
+            .collect();
+        let offset = if offsets.len() < MIN_OFFSET_PIXELS {
+            0.0
+        } else {
+            let middle = offsets.len() / 2;
+            *offsets.select_nth_unstable_by(middle, f32::total_cmp).1
+        };
+        let predicted = |i: usize, top: f32| {
+            if differs_from_plan(i, top) {
+                top + offset
+            } else {
+                scene.before.top[i].unwrap_or(top)
+            }
+        };
+        let point = |i: usize, top: f32| {
+            let (x, y) = centre(i);
+            let k = after.pixels_per_stud as f64;
+            DVec3::new(
+                (f64::from(after.origin[0]) + x / k) * STUD_PITCH,
+                (f64::from(after.origin[1]) + y / k) * STUD_PITCH,
+                f64::from(top) * BRICK_HEIGHT,
+            )
+        };
+        let mut votes = Votes {
+            first: 0,
+            second: 0,
+        };
+        for i in 0..n * n {
+            let at = centre(i);
+            if (any_shared && outside(&shared, at) < SPILL_PX)
+                || on_edge(&fa, at, EDGE_PX)
+                || on_edge(&fb, at, EDGE_PX)
+            {
+                continue;
+            }
+            let (seen, a, b) = (after.top[i], first.0.top[i], second.0.top[i]);
+            let for_first = match (a, b) {
+                (Some(a), Some(b)) if (a - b).abs() > DIFFER => {
+                    let Some(seen) = seen else { continue };
+                    (seen - predicted(i, a)).abs() < (seen - predicted(i, b)).abs()
+                }
+                (Some(shown), None) | (None, Some(shown)) if differs_from_plan(i, shown) => {
+                    if (scene.sees_past)(point(i, shown)) {
+                        b.is_some()
+                    } else if seen.is_some_and(|seen| (seen - predicted(i, shown)).abs() <= DIFFER)
+                    {
+                        a.is_some()
+                    } else {
+                        continue;
+                    }
+                }
+                _ => continue,
+            };
+            if for_first {
+                votes.first += 1;
+            } else {
+                votes.second += 1;
+            }
+        }
+        votes
+    }
+
+    /// Whether the second render wins clearly: more than [`WIN_RATIO`] times the first's votes
+    /// and at least [`MIN_LEAD`] more.
+    pub fn second_wins(&self) -> bool {
+        self.second as f32 > WIN_RATIO * self.first as f32 && self.second >= self.first + MIN_LEAD
+    }
+}
+
+/// See [`Votes::second_wins`].
+const WIN_RATIO: f32 = 1.5;
+/// See [`Votes::second_wins`]: a quarter of a stud cell's pixels at four to a stud.
+const MIN_LEAD: usize = 4;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lego::{BrickKind, Colour, Orientation};
+
+    /// Stud cells on a side of the test window (at plate cell (10, 10)), and pixels to a stud.
+    const STUDS: usize = 6;
+    const PPS: usize = 4;
+
+    /// A view of the test window whose pixel tops `top(x, y)` gives (pixels from its corner).
+    fn view(top: impl Fn(usize, usize) -> Option<f32>) -> PlateView {
+        let n = STUDS * PPS;
+        let top: Vec<Option<f32>> = (0..n * n).map(|i| top(i % n, i / n)).collect();
+        PlateView {
+            origin: [10, 10],
+            studs: STUDS,
+            pixels_per_stud: PPS,
+            colour: vec![0.5; 3 * n * n],
+            height: top.iter().map(|t| t.unwrap_or(0.0)).collect(),
+            top,
+        }
+    }
+
+    /// Whether pixel (x, y) of the test window lies on `brick`'s footprint.
+    fn on(brick: &Brick, x: usize, y: usize) -> bool {
+        let cell = ((x / PPS) as u32 + 10, (y / PPS) as u32 + 10);
+        brick.cells().any(|c| c == cell)
+    }
+
+    /// The twin's view of the empty plate with `brick` on it (layer 1, its top read 1.1).
+    fn render(brick: &Brick) -> PlateView {
+        view(|x, y| Some(if on(brick, x, y) { 1.1 } else { 0.0 }))
+    }
+
+    fn brick(kind: BrickKind, x: u32, y: u32, ori: Orientation) -> Brick {
+        Brick::new(kind, Colour::Red, x, y, 1, ori)
+    }
+
+    fn saw_past_nothing(_: DVec3) -> bool {
+        false
+    }
+
+    #[test]
+    fn the_observation_sides_with_the_rival_it_is_nearer_to_where_they_differ() {
+        let one_by_two = brick(BrickKind::B1x2, 12, 12, Orientation::AlongX);
+        let two_by_two = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
+        let plan = view(|_, _| Some(0.0));
+        // The 1x2 was placed and read 0.3 layers high, its top spilling over the first pixel
+        // row of the cells in front of it (the margin beside the footprint both cover).
+        let after = view(|x, y| {
+            let spill = on(&two_by_two, x, y) && y == 3 * PPS;
+            Some(if on(&one_by_two, x, y) || spill {
+                1.4
+            } else {
+                0.0
+            })
+        });
+        let scene = Scene {
+            before: &plan,
+            after: &after,
+            plan: &plan,
+            sees_past: &saw_past_nothing,
+        };
+        let (small, big) = (render(&one_by_two), render(&two_by_two));
+        // Six pixels vote: the second row's third pixel row (the first two are the spill
+        // margin, the last the 2x2's edge), its end pixels left out as the footprints' edges.
+        let votes = Votes::between(&scene, (&big, &two_by_two), (&small, &one_by_two));
+        assert_eq!(
+            votes,
+            Votes {
+                first: 0,
+                second: 6
+            }
+        );
+        assert!(votes.second_wins());
+        let reversed = Votes::between(&scene, (&small, &one_by_two), (&big, &two_by_two));
+        assert_eq!(
+            reversed,
+            Votes {
+                first: 6,
+                second: 0
+            }
+        );
+        assert!(!reversed.second_wins());
+    }
+
+    #[test]
+    fn where_the_observation_did_not_change_the_rival_that_leaves_the_plan_wins() {
+        // The camera read a cell 0.9 layers high before and after, where the twin sees the
+        // plate and the longer rival would put its top: that says nothing of this step's brick
+        // (nearer to the longer rival's 1.1 than to the plate, it would otherwise vote for it).
+        let placed = brick(BrickKind::B1x1, 12, 12, Orientation::AlongY);
+        let longer = brick(BrickKind::B1x2, 12, 12, Orientation::AlongY);
+        let plan = view(|_, _| Some(0.0));
+        let stale = |x: usize, y: usize| on(&longer, x, y) && !on(&placed, x, y);
+        let before = view(|x, y| Some(if stale(x, y) { 0.9 } else { 0.0 }));
+        let after = view(|x, y| {
+            Some(match (on(&placed, x, y), stale(x, y)) {
+                (true, _) => 1.1,
+                (_, true) => 0.9,
+                _ => 0.0,
+            })
+        });
+        let scene = Scene {
+            before: &before,
+            after: &after,
+            plan: &plan,
+            sees_past: &saw_past_nothing,
+        };
+        let votes = Votes::between(
+            &scene,
+            (&render(&placed), &placed),
+            (&render(&longer), &longer),
+        );
+        assert_eq!(
+            votes,
+            Votes {
+                first: 2,
+                second: 0
+            }
+        );
+    }
+
+    #[test]
+    fn a_top_the_camera_saw_past_votes_against_the_rival_that_puts_it_there() {
+        // The rival puts its top on the row the placed 1x2 hides (behind it): the camera saw
+        // past that top to farther down. Had it read no depth there at all (a dark brick),
+        // nothing would vote.
+        let placed = brick(BrickKind::B1x2, 12, 13, Orientation::AlongX);
+        let deeper = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
+        let hidden = |x: usize, y: usize| on(&deeper, x, y) && !on(&placed, x, y);
+        let plan = view(|_, _| Some(0.0));
+        let after =
+            view(|x, y| (!hidden(x, y)).then_some(if on(&placed, x, y) { 1.1 } else { 0.0 }));
+        let mut small = render(&placed);
+        for (i, top) in small.top.iter_mut().enumerate() {
+            if hidden(i % (STUDS * PPS), i / (STUDS * PPS)) {
+                *top = None;
+            }
+        }
+        let big = render(&deeper);
+        let mut scene = Scene {
+            before: &plan,
+            after: &after,
+            plan: &plan,
+            sees_past: &|_| true,
+        };
+        let votes = Votes::between(&scene, (&big, &deeper), (&small, &placed));
+        assert_eq!(
+            votes,
+            Votes {
+                first: 0,
+                second: 6
+            }
+        );
+        assert!(votes.second_wins());
+        scene.sees_past = &saw_past_nothing;
+        let blind = Votes::between(&scene, (&big, &deeper), (&small, &placed));
+        assert_eq!(
+            blind,
+            Votes {
+                first: 0,
+                second: 0
+            }
+        );
+    }
+}
