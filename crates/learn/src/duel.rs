@@ -242,6 +242,11 @@ mod tests {
         Brick::new(kind, Colour::Red, x, y, 1, ori)
     }
 
+    /// Votes of `first` and `second`.
+    fn cast(first: usize, second: usize) -> Votes {
+        Votes { first, second }
+    }
+
     fn saw_past_nothing(_: DVec3) -> bool {
         false
     }
@@ -271,22 +276,10 @@ mod tests {
         // Six pixels vote: the second row's third pixel row (the first two are the spill
         // margin, the last the 2x2's edge), its end pixels left out as the footprints' edges.
         let votes = Votes::between(&scene, (&big, &two_by_two), (&small, &one_by_two));
-        assert_eq!(
-            votes,
-            Votes {
-                first: 0,
-                second: 6
-            }
-        );
+        assert_eq!(votes, cast(0, 6));
         assert!(votes.second_wins());
         let reversed = Votes::between(&scene, (&small, &one_by_two), (&big, &two_by_two));
-        assert_eq!(
-            reversed,
-            Votes {
-                first: 6,
-                second: 0
-            }
-        );
+        assert_eq!(reversed, cast(6, 0));
         assert!(!reversed.second_wins());
     }
 
@@ -318,13 +311,7 @@ mod tests {
             (&render(&placed), &placed),
             (&render(&longer), &longer),
         );
-        assert_eq!(
-            votes,
-            Votes {
-                first: 2,
-                second: 0
-            }
-        );
+        assert_eq!(votes, cast(2, 0));
     }
 
     #[test]
@@ -352,22 +339,10 @@ mod tests {
             sees_past: &|_| true,
         };
         let votes = Votes::between(&scene, (&big, &deeper), (&small, &placed));
-        assert_eq!(
-            votes,
-            Votes {
-                first: 0,
-                second: 6
-            }
-        );
+        assert_eq!(votes, cast(0, 6));
         assert!(votes.second_wins());
         scene.sees_past = &saw_past_nothing;
         let blind = Votes::between(&scene, (&big, &deeper), (&small, &placed));
-        assert_eq!(
-            blind,
-            Votes {
-                first: 0,
-                second: 0
-            }
-        );
+        assert_eq!(blind, cast(0, 0));
     }
 }
