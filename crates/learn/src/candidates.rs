@@ -91,6 +91,9 @@ const SKIPPED_KEPT: usize = 20;
 /// Candidates that explain where the depth rose less than this fraction as well as the best
 /// one are skipped ([`Rise::fit`]).
 const FIT_KEPT: f32 = 0.5;
+/// Why a candidate that explains the rise less than [`FIT_KEPT`] as well as the best one is
+/// skipped.
+const EXPLAINS_LESS: &str = "explains less of where the depth rose";
 /// Candidates verified at most, in order.
 const MAX_VERIFIED: usize = 72;
 /// Why a candidate after the first [`MAX_VERIFIED`] is skipped.
@@ -289,9 +292,9 @@ impl StepExtractor for NetworkSteps {
                 verifier,
                 &mut candidates,
                 chosen,
-                context,
-                (&patch_before, &patch_after),
-                (&after.rgbd, &self.observing),
+                (context, &rise),
+                &patch_after,
+                ((&before.rgbd, &after.rgbd), &self.observing),
             )
         {
             (chosen, score) = duelled;
@@ -558,6 +561,11 @@ fn scored(
     (index, candidate.score.expect("verified"))
 }
 
+/// Pixels per stud of the observed views a duel votes on: the twin's views stay at
+/// [`PIXELS_PER_STUD`] (a top is flat over a stud), the camera's pixel (about a millimetre
+/// on the plate at half a metre) is finer than theirs, and a one-stud difference between
+/// rivals had two to six pixels to vote at four a stud.
+const DUEL_PIXELS_PER_STUD: usize = 8;
 /// Rivals in shape a chosen candidate duels ([`crate::duel`]), at most: the placeable
 /// placements (type, orientation, position; colour aside) that explain the rise best ...
 const RIVALS: usize = 10;
@@ -580,12 +588,19 @@ fn duelled(
     verifier: &mut TwinVerifier,
     candidates: &mut Vec<CandidateRecord>,
     chosen: usize,
-    context: &StepContext,
-    (before, observed): (&PlateView, &PlateView),
-    (after_frame, observing): (&RgbdFrame, &Camera),
+    (context, rise): (&StepContext, &Rise),
+    observed: &PlateView,
+    ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
 ) -> Option<Scored> {
     let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
     let accepted = |c: &CandidateRecord| c.score.is_some_and(|s| s > context.options.delta_s);
+    let covering: Vec<usize> = covering(&candidates[chosen].brick, context)
+        .into_iter()
+        .map(|brick| admitted(candidates, brick, chosen, rise))
+        .collect();
+    if accepted(&candidates[chosen]) {
+        heard(verifier, candidates, chosen, &covering, context, observed);
+    }
     // When the verifier accepted the chosen one, only a rival it finds plausible too may win.
     let plausible = |c: &CandidateRecord| {
         !accepted(&candidates[chosen]) || c.score.is_some_and(|s| s > RIVAL_SCORE)
@@ -615,16 +630,29 @@ fn duelled(
     let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
     rivals.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
     rivals.truncate(RIVALS);
+    rivals.extend(covering.into_iter().filter(|&i| {
+        eligible(&candidates[i]) && placements.insert(placement_of(&candidates[i].brick))
+    }));
     if rivals.is_empty() {
         return None;
     }
     let plan_view = verifier.plan_patch(context.plan, observed.origin);
     let sees_past = |p| saw_past(after_frame, observing, p);
+    let view = |frame| {
+        PlateView::of(
+            frame,
+            observing,
+            observed.origin,
+            PATCH_STUDS,
+            DUEL_PIXELS_PER_STUD,
+        )
+    };
     let scene = Scene {
-        before,
-        after: observed,
+        before: &view(before_frame),
+        after: &view(after_frame),
         plan: &plan_view,
         sees_past: &sees_past,
+        eye: observing.pose.translation,
     };
     let entrants: Vec<usize> = std::iter::once(chosen).chain(rivals).collect();
     let views: Vec<PlateView> = entrants
@@ -657,6 +685,112 @@ fn duelled(
     Some(scored(
         verifier, candidates, brick, champion, context, observed,
     ))
+}
+
+/// The bricks of other shapes in `chosen`'s colour, at its layer, whose footprint covers its
+/// own and at most twice its area, that can be placed: where a brick is pressed onto one of its
+/// colour, the camera reads part of its top with the old one's depth offset and the rise misses
+/// those cells (a dark grey 2x2 on dark grey rose on one of its cells), so a brick covering the
+/// one taken may not explain the rise as well as it, and yet be the one the depth shows.
+fn covering(chosen: &Brick, context: &StepContext) -> Vec<Brick> {
+    let (w, d) = (chosen.extent_x(), chosen.extent_y());
+    let mut found = Vec::new();
+    for &kind in BrickKind::ALL.iter() {
+        let orientations: &[Orientation] = if kind.is_square() {
+            &[Orientation::AlongY]
+        } else {
+            &[Orientation::AlongY, Orientation::AlongX]
+        };
+        for &ori in orientations {
+            let probe = Brick::new(kind, chosen.colour, 0, 0, chosen.z, ori);
+            let (pw, pd) = (probe.extent_x(), probe.extent_y());
+            if pw < w || pd < d || (pw, pd) == (w, d) || pw * pd > 2 * w * d {
+                continue;
+            }
+            for y in (chosen.y + d).saturating_sub(pd)..=chosen.y {
+                for x in (chosen.x + w).saturating_sub(pw)..=chosen.x {
+                    let brick = Brick {
+                        x,
+                        y,
+                        ..probe.clone()
+                    };
+                    if context.info.plate.contains(&brick)
+                        && placement_problem(&brick, context).is_none()
+                    {
+                        found.push(brick);
+                    }
+                }
+            }
+        }
+    }
+    found
+}
+
+/// The index among `candidates` of `brick` — kept in play if it was skipped only for explaining
+/// the rise less well or ranking after the verified ones — or of it added (like `like`, with its
+/// fit and not verified).
+fn admitted(
+    candidates: &mut Vec<CandidateRecord>,
+    brick: Brick,
+    like: usize,
+    rise: &Rise,
+) -> usize {
+    if let Some(i) = candidates.iter().position(|c| c.brick == brick) {
+        if candidates[i]
+            .skipped
+            .is_some_and(|why| why == RANKED_AFTER || why == EXPLAINS_LESS)
+        {
+            candidates[i].skipped = None;
+        }
+        return i;
+    }
+    candidates.push(CandidateRecord {
+        fit: Some(rise.fit(&brick)),
+        brick,
+        skipped: None,
+        score: None,
+        ..candidates[like].clone()
+    });
+    candidates.len() - 1
+}
+
+/// Verifies, in the colour of the candidate `chosen`, the never verified `covering` ones and up
+/// to [`VERIFY_BATCH`] placements that explain the rise better than it (verification stops at
+/// the first one above δ_s unless a later one explains the rise by more than [`FIT_MARGIN`]
+/// better): a rival of a chosen one the verifier accepted is heard in its duels only if the
+/// verifier finds it plausible too (a 1x4 accepted at 0.996 where a 2x4 went that explained the
+/// rise better, never verified).
+fn heard(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    covering: &[usize],
+    context: &StepContext,
+    observed: &PlateView,
+) {
+    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
+    let taken = candidates[chosen].clone();
+    let mut better: Vec<usize> = (0..candidates.len())
+        .filter(|&i| {
+            let c = &candidates[i];
+            (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && fit(c) > fit(&taken)
+        })
+        .collect();
+    better.sort_by(|&a, &b| fit(&candidates[b]).total_cmp(&fit(&candidates[a])));
+    let mut placements = HashSet::from([placement_of(&taken.brick)]);
+    better.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
+    better.truncate(VERIFY_BATCH);
+    let unverified = covering.iter().filter(|&&i| candidates[i].score.is_none());
+    for i in better
+        .into_iter()
+        .chain(unverified.copied().collect::<Vec<_>>())
+    {
+        let brick = Brick {
+            colour: taken.brick.colour,
+            ..candidates[i].brick.clone()
+        };
+        scored(verifier, candidates, brick, i, context, observed);
+    }
 }
 
 /// A brick's placement, its colour aside: shape and position.

@@ -15,14 +15,15 @@ use vision::patch::PlateView;
 /// Pixels where two renders' tops differ by more than this many layers are where the rivals
 /// disagree: a brick's top is a layer over what it covers, the twin's studs 0.17 over its top.
 const DIFFER: f32 = 0.5;
-/// Pixels this close to the footprint both rivals cover (Chebyshev distance, pixels) vote for
-/// neither: the sensor reads each brick with its own depth offset along the camera's rays, which
-/// moves a brick's top and its wall toward the camera (a 1x2 on the human's hand, nine layers up
-/// and read 0.6 layers high, spilled over half of the stud cell in front of it) or away.
-const SPILL_PX: f64 = 2.0;
-/// Pixels this close to either footprint's edge vote for neither: a brick's top reads its wall
-/// and what lies beside it on its outermost pixels.
-const EDGE_PX: f64 = 1.0;
+/// Pixels this close to either footprint's edge (studs) vote for neither: a brick's top reads
+/// its wall and what lies beside it on its outermost pixels. Nor do pixels this close to where the
+/// footprint both rivals cover spills: the sensor reads each brick with its own depth offset
+/// along the camera's rays, which moves its top toward the camera when it reads high (a 1x2 on
+/// the human's hand, nine layers up and read 0.6 layers high, spilled over half of the stud
+/// cell in front of it) and away when it reads low; on the side it does not spill to, the
+/// pixels beside it do vote (a 2x4's back row, away from the camera, was one pixel row without
+/// this, its far edge's, where calibration error lets the camera see past its top).
+const EDGE: f64 = 0.25;
 /// The new brick's offset is measured over at least this many pixels, else taken as none.
 const MIN_OFFSET_PIXELS: usize = 4;
 
@@ -36,8 +37,10 @@ pub struct Votes {
 }
 
 /// What a duel compares: the window before and after the step (observed) and the twin's render
-/// of the plan so far, all of the same window and resolution, and whether the camera, in the
-/// frame after, saw past a plate-frame point (metres): [`crate::explain::saw_past`].
+/// of the plan so far, all of the same window (the renders may have fewer pixels to a stud than
+/// the observed views: each is read under the centre of the observed one's pixels), and
+/// whether the camera, in the frame after, saw past a plate-frame point (metres): [`crate::explain::saw_past`]; and where
+/// the camera is.
 pub struct Scene<'a> {
     /// The observed view before the step.
     pub before: &'a PlateView,
@@ -47,20 +50,31 @@ pub struct Scene<'a> {
     pub plan: &'a PlateView,
     /// Whether the camera saw past a point in the frame after.
     pub sees_past: &'a dyn Fn(DVec3) -> bool,
+    /// The camera's centre in the plate frame (metres), as calibrated.
+    pub eye: DVec3,
 }
 
-/// A rectangle of a window's pixels: min x, max x, min y, max y (pixel edges).
+/// A rectangle of a window: min x, max x, min y, max y (studs from its corner).
 type Rect = [f64; 4];
 
-/// `brick`'s footprint in the pixels of `view`'s window.
+/// `brick`'s footprint in `view`'s window (studs from its corner).
 fn footprint(brick: &Brick, view: &PlateView) -> Rect {
-    let k = view.pixels_per_stud as f64;
-    let at = |cell: u32, origin: u32| (f64::from(cell) - f64::from(origin)) * k;
+    let at = |cell: u32, origin: u32| f64::from(cell) - f64::from(origin);
     [
         at(brick.x, view.origin[0]),
         at(brick.x_end(), view.origin[0]),
         at(brick.y, view.origin[1]),
         at(brick.y_end(), view.origin[1]),
+    ]
+}
+
+/// `rect` stretched to cover itself moved by `(dx, dy)` too.
+fn swept(rect: &Rect, (dx, dy): (f64, f64)) -> Rect {
+    [
+        rect[0] + dx.min(0.0),
+        rect[1] + dx.max(0.0),
+        rect[2] + dy.min(0.0),
+        rect[3] + dy.max(0.0),
     ]
 }
 
@@ -94,8 +108,9 @@ impl Votes {
     /// plan's top, what the camera read there before (the brick under it with its own depth
     /// offset); where it puts the new brick's top, that top shifted by the offset the camera
     /// reads the new brick with (measured where both renders put it). Over the pixels where
-    /// the renders' tops differ by more than [`DIFFER`], not within [`SPILL_PX`] of the
-    /// footprint both bricks cover nor within [`EDGE_PX`] of either footprint's edge:
+    /// the renders' tops differ by more than [`DIFFER`], not within [`EDGE`] of the
+    /// footprint both bricks cover swept by where that offset moves it (toward the camera or
+    /// away) nor of either footprint's edge:
     /// - where both show a top and the camera saw one, the render whose prediction it is
     ///   nearer to;
     /// - where one shows the new brick's top and the other none (its brick hides the pixel):
@@ -110,7 +125,7 @@ impl Votes {
         second: (&PlateView, &Brick),
     ) -> Votes {
         let after = scene.after;
-        let n = after.size();
+        let (n, k) = (after.size(), after.pixels_per_stud as f64);
         let (fa, fb) = (footprint(first.1, after), footprint(second.1, after));
         let shared = [
             fa[0].max(fb[0]),
@@ -119,15 +134,23 @@ impl Votes {
             fa[3].min(fb[3]),
         ];
         let any_shared = shared[0] < shared[1] && shared[2] < shared[3];
-        let centre = |i: usize| ((i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
-        let differs_from_plan =
-            |i: usize, top: f32| scene.plan.top[i].is_none_or(|plan| (top - plan).abs() > DIFFER);
+        let centre = |i: usize| (((i % n) as f64 + 0.5) / k, ((i / n) as f64 + 0.5) / k);
+        // Each view's top under the centre of the observed view's pixel `i`.
+        let top = |view: &PlateView, i: usize| {
+            let (x, y) = centre(i);
+            let (m, kv) = (view.size(), view.pixels_per_stud as f64);
+            let cell = |studs: f64| ((studs * kv) as usize).min(m - 1);
+            view.top[cell(y) * m + cell(x)]
+        };
+        let differs_from_plan = |i: usize, shown: f32| {
+            top(scene.plan, i).is_none_or(|plan| (shown - plan).abs() > DIFFER)
+        };
         // The offset the camera reads the new brick's top with, over the footprint both cover.
         let mut offsets: Vec<f32> = (0..n * n)
             .filter(|&i| any_shared && outside(&shared, centre(i)) == 0.0)
-            .filter(|&i| !on_edge(&shared, centre(i), EDGE_PX))
+            .filter(|&i| !on_edge(&shared, centre(i), EDGE))
             .filter_map(|i| {
-                let (seen, a, b) = (after.top[i]?, first.0.top[i]?, second.0.top[i]?);
+                let (seen, a, b) = (after.top[i]?, top(first.0, i)?, top(second.0, i)?);
                 ((a - b).abs() <= DIFFER && differs_from_plan(i, a)).then_some(seen - a)
             })
             .collect();
@@ -137,35 +160,43 @@ impl Votes {
             let middle = offsets.len() / 2;
             *offsets.select_nth_unstable_by(middle, f32::total_cmp).1
         };
-        let predicted = |i: usize, top: f32| {
-            if differs_from_plan(i, top) {
-                top + offset
-            } else {
-                scene.before.top[i].unwrap_or(top)
-            }
-        };
-        let point = |i: usize, top: f32| {
-            let (x, y) = centre(i);
-            let k = after.pixels_per_stud as f64;
+        // Where a top read `offset` layers high appears moved to, in studs: toward the camera
+        // along the ground by the rise times the tangent of the ray's angle from the vertical.
+        let plate_point = |(x, y): (f64, f64), layers: f64| {
             DVec3::new(
-                (f64::from(after.origin[0]) + x / k) * STUD_PITCH,
-                (f64::from(after.origin[1]) + y / k) * STUD_PITCH,
-                f64::from(top) * BRICK_HEIGHT,
+                (f64::from(after.origin[0]) + x) * STUD_PITCH,
+                (f64::from(after.origin[1]) + y) * STUD_PITCH,
+                layers * BRICK_HEIGHT,
             )
         };
+        let spill = {
+            let middle = ((shared[0] + shared[1]) / 2.0, (shared[2] + shared[3]) / 2.0);
+            let layers = f64::from(first.1.z.max(second.1.z));
+            let ray = scene.eye - plate_point(middle, layers);
+            let along = f64::from(offset) * BRICK_HEIGHT / ray.z.max(BRICK_HEIGHT) / STUD_PITCH;
+            swept(&shared, (ray.x * along, ray.y * along))
+        };
+        let predicted = |i: usize, shown: f32| {
+            if differs_from_plan(i, shown) {
+                shown + offset
+            } else {
+                top(scene.before, i).unwrap_or(shown)
+            }
+        };
+        let point = |i: usize, shown: f32| plate_point(centre(i), f64::from(shown));
         let mut votes = Votes {
             first: 0,
             second: 0,
         };
         for i in 0..n * n {
             let at = centre(i);
-            if (any_shared && outside(&shared, at) < SPILL_PX)
-                || on_edge(&fa, at, EDGE_PX)
-                || on_edge(&fb, at, EDGE_PX)
+            if (any_shared && outside(&spill, at) < EDGE)
+                || on_edge(&fa, at, EDGE)
+                || on_edge(&fb, at, EDGE)
             {
                 continue;
             }
-            let (seen, a, b) = (after.top[i], first.0.top[i], second.0.top[i]);
+            let (seen, a, b) = (after.top[i], top(first.0, i), top(second.0, i));
             let for_first = match (a, b) {
                 (Some(a), Some(b)) if (a - b).abs() > DIFFER => {
                     let Some(seen) = seen else { continue };
@@ -251,13 +282,17 @@ mod tests {
         false
     }
 
+    /// A camera straight over the test window's middle, half a metre up.
+    const OVERHEAD: DVec3 = DVec3::new(0.104, 0.104, 0.5);
+
     #[test]
     fn the_observation_sides_with_the_rival_it_is_nearer_to_where_they_differ() {
         let one_by_two = brick(BrickKind::B1x2, 12, 12, Orientation::AlongX);
         let two_by_two = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
         let plan = view(|_, _| Some(0.0));
-        // The 1x2 was placed and read 0.3 layers high, its top spilling over the first pixel
-        // row of the cells in front of it (the margin beside the footprint both cover).
+        // The 1x2 was placed and read 0.3 layers high by a camera in front of it (toward +y,
+        // its rays 35 degrees from the vertical): its top spills over the first pixel row of
+        // the cells in front of it.
         let after = view(|x, y| {
             let spill = on(&two_by_two, x, y) && y == 3 * PPS;
             Some(if on(&one_by_two, x, y) || spill {
@@ -271,10 +306,12 @@ mod tests {
             after: &after,
             plan: &plan,
             sees_past: &saw_past_nothing,
+            eye: DVec3::new(0.104, 0.45, 0.51),
         };
         let (small, big) = (render(&one_by_two), render(&two_by_two));
-        // Six pixels vote: the second row's third pixel row (the first two are the spill
-        // margin, the last the 2x2's edge), its end pixels left out as the footprints' edges.
+        // Six pixels vote: the second row's third pixel row (the first is where the top read
+        // high appears moved to, the second the margin beside it, the last the 2x2's edge), its
+        // end pixels left out as the footprints' edges.
         let votes = Votes::between(&scene, (&big, &two_by_two), (&small, &one_by_two));
         assert_eq!(votes, cast(0, 6));
         assert!(votes.second_wins());
@@ -305,13 +342,16 @@ mod tests {
             after: &after,
             plan: &plan,
             sees_past: &saw_past_nothing,
+            eye: OVERHEAD,
         };
         let votes = Votes::between(
             &scene,
             (&render(&placed), &placed),
             (&render(&longer), &longer),
         );
-        assert_eq!(votes, cast(2, 0));
+        // Its second stud's two middle pixel rows vote, two pixels each (the first row is the
+        // margin beside the footprint both cover, the last the longer one's edge).
+        assert_eq!(votes, cast(4, 0));
     }
 
     #[test]
@@ -337,9 +377,10 @@ mod tests {
             after: &after,
             plan: &plan,
             sees_past: &|_| true,
+            eye: OVERHEAD,
         };
         let votes = Votes::between(&scene, (&big, &deeper), (&small, &placed));
-        assert_eq!(votes, cast(0, 6));
+        assert_eq!(votes, cast(0, 12));
         assert!(votes.second_wins());
         scene.sees_past = &saw_past_nothing;
         let blind = Votes::between(&scene, (&big, &deeper), (&small, &placed));

@@ -288,3 +288,28 @@ fn salfd_takes_the_1x2_placed_not_the_2x2_the_verifier_liked() {
 fn salfd_takes_the_1x2_on_the_humans_hand_not_the_1x4_over_it() {
     assert_salfd_learns(&example("human"), 6_084_641_473_692_424_953);
 }
+
+/// The evaluation's trial 6 of the bridge (seed 0): the red 2x4 placed on the black legs scored
+/// 0.70 (unsure) and lost its duel to a 1x4 on its front row: its back row, away from the
+/// camera, had one pixel row left to vote, its far edge's, where the camera saw past its top.
+/// A brick read high spills toward the camera, not away from it.
+#[test]
+fn salfd_takes_the_2x4_on_the_bridge_not_its_front_row() {
+    assert_salfd_learns(&example("bridge"), 6_027_435_060_949_046_644);
+}
+
+/// The evaluation's trial 0 of the bridge (seed 0): the verifier accepted a 1x4 (0.996) on the
+/// front row of the 2x4 placed, which explained the rise better but was never verified, and so
+/// never duelled.
+#[test]
+fn salfd_verifies_the_2x4_that_explains_the_rise_better_than_the_1x4_accepted() {
+    assert_salfd_learns(&example("bridge"), 10_043_325_488_452_129_877);
+}
+
+/// The evaluation's trial 18 of the chair (seed 0): a dark grey 2x2 pressed onto dark grey rose
+/// on too few cells for the rise to prefer it to a 1x2 on half of it; the 2x2 covering the
+/// 1x2 duels it all the same, on the camera's finer pixels.
+#[test]
+fn salfd_takes_the_dark_grey_2x2_on_dark_grey_not_half_of_it() {
+    assert_salfd_learns(&example("chair"), 228_605_359_068_960_918);
+}
