@@ -286,17 +286,22 @@ impl StepExtractor for NetworkSteps {
             });
         };
         // The verifier tells shapes that cover one another apart poorly (a 2x2 where a 1x2 went
-        // scored 0.97): the depth where they differ decides.
-        if !rise.is_empty()
-            && let Some(duelled) = duelled(
+        // scored 0.97): the depth where they differ decides; a winner duels again, with the
+        // bricks covering it (a 1x4 taken, a 2x4 over it won, the 2x6 placed covers the 2x4).
+        for _ in 0..DUEL_ROUNDS {
+            if rise.is_empty() {
+                break;
+            }
+            let Some(duelled) = duelled(
                 verifier,
                 &mut candidates,
                 chosen,
                 (context, &rise),
                 &patch_after,
                 ((&before.rgbd, &after.rgbd), &self.observing),
-            )
-        {
+            ) else {
+                break;
+            };
             (chosen, score) = duelled;
             unsure = score <= context.options.delta_s;
         }
@@ -566,6 +571,9 @@ fn scored(
 /// on the plate at half a metre) is finer than theirs, and a one-stud difference between
 /// rivals had two to six pixels to vote at four a stud.
 const DUEL_PIXELS_PER_STUD: usize = 8;
+/// Rounds of duels a step holds at most: each after the first is held because the one before
+/// took another brick.
+const DUEL_ROUNDS: usize = 3;
 /// Rivals in shape a chosen candidate duels ([`crate::duel`]), at most: the placeable
 /// placements (type, orientation, position; colour aside) that explain the rise best ...
 const RIVALS: usize = 10;

@@ -313,3 +313,11 @@ fn salfd_verifies_the_2x4_that_explains_the_rise_better_than_the_1x4_accepted() 
 fn salfd_takes_the_dark_grey_2x2_on_dark_grey_not_half_of_it() {
     assert_salfd_learns(&example("chair"), 228_605_359_068_960_918);
 }
+
+/// The evaluation's trial 15 of the red 2x6 tower (seed 0): a red 2x6 pressed onto red rose on
+/// few cells; a 1x4 was taken, a 2x4 won its duels, and only a second round, with the bricks
+/// covering the 2x4, heard the 2x6.
+#[test]
+fn salfd_takes_the_red_2x6_on_red_in_a_second_round_of_duels() {
+    assert_salfd_learns(&example("stack_2x6_red"), 5_794_486_681_459_184_474);
+}
