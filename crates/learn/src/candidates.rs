@@ -2,13 +2,13 @@
 //! heads ranked into candidates by vision's ranking, joined by every brick resting where the
 //! depth rose ([`crate::explain`]) — and, for SaLfD, each candidate is verified in simulation
 //! ([`crate::verify`]), the one taken duels its rivals in shape on the observed depth
-//! ([`crate::duel`]) and gets the colour its top shows ([`crate::top_colour`]).
+//! ([`crate::duel`], [`crate::rivals`]) and gets the colour its top shows ([`crate::top_colour`]).
 
 use std::collections::HashSet;
 
 use burn::tensor::{Tensor, TensorData};
 use lego::{Brick, BrickKind, Colour, Orientation, Structure};
-use twin::{Camera, RecordingInfo, Renderer, RgbdFrame};
+use twin::{Camera, RecordingInfo, Renderer};
 use vision::extract::ExtractorConfig;
 use vision::keyframe::KeyframeNetConfig;
 use vision::patch::{PATCH_SIZE, PATCH_STUDS, PIXELS_PER_STUD, PlateView, RGBD_CHANNELS};
@@ -17,11 +17,11 @@ use vision::verify::VerifierConfig;
 use vision::weights::{Network, WeightsSource};
 use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
-use crate::duel::{Scene, Votes};
 use crate::error::LearnError;
 use crate::explain::{Rise, saw_past};
 use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
+use crate::rivals;
 use crate::top_colour;
 use crate::verify::TwinVerifier;
 
@@ -93,11 +93,11 @@ const SKIPPED_KEPT: usize = 20;
 const FIT_KEPT: f32 = 0.5;
 /// Why a candidate that explains the rise less than [`FIT_KEPT`] as well as the best one is
 /// skipped.
-const EXPLAINS_LESS: &str = "explains less of where the depth rose";
+pub(crate) const EXPLAINS_LESS: &str = "explains less of where the depth rose";
 /// Candidates verified at most, in order.
 const MAX_VERIFIED: usize = 72;
 /// Why a candidate after the first [`MAX_VERIFIED`] is skipped.
-const RANKED_AFTER: &str = "ranked after the verified ones";
+pub(crate) const RANKED_AFTER: &str = "ranked after the verified ones";
 /// Added to a candidate's fit in the order: the ranking's candidates stay in play where the
 /// depth barely shows the brick (a black brick loses most of its depth returns).
 const FIT_FLOOR: f32 = 0.1;
@@ -182,7 +182,7 @@ fn likely(heads: &HeadOutputs, shapes: usize, colours: usize) -> (Vec<(usize, u8
 
 /// Why a candidate cannot be placed on the plan so far, if it cannot: it would collide, float,
 /// or go under a brick already above its footprint (it could not be pressed down).
-fn placement_problem(brick: &Brick, context: &StepContext) -> Option<&'static str> {
+pub(crate) fn placement_problem(brick: &Brick, context: &StepContext) -> Option<&'static str> {
     let top = context.plan.top_layer();
     if !context.occupancy.collisions(brick).is_empty() {
         Some("collides")
@@ -286,23 +286,18 @@ impl StepExtractor for NetworkSteps {
             });
         };
         // The verifier tells shapes that cover one another apart poorly (a 2x2 where a 1x2 went
-        // scored 0.97): the depth where they differ decides; a winner duels again, with the
-        // bricks covering it (a 1x4 taken, a 2x4 over it won, the 2x6 placed covers the 2x4).
-        for _ in 0..DUEL_ROUNDS {
-            if rise.is_empty() {
-                break;
-            }
-            let Some(duelled) = duelled(
+        // scored 0.97): the depth where they differ decides.
+        if !rise.is_empty()
+            && let Some(won) = rivals::won(
                 verifier,
                 &mut candidates,
                 chosen,
                 (context, &rise),
                 &patch_after,
                 ((&before.rgbd, &after.rgbd), &self.observing),
-            ) else {
-                break;
-            };
-            (chosen, score) = duelled;
+            )
+        {
+            (chosen, score) = won;
             unsure = score <= context.options.delta_s;
         }
         if let Some(recoloured) =
@@ -398,18 +393,8 @@ fn explained(
             colours.push(seen.index());
         }
     }
-    let placements: Vec<(Brick, f32)> = BrickKind::ALL
-        .iter()
-        .flat_map(|&kind| {
-            let orientations: &[Orientation] = if kind.is_square() {
-                &[Orientation::AlongY]
-            } else {
-                &[Orientation::AlongY, Orientation::AlongX]
-            };
-            orientations
-                .iter()
-                .flat_map(move |&ori| rise.placements((kind, ori), context.occupancy))
-        })
+    let placements: Vec<(Brick, f32)> = every_shape()
+        .flat_map(|shape| rise.placements(shape, context.occupancy))
         .collect();
     let best_placed = placements.iter().map(|(_, fit)| *fit).fold(0.0, f32::max);
     let every_colour: Vec<usize> = (0..Colour::ALL.len()).collect();
@@ -486,9 +471,21 @@ fn fit_weight(candidate: &CandidateRecord) -> f32 {
         .map_or(1.0, |fit| (FIT_FLOOR + fit).powi(FIT_POWER))
 }
 
+/// Every shape a brick can take: each type in both orientations, a square one in one.
+pub(crate) fn every_shape() -> impl Iterator<Item = (BrickKind, Orientation)> {
+    BrickKind::ALL.iter().flat_map(|&kind| {
+        let orientations: &'static [Orientation] = if kind.is_square() {
+            &[Orientation::AlongY]
+        } else {
+            &[Orientation::AlongY, Orientation::AlongX]
+        };
+        orientations.iter().map(move |&ori| (kind, ori))
+    })
+}
+
 /// A brick's shape: its type index and task JSON `ori` (0 for square bricks, whose orientation
 /// changes nothing).
-fn shape_of(brick: &Brick) -> (usize, u8) {
+pub(crate) fn shape_of(brick: &Brick) -> (usize, u8) {
     let ori = if brick.kind.is_square() {
         0
     } else {
@@ -538,7 +535,7 @@ fn recoloured(
 
 /// `brick`'s index among `candidates` (added, like candidate `like` otherwise) and its
 /// verification score (verified now if it was not).
-fn scored(
+pub(crate) fn scored(
     verifier: &mut TwinVerifier,
     candidates: &mut Vec<CandidateRecord>,
     brick: Brick,
@@ -566,257 +563,17 @@ fn scored(
     (index, candidate.score.expect("verified"))
 }
 
-/// Pixels per stud of the observed views a duel votes on: the twin's views stay at
-/// [`PIXELS_PER_STUD`] (a top is flat over a stud), the camera's pixel (about a millimetre
-/// on the plate at half a metre) is finer than theirs, and a one-stud difference between
-/// rivals had two to six pixels to vote at four a stud.
-const DUEL_PIXELS_PER_STUD: usize = 8;
-/// Rounds of duels a step holds at most: each after the first is held because the one before
-/// took another brick.
-const DUEL_ROUNDS: usize = 3;
-/// Rivals in shape a chosen candidate duels ([`crate::duel`]), at most: the placeable
-/// placements (type, orientation, position; colour aside) that explain the rise best ...
-const RIVALS: usize = 10;
-/// ... of those explaining it at least this fraction as well as the best one, or covering
-/// part of the chosen one's footprint; when the chosen one scored above δ_s, only those
-/// scoring above this.
-const RIVAL_FIT: f32 = 0.5;
-/// See [`RIVAL_FIT`].
-const RIVAL_SCORE: f32 = 0.5;
-
-/// The candidate `chosen` replaced by the rival in shape the observed depth prefers, in the
-/// chosen one's colour, and its verification score, when a rival wins. The chosen one and its
-/// rivals — up to [`RIVALS`] placements that explain the rise best ([`RIVAL_FIT`]; only those
-/// the verifier scored above [`RIVAL_SCORE`] when it accepted the chosen one) — duel each
-/// other ([`Votes`]); the one with the most votes over all its duels wins if it beats the
-/// chosen one in theirs clearly ([`Votes::second_wins`]). All against all, not one after the
-/// other: which rival a one-stud brick meets first must not decide (its top loses its edge
-/// rows to depth edges, and a duel over a stud cell may have two pixels to go on).
-fn duelled(
-    verifier: &mut TwinVerifier,
-    candidates: &mut Vec<CandidateRecord>,
-    chosen: usize,
-    (context, rise): (&StepContext, &Rise),
-    observed: &PlateView,
-    ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
-) -> Option<Scored> {
-    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
-    let accepted = |c: &CandidateRecord| c.score.is_some_and(|s| s > context.options.delta_s);
-    let covering: Vec<usize> = covering(&candidates[chosen].brick, context)
-        .into_iter()
-        .map(|brick| admitted(candidates, brick, chosen, rise))
-        .collect();
-    if accepted(&candidates[chosen]) {
-        heard(verifier, candidates, chosen, &covering, context, observed);
-    }
-    // When the verifier accepted the chosen one, only a rival it finds plausible too may win.
-    let plausible = |c: &CandidateRecord| {
-        !accepted(&candidates[chosen]) || c.score.is_some_and(|s| s > RIVAL_SCORE)
-    };
-    let eligible = |c: &CandidateRecord| {
-        (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && plausible(c)
-    };
-    let best = candidates
-        .iter()
-        .filter(|c| eligible(c))
-        .map(fit)
-        .fold(0.0, f32::max);
-    let mut rivals: Vec<usize> = (0..candidates.len())
-        .filter(|&i| {
-            let c = &candidates[i];
-            eligible(c)
-                && (fit(c) >= RIVAL_FIT * best
-                    || c.brick.overlaps_footprint(&candidates[chosen].brick))
-        })
-        .collect();
-    rivals.sort_by(|&a, &b| {
-        let (a, b) = (&candidates[a], &candidates[b]);
-        fit(b)
-            .total_cmp(&fit(a))
-            .then(b.confidence.total_cmp(&a.confidence))
-    });
-    let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
-    rivals.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
-    rivals.truncate(RIVALS);
-    rivals.extend(covering.into_iter().filter(|&i| {
-        eligible(&candidates[i]) && placements.insert(placement_of(&candidates[i].brick))
-    }));
-    if rivals.is_empty() {
-        return None;
-    }
-    let plan_view = verifier.plan_patch(context.plan, observed.origin);
-    let sees_past = |p| saw_past(after_frame, observing, p);
-    let view = |frame| {
-        PlateView::of(
-            frame,
-            observing,
-            observed.origin,
-            PATCH_STUDS,
-            DUEL_PIXELS_PER_STUD,
-        )
-    };
-    let scene = Scene {
-        before: &view(before_frame),
-        after: &view(after_frame),
-        plan: &plan_view,
-        sees_past: &sees_past,
-        eye: observing.pose.translation,
-    };
-    let entrants: Vec<usize> = std::iter::once(chosen).chain(rivals).collect();
-    let views: Vec<PlateView> = entrants
-        .iter()
-        .map(|&i| verifier.patch(context.plan, &candidates[i].brick, observed.origin))
-        .collect();
-    let entrant = |k: usize| (&views[k], &candidates[entrants[k]].brick);
-    let mut net = vec![0i64; entrants.len()];
-    let mut against_chosen = vec![None; entrants.len()];
-    for a in 0..entrants.len() {
-        for b in a + 1..entrants.len() {
-            let votes = Votes::between(&scene, entrant(a), entrant(b));
-            let lead = votes.first as i64 - votes.second as i64;
-            net[a] += lead;
-            net[b] -= lead;
-            if a == 0 {
-                against_chosen[b] = Some(votes);
-            }
-        }
-    }
-    let winner = (1..entrants.len()).max_by_key(|&k| net[k])?;
-    if net[winner] <= net[0] || !against_chosen[winner].is_some_and(|v| v.second_wins()) {
-        return None;
-    }
-    let champion = entrants[winner];
-    let brick = Brick {
-        colour: candidates[chosen].brick.colour,
-        ..candidates[champion].brick.clone()
-    };
-    Some(scored(
-        verifier, candidates, brick, champion, context, observed,
-    ))
-}
-
-/// The bricks of other shapes in `chosen`'s colour, at its layer, whose footprint covers its
-/// own and at most twice its area, that can be placed: where a brick is pressed onto one of its
-/// colour, the camera reads part of its top with the old one's depth offset and the rise misses
-/// those cells (a dark grey 2x2 on dark grey rose on one of its cells), so a brick covering the
-/// one taken may not explain the rise as well as it, and yet be the one the depth shows.
-fn covering(chosen: &Brick, context: &StepContext) -> Vec<Brick> {
-    let (w, d) = (chosen.extent_x(), chosen.extent_y());
-    let mut found = Vec::new();
-    for &kind in BrickKind::ALL.iter() {
-        let orientations: &[Orientation] = if kind.is_square() {
-            &[Orientation::AlongY]
-        } else {
-            &[Orientation::AlongY, Orientation::AlongX]
-        };
-        for &ori in orientations {
-            let probe = Brick::new(kind, chosen.colour, 0, 0, chosen.z, ori);
-            let (pw, pd) = (probe.extent_x(), probe.extent_y());
-            if pw < w || pd < d || (pw, pd) == (w, d) || pw * pd > 2 * w * d {
-                continue;
-            }
-            for y in (chosen.y + d).saturating_sub(pd)..=chosen.y {
-                for x in (chosen.x + w).saturating_sub(pw)..=chosen.x {
-                    let brick = Brick {
-                        x,
-                        y,
-                        ..probe.clone()
-                    };
-                    if context.info.plate.contains(&brick)
-                        && placement_problem(&brick, context).is_none()
-                    {
-                        found.push(brick);
-                    }
-                }
-            }
-        }
-    }
-    found
-}
-
-/// The index among `candidates` of `brick` — kept in play if it was skipped only for explaining
-/// the rise less well or ranking after the verified ones — or of it added (like `like`, with its
-/// fit and not verified).
-fn admitted(
-    candidates: &mut Vec<CandidateRecord>,
-    brick: Brick,
-    like: usize,
-    rise: &Rise,
-) -> usize {
-    if let Some(i) = candidates.iter().position(|c| c.brick == brick) {
-        if candidates[i]
-            .skipped
-            .is_some_and(|why| why == RANKED_AFTER || why == EXPLAINS_LESS)
-        {
-            candidates[i].skipped = None;
-        }
-        return i;
-    }
-    candidates.push(CandidateRecord {
-        fit: Some(rise.fit(&brick)),
-        brick,
-        skipped: None,
-        score: None,
-        ..candidates[like].clone()
-    });
-    candidates.len() - 1
-}
-
-/// Verifies, in the colour of the candidate `chosen`, the never verified `covering` ones and up
-/// to [`VERIFY_BATCH`] placements that explain the rise better than it (verification stops at
-/// the first one above δ_s unless a later one explains the rise by more than [`FIT_MARGIN`]
-/// better): a rival of a chosen one the verifier accepted is heard in its duels only if the
-/// verifier finds it plausible too (a 1x4 accepted at 0.996 where a 2x4 went that explained the
-/// rise better, never verified).
-fn heard(
-    verifier: &mut TwinVerifier,
-    candidates: &mut Vec<CandidateRecord>,
-    chosen: usize,
-    covering: &[usize],
-    context: &StepContext,
-    observed: &PlateView,
-) {
-    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
-    let taken = candidates[chosen].clone();
-    let mut better: Vec<usize> = (0..candidates.len())
-        .filter(|&i| {
-            let c = &candidates[i];
-            (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && fit(c) > fit(&taken)
-        })
-        .collect();
-    better.sort_by(|&a, &b| fit(&candidates[b]).total_cmp(&fit(&candidates[a])));
-    let mut placements = HashSet::from([placement_of(&taken.brick)]);
-    better.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
-    better.truncate(VERIFY_BATCH);
-    let unverified = covering.iter().filter(|&&i| candidates[i].score.is_none());
-    for i in better
-        .into_iter()
-        .chain(unverified.copied().collect::<Vec<_>>())
-    {
-        let brick = Brick {
-            colour: taken.brick.colour,
-            ..candidates[i].brick.clone()
-        };
-        scored(verifier, candidates, brick, i, context, observed);
-    }
-}
-
-/// A brick's placement, its colour aside: shape and position.
-fn placement_of(brick: &Brick) -> ((usize, u8), u32, u32, u32) {
-    (shape_of(brick), brick.x, brick.y, brick.z)
-}
-
 /// Candidates verified together (the network runs on a batch; the paper's rule, the first above
 /// δ_s in ranking order, is kept by scanning each batch in order).
-const VERIFY_BATCH: usize = 6;
+pub(crate) const VERIFY_BATCH: usize = 6;
 /// A candidate above δ_s gives way to a later one above δ_s that explains where the depth rose
 /// by more than this much better ([`Rise::fit`]): a brick covering part of the one placed (a
 /// 1x2 where a 2x2 went) can look like it to the verifier, and the heads may prefer it; and
 /// to one verified with it that explains it about as well (within this much) and scores higher.
-const FIT_MARGIN: f32 = 0.1;
+pub(crate) const FIT_MARGIN: f32 = 0.1;
 
 /// A candidate's index and its verification score.
-type Scored = (usize, f32);
+pub(crate) type Scored = (usize, f32);
 
 /// Whether a candidate above δ_s with fit and score `new` is taken over the one above δ_s so
 /// far, `old`: it explains the rise better by more than [`FIT_MARGIN`], or about as well and

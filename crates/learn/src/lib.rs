@@ -17,6 +17,7 @@ pub mod keyframes;
 pub mod observe;
 pub mod pipeline;
 pub mod report;
+mod rivals;
 pub mod top_colour;
 pub mod verify;
 

@@ -1,0 +1,282 @@
+//! The rivals in shape a chosen candidate duels ([`crate::duel`]) and the rounds of duels that
+//! may replace it: the placements that explain the rise about as well, those covering it (the
+//! rise misses cells of a brick pressed onto one of its colour), and, where the verifier
+//! accepted the one taken, only rivals it finds plausible too.
+
+use std::collections::HashSet;
+
+use lego::Brick;
+use twin::{Camera, RgbdFrame};
+use vision::patch::{PATCH_STUDS, PlateView};
+
+use crate::candidates::{
+    EXPLAINS_LESS, RANKED_AFTER, Scored, VERIFY_BATCH, every_shape, placement_problem, scored,
+    shape_of,
+};
+use crate::duel::{Scene, Votes};
+use crate::explain::{Rise, saw_past};
+use crate::pipeline::{CandidateRecord, StepContext};
+use crate::verify::TwinVerifier;
+
+/// Pixels per stud of the observed views a duel votes on: the twin's views stay at
+/// [`vision::patch::PIXELS_PER_STUD`] (a top is flat over a stud), the camera's pixel (about a
+/// millimetre on the plate at half a metre) is finer than theirs, and a one-stud difference
+/// between rivals had two to six pixels to vote at four a stud.
+const DUEL_PIXELS_PER_STUD: usize = 8;
+/// Rounds of duels a step holds at most ([`won`]).
+const DUEL_ROUNDS: usize = 3;
+/// Rivals in shape a chosen candidate duels ([`crate::duel`]), at most: the placeable
+/// placements (type, orientation, position; colour aside) that explain the rise best ...
+const RIVALS: usize = 10;
+/// ... of those explaining it at least this fraction as well as the best one, or covering
+/// part of the chosen one's footprint; when the chosen one scored above δ_s, only those
+/// scoring above this.
+const RIVAL_FIT: f32 = 0.5;
+/// See [`RIVAL_FIT`].
+const RIVAL_SCORE: f32 = 0.5;
+
+/// The candidate `chosen` replaced by the one the duels ([`duelled`]) take, and its
+/// verification score, when they take another: a winner duels again, with the bricks covering
+/// it, up to [`DUEL_ROUNDS`] rounds (a 1x4 taken where the red tower's 2x6 went, a 2x4 won,
+/// and the 2x6 covers the 2x4).
+pub(crate) fn won(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    (context, rise): (&StepContext, &Rise),
+    observed: &PlateView,
+    frames: ((&RgbdFrame, &RgbdFrame), &Camera),
+) -> Option<Scored> {
+    let mut taken = None;
+    for _ in 0..DUEL_ROUNDS {
+        let challenged = taken.map_or(chosen, |(i, _)| i);
+        match duelled(
+            verifier,
+            candidates,
+            challenged,
+            (context, rise),
+            observed,
+            frames,
+        ) {
+            Some(winner) => taken = Some(winner),
+            None => break,
+        }
+    }
+    taken
+}
+
+/// The candidate `chosen` replaced by the rival in shape the observed depth prefers, in the
+/// chosen one's colour, and its verification score, when a rival wins. The chosen one and its
+/// rivals — up to [`RIVALS`] placements that explain the rise best ([`RIVAL_FIT`]) and the
+/// bricks covering it ([`covering`]); only those the verifier scores above [`RIVAL_SCORE`] when
+/// it accepted the chosen one ([`heard`]) — duel each
+/// other ([`Votes`]); the one with the most votes over all its duels wins if it beats the
+/// chosen one in theirs clearly ([`Votes::second_wins`]). All against all, not one after the
+/// other: which rival a one-stud brick meets first must not decide (its top loses its edge
+/// rows to depth edges, and a duel over a stud cell may have two pixels to go on).
+fn duelled(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    (context, rise): (&StepContext, &Rise),
+    observed: &PlateView,
+    ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
+) -> Option<Scored> {
+    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
+    let accepted = |c: &CandidateRecord| c.score.is_some_and(|s| s > context.options.delta_s);
+    let covering: Vec<usize> = covering(&candidates[chosen].brick, context)
+        .into_iter()
+        .map(|brick| admitted(candidates, brick, chosen, rise))
+        .collect();
+    if accepted(&candidates[chosen]) {
+        heard(verifier, candidates, chosen, &covering, context, observed);
+    }
+    // When the verifier accepted the chosen one, only a rival it finds plausible too may win.
+    let plausible = |c: &CandidateRecord| {
+        !accepted(&candidates[chosen]) || c.score.is_some_and(|s| s > RIVAL_SCORE)
+    };
+    let eligible = |c: &CandidateRecord| {
+        (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && plausible(c)
+    };
+    let best = candidates
+        .iter()
+        .filter(|c| eligible(c))
+        .map(fit)
+        .fold(0.0, f32::max);
+    let mut rivals: Vec<usize> = (0..candidates.len())
+        .filter(|&i| {
+            let c = &candidates[i];
+            eligible(c)
+                && (fit(c) >= RIVAL_FIT * best
+                    || c.brick.overlaps_footprint(&candidates[chosen].brick))
+        })
+        .collect();
+    rivals.sort_by(|&a, &b| {
+        let (a, b) = (&candidates[a], &candidates[b]);
+        fit(b)
+            .total_cmp(&fit(a))
+            .then(b.confidence.total_cmp(&a.confidence))
+    });
+    let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
+    rivals.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
+    rivals.truncate(RIVALS);
+    rivals.extend(covering.into_iter().filter(|&i| {
+        eligible(&candidates[i]) && placements.insert(placement_of(&candidates[i].brick))
+    }));
+    if rivals.is_empty() {
+        return None;
+    }
+    let plan_view = verifier.plan_patch(context.plan, observed.origin);
+    let sees_past = |p| saw_past(after_frame, observing, p);
+    let view = |frame| {
+        PlateView::of(
+            frame,
+            observing,
+            observed.origin,
+            PATCH_STUDS,
+            DUEL_PIXELS_PER_STUD,
+        )
+    };
+    let scene = Scene {
+        before: &view(before_frame),
+        after: &view(after_frame),
+        plan: &plan_view,
+        sees_past: &sees_past,
+        eye: observing.pose.translation,
+    };
+    let entrants: Vec<usize> = std::iter::once(chosen).chain(rivals).collect();
+    let views: Vec<PlateView> = entrants
+        .iter()
+        .map(|&i| verifier.patch(context.plan, &candidates[i].brick, observed.origin))
+        .collect();
+    let entrant = |k: usize| (&views[k], &candidates[entrants[k]].brick);
+    let mut net = vec![0i64; entrants.len()];
+    let mut against_chosen = vec![None; entrants.len()];
+    for a in 0..entrants.len() {
+        for b in a + 1..entrants.len() {
+            let votes = Votes::between(&scene, entrant(a), entrant(b));
+            let lead = votes.first as i64 - votes.second as i64;
+            net[a] += lead;
+            net[b] -= lead;
+            if a == 0 {
+                against_chosen[b] = Some(votes);
+            }
+        }
+    }
+    let winner = (1..entrants.len()).max_by_key(|&k| net[k])?;
+    if net[winner] <= net[0] || !against_chosen[winner].is_some_and(|v| v.second_wins()) {
+        return None;
+    }
+    let champion = entrants[winner];
+    let brick = Brick {
+        colour: candidates[chosen].brick.colour,
+        ..candidates[champion].brick.clone()
+    };
+    Some(scored(
+        verifier, candidates, brick, champion, context, observed,
+    ))
+}
+
+/// The bricks of other shapes in `chosen`'s colour, at its layer, whose footprint covers its
+/// own and at most twice its area, that can be placed: where a brick is pressed onto one of its
+/// colour, the camera reads part of its top with the old one's depth offset and the rise misses
+/// those cells (a dark grey 2x2 on dark grey rose on one of its cells), so a brick covering the
+/// one taken may not explain the rise as well as it, and yet be the one the depth shows.
+fn covering(chosen: &Brick, context: &StepContext) -> Vec<Brick> {
+    let (w, d) = (chosen.extent_x(), chosen.extent_y());
+    let mut found = Vec::new();
+    for (kind, ori) in every_shape() {
+        let probe = Brick::new(kind, chosen.colour, 0, 0, chosen.z, ori);
+        let (pw, pd) = (probe.extent_x(), probe.extent_y());
+        if pw < w || pd < d || (pw, pd) == (w, d) || pw * pd > 2 * w * d {
+            continue;
+        }
+        for y in (chosen.y + d).saturating_sub(pd)..=chosen.y {
+            for x in (chosen.x + w).saturating_sub(pw)..=chosen.x {
+                let brick = Brick {
+                    x,
+                    y,
+                    ..probe.clone()
+                };
+                if context.info.plate.contains(&brick)
+                    && placement_problem(&brick, context).is_none()
+                {
+                    found.push(brick);
+                }
+            }
+        }
+    }
+    found
+}
+
+/// The index among `candidates` of `brick` — kept in play if it was skipped only for explaining
+/// the rise less well or ranking after the verified ones — or of it added (like `like`, with its
+/// fit and not verified).
+fn admitted(
+    candidates: &mut Vec<CandidateRecord>,
+    brick: Brick,
+    like: usize,
+    rise: &Rise,
+) -> usize {
+    if let Some(i) = candidates.iter().position(|c| c.brick == brick) {
+        if candidates[i]
+            .skipped
+            .is_some_and(|why| why == RANKED_AFTER || why == EXPLAINS_LESS)
+        {
+            candidates[i].skipped = None;
+        }
+        return i;
+    }
+    candidates.push(CandidateRecord {
+        fit: Some(rise.fit(&brick)),
+        brick,
+        skipped: None,
+        score: None,
+        ..candidates[like].clone()
+    });
+    candidates.len() - 1
+}
+
+/// Verifies, in the colour of the candidate `chosen`, the never verified `covering` ones and up
+/// to [`VERIFY_BATCH`] placements that explain the rise better than it (verification stops at
+/// the first one above δ_s unless a later one explains the rise by more than [`FIT_MARGIN`]
+/// better): a rival of a chosen one the verifier accepted is heard in its duels only if the
+/// verifier finds it plausible too (a 1x4 accepted at 0.996 where a 2x4 went that explained the
+/// rise better, never verified).
+fn heard(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    covering: &[usize],
+    context: &StepContext,
+    observed: &PlateView,
+) {
+    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
+    let taken = candidates[chosen].clone();
+    let mut better: Vec<usize> = (0..candidates.len())
+        .filter(|&i| {
+            let c = &candidates[i];
+            (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && fit(c) > fit(&taken)
+        })
+        .collect();
+    better.sort_by(|&a, &b| fit(&candidates[b]).total_cmp(&fit(&candidates[a])));
+    let mut placements = HashSet::from([placement_of(&taken.brick)]);
+    better.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
+    better.truncate(VERIFY_BATCH);
+    let unverified = covering.iter().filter(|&&i| candidates[i].score.is_none());
+    for i in better
+        .into_iter()
+        .chain(unverified.copied().collect::<Vec<_>>())
+    {
+        let brick = Brick {
+            colour: taken.brick.colour,
+            ..candidates[i].brick.clone()
+        };
+        scored(verifier, candidates, brick, i, context, observed);
+    }
+}
+
+/// A brick's placement, its colour aside: shape and position.
+fn placement_of(brick: &Brick) -> ((usize, u8), u32, u32, u32) {
+    (shape_of(brick), brick.x, brick.y, brick.z)
+}
