@@ -232,7 +232,8 @@ impl Votes {
 
 /// See [`Votes::second_wins`].
 const WIN_RATIO: f32 = 1.5;
-/// See [`Votes::second_wins`]: a quarter of a stud cell's pixels at four to a stud.
+/// See [`Votes::second_wins`]: a sixteenth of a stud cell at the eight pixels a stud a duel
+/// votes on ([`crate::rivals`]), a quarter at four.
 const MIN_LEAD: usize = 4;
 
 #[cfg(test)]
@@ -318,6 +319,31 @@ mod tests {
         let reversed = Votes::between(&scene, (&small, &one_by_two), (&big, &two_by_two));
         assert_eq!(reversed, cast(6, 0));
         assert!(!reversed.second_wins());
+    }
+
+    #[test]
+    fn a_top_read_high_spills_toward_the_camera_not_away_from_it() {
+        // The 2x2 was placed and read 0.3 layers high by the camera in front of it (toward +y);
+        // its rival is the 1x2 on its front row. The back row, away from the camera, votes on
+        // all but its far edge and the pixel row beside the front row (the edge margin): the
+        // top's spill went the other way.
+        let placed = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
+        let front = brick(BrickKind::B1x2, 12, 13, Orientation::AlongX);
+        let plan = view(|_, _| Some(0.0));
+        let after = view(|x, y| Some(if on(&placed, x, y) { 1.4 } else { 0.0 }));
+        let scene = Scene {
+            before: &plan,
+            after: &after,
+            plan: &plan,
+            sees_past: &saw_past_nothing,
+            eye: DVec3::new(0.104, 0.45, 0.51),
+        };
+        let votes = Votes::between(
+            &scene,
+            (&render(&placed), &placed),
+            (&render(&front), &front),
+        );
+        assert_eq!(votes, cast(12, 0));
     }
 
     #[test]
