@@ -285,14 +285,33 @@ mod tests {
 
     /// A camera straight over the test window's middle, half a metre up.
     const OVERHEAD: DVec3 = DVec3::new(0.104, 0.104, 0.5);
+    /// A camera in front of the test window (toward +y), its rays there 35 degrees from the
+    /// vertical.
+    const IN_FRONT: DVec3 = DVec3::new(0.104, 0.45, 0.51);
+
+    /// The duel's scene of `after` against `before` and the twin's `plan`, the camera at `eye`
+    /// having seen past nothing.
+    fn scene_of<'a>(
+        before: &'a PlateView,
+        after: &'a PlateView,
+        plan: &'a PlateView,
+        eye: DVec3,
+    ) -> Scene<'a> {
+        Scene {
+            before,
+            after,
+            plan,
+            sees_past: &saw_past_nothing,
+            eye,
+        }
+    }
 
     #[test]
     fn the_observation_sides_with_the_rival_it_is_nearer_to_where_they_differ() {
         let one_by_two = brick(BrickKind::B1x2, 12, 12, Orientation::AlongX);
         let two_by_two = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
         let plan = view(|_, _| Some(0.0));
-        // The 1x2 was placed and read 0.3 layers high by a camera in front of it (toward +y,
-        // its rays 35 degrees from the vertical): its top spills over the first pixel row of
+        // The 1x2 was placed and read 0.3 layers high by the camera in front of it: its top spills over the first pixel row of
         // the cells in front of it.
         let after = view(|x, y| {
             let spill = on(&two_by_two, x, y) && y == 3 * PPS;
@@ -302,13 +321,7 @@ mod tests {
                 0.0
             })
         });
-        let scene = Scene {
-            before: &plan,
-            after: &after,
-            plan: &plan,
-            sees_past: &saw_past_nothing,
-            eye: DVec3::new(0.104, 0.45, 0.51),
-        };
+        let scene = scene_of(&plan, &after, &plan, IN_FRONT);
         let (small, big) = (render(&one_by_two), render(&two_by_two));
         // Six pixels vote: the second row's third pixel row (the first is where the top read
         // high appears moved to, the second the margin beside it, the last the 2x2's edge), its
@@ -323,21 +336,14 @@ mod tests {
 
     #[test]
     fn a_top_read_high_spills_toward_the_camera_not_away_from_it() {
-        // The 2x2 was placed and read 0.3 layers high by the camera in front of it (toward +y);
-        // its rival is the 1x2 on its front row. The back row, away from the camera, votes on
+        // The 2x2 was placed and read 0.3 layers high by the camera in front of it; its rival is the 1x2 on its front row. The back row, away from the camera, votes on
         // all but its far edge and the pixel row beside the front row (the edge margin): the
         // top's spill went the other way.
         let placed = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
         let front = brick(BrickKind::B1x2, 12, 13, Orientation::AlongX);
         let plan = view(|_, _| Some(0.0));
         let after = view(|x, y| Some(if on(&placed, x, y) { 1.4 } else { 0.0 }));
-        let scene = Scene {
-            before: &plan,
-            after: &after,
-            plan: &plan,
-            sees_past: &saw_past_nothing,
-            eye: DVec3::new(0.104, 0.45, 0.51),
-        };
+        let scene = scene_of(&plan, &after, &plan, IN_FRONT);
         let votes = Votes::between(
             &scene,
             (&render(&placed), &placed),
@@ -363,13 +369,7 @@ mod tests {
                 _ => 0.0,
             })
         });
-        let scene = Scene {
-            before: &before,
-            after: &after,
-            plan: &plan,
-            sees_past: &saw_past_nothing,
-            eye: OVERHEAD,
-        };
+        let scene = scene_of(&before, &after, &plan, OVERHEAD);
         let votes = Votes::between(
             &scene,
             (&render(&placed), &placed),
@@ -398,13 +398,8 @@ mod tests {
             }
         }
         let big = render(&deeper);
-        let mut scene = Scene {
-            before: &plan,
-            after: &after,
-            plan: &plan,
-            sees_past: &|_| true,
-            eye: OVERHEAD,
-        };
+        let mut scene = scene_of(&plan, &after, &plan, OVERHEAD);
+        scene.sees_past = &|_| true;
         let votes = Votes::between(&scene, (&big, &deeper), (&small, &placed));
         assert_eq!(votes, cast(0, 12));
         assert!(votes.second_wins());
