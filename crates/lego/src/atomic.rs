@@ -1,10 +1,11 @@
-//! Atomic file writes: a temporary file in the destination's folder, then a rename, so a reader
-//! never sees a half-written file.
+//! Atomic file writes: a temporary file in the destination's folder (made if missing), then a
+//! rename, so a reader never sees a half-written file.
 
 use std::io::{self, Write};
 use std::path::Path;
 
-/// Writes `bytes` to `path` atomically, replacing any existing file.
+/// Writes `bytes` to `path` atomically, replacing any existing file and making its folder if
+/// it is missing (`salfd learn --demo -o out/plan.json` on a fresh clone).
 pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = path
         .parent()
@@ -18,6 +19,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
         name.to_string_lossy(),
         std::process::id()
     ));
+    std::fs::create_dir_all(dir)?;
     let result = (|| {
         let mut file = std::fs::File::create(&tmp)?;
         file.write_all(bytes)?;
@@ -28,4 +30,20 @@ pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_missing_folder_is_made_and_no_temporary_file_is_left() {
+        let root = std::env::temp_dir().join(format!("lego-atomic-{}", std::process::id()));
+        let path = root.join("out").join("plan.json");
+        write(&path, b"{}").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"{}");
+        let names: Vec<_> = std::fs::read_dir(root.join("out")).unwrap().collect();
+        assert_eq!(names.len(), 1);
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }
