@@ -45,8 +45,27 @@ pub(crate) fn won(
     chosen: usize,
     (context, rise): (&StepContext, &Rise),
     observed: &PlateView,
-    frames: ((&RgbdFrame, &RgbdFrame), &Camera),
+    ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
 ) -> Option<Scored> {
+    let plan_view = verifier.plan_patch(context.plan, observed.origin);
+    let sees_past = |p| saw_past(after_frame, observing, p);
+    let view = |frame| {
+        PlateView::of(
+            frame,
+            observing,
+            observed.origin,
+            PATCH_STUDS,
+            DUEL_PIXELS_PER_STUD,
+        )
+    };
+    // The plan so far and the observation stay as they are from one round to the next.
+    let scene = Scene {
+        before: &view(before_frame),
+        after: &view(after_frame),
+        plan: &plan_view,
+        sees_past: &sees_past,
+        eye: observing.pose.translation,
+    };
     let mut taken = None;
     for _ in 0..DUEL_ROUNDS {
         let challenged = taken.map_or(chosen, |(i, _)| i);
@@ -56,7 +75,7 @@ pub(crate) fn won(
             challenged,
             (context, rise),
             observed,
-            frames,
+            &scene,
         ) {
             Some(winner) => taken = Some(winner),
             None => break,
@@ -80,7 +99,7 @@ fn duelled(
     chosen: usize,
     (context, rise): (&StepContext, &Rise),
     observed: &PlateView,
-    ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
+    scene: &Scene,
 ) -> Option<Scored> {
     let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
     let accepted = |c: &CandidateRecord| c.score.is_some_and(|s| s > context.options.delta_s);
@@ -95,9 +114,7 @@ fn duelled(
     let plausible = |c: &CandidateRecord| {
         !accepted(&candidates[chosen]) || c.score.is_some_and(|s| s > RIVAL_SCORE)
     };
-    let eligible = |c: &CandidateRecord| {
-        (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && plausible(c)
-    };
+    let eligible = |c: &CandidateRecord| in_play(c) && plausible(c);
     let best = candidates
         .iter()
         .filter(|c| eligible(c))
@@ -126,24 +143,6 @@ fn duelled(
     if rivals.is_empty() {
         return None;
     }
-    let plan_view = verifier.plan_patch(context.plan, observed.origin);
-    let sees_past = |p| saw_past(after_frame, observing, p);
-    let view = |frame| {
-        PlateView::of(
-            frame,
-            observing,
-            observed.origin,
-            PATCH_STUDS,
-            DUEL_PIXELS_PER_STUD,
-        )
-    };
-    let scene = Scene {
-        before: &view(before_frame),
-        after: &view(after_frame),
-        plan: &plan_view,
-        sees_past: &sees_past,
-        eye: observing.pose.translation,
-    };
     let entrants: Vec<usize> = std::iter::once(chosen).chain(rivals).collect();
     let views: Vec<PlateView> = entrants
         .iter()
@@ -154,7 +153,7 @@ fn duelled(
     let mut against_chosen = vec![None; entrants.len()];
     for a in 0..entrants.len() {
         for b in a + 1..entrants.len() {
-            let votes = Votes::between(&scene, entrant(a), entrant(b));
+            let votes = Votes::between(scene, entrant(a), entrant(b));
             let lead = votes.first as i64 - votes.second as i64;
             net[a] += lead;
             net[b] -= lead;
@@ -256,24 +255,31 @@ fn heard(
     let mut better: Vec<usize> = (0..candidates.len())
         .filter(|&i| {
             let c = &candidates[i];
-            (c.skipped.is_none() || c.skipped == Some(RANKED_AFTER)) && fit(c) > fit(&taken)
+            in_play(c) && fit(c) > fit(&taken)
         })
         .collect();
     better.sort_by(|&a, &b| fit(&candidates[b]).total_cmp(&fit(&candidates[a])));
     let mut placements = HashSet::from([placement_of(&taken.brick)]);
     better.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
     better.truncate(VERIFY_BATCH);
-    let unverified = covering.iter().filter(|&&i| candidates[i].score.is_none());
-    for i in better
-        .into_iter()
-        .chain(unverified.copied().collect::<Vec<_>>())
-    {
+    let unverified: Vec<usize> = covering
+        .iter()
+        .copied()
+        .filter(|&i| candidates[i].score.is_none())
+        .collect();
+    for i in better.into_iter().chain(unverified) {
         let brick = Brick {
             colour: taken.brick.colour,
             ..candidates[i].brick.clone()
         };
         scored(verifier, candidates, brick, i, context, observed);
     }
+}
+
+/// Whether a candidate can still be taken: not skipped, or skipped only for ranking after the
+/// verified ones.
+fn in_play(candidate: &CandidateRecord) -> bool {
+    candidate.skipped.is_none() || candidate.skipped == Some(RANKED_AFTER)
 }
 
 /// A brick's placement, its colour aside: shape and position.
