@@ -18,7 +18,7 @@ use vision::weights::{Network, WeightsSource};
 use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
 use crate::error::LearnError;
-use crate::explain::{Rise, saw_past};
+use crate::explain::{Rise, rose, saw_past};
 use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
 use crate::rivals;
@@ -229,7 +229,13 @@ impl StepExtractor for NetworkSteps {
         let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
         let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
         let mut candidates = considered(&heads, ranked, context);
-        let rise = Rise::between(&patch_before, &patch_after, |p| {
+        // The twin's view of the plan so far: what each cell's top is, without the sensor's
+        // offsets (a rise is measured against it too, and the duels predict from it).
+        let plan_view = self
+            .verifier
+            .as_mut()
+            .map(|verifier| verifier.plan_patch(context.plan, origin));
+        let rise = Rise::between(&patch_before, &patch_after, plan_view.as_ref(), |p| {
             saw_past(&after.rgbd, &self.observing, p)
         });
         if context.change.is_none() && rise.is_empty() {
@@ -261,10 +267,11 @@ impl StepExtractor for NetworkSteps {
             // footprint rose are verified (noise is turned down without rendering).
             for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
                 let height = |view: &PlateView| view.footprint_height(&candidate.brick);
-                let rose = height(&patch_after)
+                let planned = plan_view.as_ref().and_then(height);
+                let risen = height(&patch_after)
                     .zip(height(&patch_before))
-                    .is_some_and(|(after, before)| after - before >= MIN_RISE);
-                if !rose {
+                    .is_some_and(|(after, before)| rose(before, after, planned, MIN_RISE));
+                if !risen {
                     candidate.skipped = Some("its footprint did not rise");
                 }
             }
@@ -288,12 +295,13 @@ impl StepExtractor for NetworkSteps {
         // The verifier tells shapes that cover one another apart poorly (a 2x2 where a 1x2 went
         // scored 0.97): the depth where they differ decides.
         if !rise.is_empty()
+            && let Some(plan_view) = &plan_view
             && let Some(won) = rivals::won(
                 verifier,
                 &mut candidates,
                 chosen,
                 (context, &rise),
-                &patch_after,
+                (&patch_after, plan_view),
                 ((&before.rgbd, &after.rgbd), &self.observing),
             )
         {

@@ -19,8 +19,26 @@ use twin::{Camera, RgbdFrame};
 use vision::patch::PlateView;
 
 /// A cell rose when its height (the median of the tops of the pixels the camera saw in it,
-/// [`PlateView::seen_cells`]) grew by more than this many layers.
+/// [`PlateView::seen_cells`]) grew by more than this many layers ...
 const ROSE: f32 = 0.3;
+/// ... or grew by more than [`STIRRED`] to more than this many layers over the twin's render of
+/// the plan so far ([`rose`]). The sensor reads each brick with its own offset of up to 0.42
+/// layers (4 mm): a brick pressed onto one that reads 0.4 high and reading 0.4 low itself rises
+/// 0.2 between the keyframes (the bridge's dark grey 2x4 on dark grey, 1.6 to 1.9; the chair's
+/// white 1x2 on white at layer 7), but its top reads at least 0.58 over the plan's top under
+/// it, where a brick already there reads at most 0.42 over its own.
+const OVER_PLAN: f32 = 0.5;
+/// See [`OVER_PLAN`]: more than the depth noise moves a cell's median between still keyframes.
+const STIRRED: f32 = 0.1;
+
+/// Whether a height (layers) that went from `before` to `after`, where the twin's render of the
+/// plan so far reads `plan` (`None`: not rendered, or not seen there), is a brick's top
+/// arriving: up by more than `by`, or up by more than [`STIRRED`] to more than [`OVER_PLAN`]
+/// over the plan.
+pub(crate) fn rose(before: f32, after: f32, plan: Option<f32>, by: f32) -> bool {
+    let up = after - before;
+    up > by || (up > STIRRED && plan.is_some_and(|plan| after - plan > OVER_PLAN))
+}
 /// A footprint cell shows the brick's top when its height is no more than this many layers
 /// above it: a top's cells read its studs (the twin's own render reads 0.17 layers over the
 /// top) and the sensor reads each brick with its own offset of up to 0.4 layers, on what the
@@ -93,21 +111,28 @@ pub struct Rise {
 }
 
 impl Rise {
-    /// The rise from `before` to `after` (views of the same window); `sees_past(p)` says
-    /// whether the camera, in the frame of `after`, saw past the plate-frame point `p` (metres):
-    /// the depth it measured along the ray through `p` is well beyond it.
+    /// The rise from `before` to `after` (views of the same window), where `plan` is the
+    /// twin's view of the plan so far there ([`rose`]; `None` without a twin); `sees_past(p)`
+    /// says whether the camera, in the frame of `after`, saw past the plate-frame point `p`
+    /// (metres): the depth it measured along the ray through `p` is well beyond it.
     pub fn between(
         before: &PlateView,
         after: &PlateView,
+        plan: Option<&PlateView>,
         sees_past: impl Fn(DVec3) -> bool,
     ) -> Rise {
         let mut colour = [0.0; 3];
+        let planned = plan.map_or_else(
+            || vec![None; before.studs * before.studs],
+            |plan| plan.seen_cells(),
+        );
         let cells: Vec<Cell> = before
             .seen_cells()
             .iter()
             .zip(after.seen_cells())
-            .map(|(b, a)| match (b, a) {
-                (Some(b), Some(a)) if a[3] - b[3] > ROSE => {
+            .zip(planned)
+            .map(|((b, a), p)| match (b, a) {
+                (Some(b), Some(a)) if rose(b[3], a[3], p.map(|p| p[3]), ROSE) => {
                     colour.iter_mut().zip(a).for_each(|(sum, v)| *sum += v);
                     Cell::Rose(a[3])
                 }
@@ -304,7 +329,7 @@ mod tests {
         // Before: the 1x8 at layer 1; after: a second one on it (a noisy top, 2.3 layers).
         let before = view([4, 8], 16, |x, y| if inside(x, y) { 1.1 } else { 0.0 });
         let after = view([4, 8], 16, |x, y| if inside(x, y) { 2.3 } else { 0.0 });
-        let rise = Rise::between(&before, &after, saw_past_nothing);
+        let rise = Rise::between(&before, &after, None, saw_past_nothing);
         let truth = Brick {
             z: 2,
             ..below.clone()
@@ -330,7 +355,28 @@ mod tests {
             assert_eq!(brick.z, 2, "{brick:?}");
             assert!((fit - 1.0 / 15.0).abs() < 1e-6, "{brick:?} {fit}");
         }
-        assert!(Rise::between(&before, &before, saw_past_nothing).is_empty());
+        assert!(Rise::between(&before, &before, None, saw_past_nothing).is_empty());
+    }
+
+    #[test]
+    fn a_brick_pressed_onto_one_that_reads_high_rises_over_the_plan() {
+        let below = Brick::new(BrickKind::B2x4, Colour::Red, 10, 12, 1, Orientation::AlongX);
+        let inside = |x: u32, y: u32| (10..14).contains(&x) && (12..14).contains(&y);
+        let heights = |top: f32| move |x, y| if inside(x, y) { top } else { 0.0 };
+        // The 2x4 at layer 1 reads 0.5 high (its own offset and the calibration's), the one
+        // pressed onto it 0.25 low: 1.6 to 1.85, where the twin's render of the plan reads 1.1.
+        let (before, after) = (
+            view([4, 8], 16, heights(1.6)),
+            view([4, 8], 16, heights(1.85)),
+        );
+        let plan = view([4, 8], 16, heights(1.1));
+        let placed = Brick { z: 2, ..below };
+        assert!(Rise::between(&before, &after, None, saw_past_nothing).is_empty());
+        let rise = Rise::between(&before, &after, Some(&plan), saw_past_nothing);
+        assert_eq!(rise.fit(&placed), 1.0);
+        // A brick that reads high but did not move (the noise between keyframes) did not rise.
+        let still = view([4, 8], 16, heights(1.65));
+        assert!(Rise::between(&before, &still, Some(&plan), saw_past_nothing).is_empty());
     }
 
     #[test]
@@ -343,7 +389,7 @@ mod tests {
         let hidden = (19 - 8) * 16 + (10 - 4);
         after.top[hidden] = None;
         after.height[hidden] = 4.0;
-        let rise = Rise::between(&before, &after, saw_past_nothing);
+        let rise = Rise::between(&before, &after, None, saw_past_nothing);
         let placed = Brick::new(BrickKind::B1x8, Colour::Red, 10, 12, 1, Orientation::AlongY);
         let shorter = Brick::new(BrickKind::B1x6, Colour::Red, 10, 12, 1, Orientation::AlongY);
         assert_eq!(rise.fit(&placed), 1.0);
@@ -363,7 +409,7 @@ mod tests {
             before.top[behind] = None;
             after.top[behind] = None;
         }
-        let rise = Rise::between(&before, &after, |p| p.y < 12.0 * STUD_PITCH);
+        let rise = Rise::between(&before, &after, None, |p| p.y < 12.0 * STUD_PITCH);
         let placed = Brick::new(BrickKind::B1x2, Colour::Red, 10, 12, 1, Orientation::AlongX);
         // A 2x2 over the placed 1x2 and the row behind: its top would show there.
         let wider = Brick::new(BrickKind::B2x2, Colour::Red, 10, 11, 1, Orientation::AlongX);

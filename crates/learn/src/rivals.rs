@@ -44,10 +44,9 @@ pub(crate) fn won(
     candidates: &mut Vec<CandidateRecord>,
     chosen: usize,
     (context, rise): (&StepContext, &Rise),
-    observed: &PlateView,
+    (observed, plan_view): (&PlateView, &PlateView),
     ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
 ) -> Option<Scored> {
-    let plan_view = verifier.plan_patch(context.plan, observed.origin);
     let sees_past = |p| saw_past(after_frame, observing, p);
     let view = |frame| {
         PlateView::of(
@@ -62,7 +61,7 @@ pub(crate) fn won(
     let scene = Scene {
         before: &view(before_frame),
         after: &view(after_frame),
-        plan: &plan_view,
+        plan: plan_view,
         sees_past: &sees_past,
         eye: observing.pose.translation,
     };
