@@ -26,6 +26,12 @@ const DIFFER: f32 = 0.5;
 const EDGE: f64 = 0.25;
 /// The new brick's offset is measured over at least this many pixels, else taken as none.
 const MIN_OFFSET_PIXELS: usize = 4;
+/// ... that read its top within this many layers of the renders': a brick's own offset (up to
+/// 0.42 layers), what the calibration's error leaves and the twin's studs, together. A pixel
+/// further off saw something else where the top should be: the back rows of a 1x2 on the
+/// human's hand, nine layers up, lost to the flying pixels on its edge, read the plate under
+/// the hand, and with them in the median a top read eight layers low looked like the 1x2.
+const MAX_OFFSET: f32 = 1.0;
 
 /// Which of two renders the observed change is nearer to, pixel by pixel, where they differ.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,12 +113,13 @@ impl Votes {
     /// (each with its brick). Each render predicts what the camera reads: where it leaves the
     /// plan's top, what the camera read there before (the brick under it with its own depth
     /// offset); where it puts the new brick's top, that top shifted by the offset the camera
-    /// reads the new brick with (measured where both renders put it). Over the pixels where
+    /// reads the new brick with (measured where both renders put it and the camera read it
+    /// within [`MAX_OFFSET`]). Over the pixels where
     /// the renders' tops differ by more than [`DIFFER`], not within [`EDGE`] of the
     /// footprint both bricks cover swept by where that offset moves it (toward the camera or
     /// away) nor of either footprint's edge:
-    /// - where both show a top and the camera saw one, the render whose prediction it is
-    ///   nearer to;
+    /// - where both show a top and the camera saw one within [`DIFFER`] of either prediction,
+    ///   the render whose prediction it is nearer to;
     /// - where one shows the new brick's top and the other none (its brick hides the pixel):
     ///   the other when the camera saw past that top, the one when it read it (within
     ///   [`DIFFER`] of the prediction). A pixel the camera read no depth for says nothing (dark
@@ -151,7 +158,10 @@ impl Votes {
             .filter(|&i| !on_edge(&shared, centre(i), EDGE))
             .filter_map(|i| {
                 let (seen, a, b) = (after.top[i]?, top(first.0, i)?, top(second.0, i)?);
-                ((a - b).abs() <= DIFFER && differs_from_plan(i, a)).then_some(seen - a)
+                ((a - b).abs() <= DIFFER
+                    && differs_from_plan(i, a)
+                    && (seen - a).abs() <= MAX_OFFSET)
+                    .then_some(seen - a)
             })
             .collect();
         let offset = if offsets.len() < MIN_OFFSET_PIXELS {
@@ -200,7 +210,15 @@ impl Votes {
             let for_first = match (a, b) {
                 (Some(a), Some(b)) if (a - b).abs() > DIFFER => {
                     let Some(seen) = seen else { continue };
-                    (seen - predicted(i, a)).abs() < (seen - predicted(i, b)).abs()
+                    let (to_a, to_b) = (
+                        (seen - predicted(i, a)).abs(),
+                        (seen - predicted(i, b)).abs(),
+                    );
+                    if to_a.min(to_b) > DIFFER {
+                        // Neither: the camera saw something else there.
+                        continue;
+                    }
+                    to_a < to_b
                 }
                 (Some(shown), None) | (None, Some(shown)) if differs_from_plan(i, shown) => {
                     if (scene.sees_past)(point(i, shown)) {
@@ -378,6 +396,54 @@ mod tests {
         // Its second stud's two middle pixel rows vote, two pixels each (the first row is the
         // margin beside the footprint both cover, the last the longer one's edge).
         assert_eq!(votes, cast(4, 0));
+    }
+
+    #[test]
+    fn a_pixel_that_reads_neither_rival_votes_for_neither() {
+        // A 1x2 pressed onto another (its top 2.1, the one under 1.1); its rival, the 1x1 on
+        // its second stud. The back half of the 1x2's first stud lost its top to the flying
+        // pixels on its edge and read the plate under it (0.0): nearer the 1x1's 1.1 than the
+        // 1x2's 2.1, but neither; only the pixel row that read the top votes.
+        let under = brick(BrickKind::B1x2, 12, 12, Orientation::AlongX);
+        let placed = Brick {
+            z: 2,
+            ..under.clone()
+        };
+        let second_stud = Brick {
+            kind: BrickKind::B1x1,
+            x: 13,
+            ..placed.clone()
+        };
+        let tops = |on_top: &Brick| {
+            view(|x, y| {
+                Some(if on(on_top, x, y) {
+                    2.1
+                } else if on(&under, x, y) {
+                    1.1
+                } else {
+                    0.0
+                })
+            })
+        };
+        let plan = render(&under);
+        let back_half =
+            |x: usize, y: usize| on(&under, x, y) && !on(&second_stud, x, y) && y % PPS < 2;
+        let after = view(|x, y| {
+            Some(if back_half(x, y) {
+                0.0
+            } else if on(&placed, x, y) {
+                2.1
+            } else {
+                0.0
+            })
+        });
+        let scene = scene_of(&plan, &after, &plan, IN_FRONT);
+        let votes = Votes::between(
+            &scene,
+            (&tops(&second_stud), &second_stud),
+            (&tops(&placed), &placed),
+        );
+        assert_eq!(votes, cast(0, 2));
     }
 
     #[test]
