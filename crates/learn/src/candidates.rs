@@ -81,7 +81,8 @@ const POSITIONS: usize = 6;
 /// least this many layers (median) between the keyframes: a brick's top is a layer or
 /// more above what it covers, while depth noise moves a few scattered stud cells. Less than a
 /// layer because a dark brick's top loses depth pixels (a dark 2x4 pressed onto two others rose
-/// 0.5 layers in the twin's recording).
+/// 0.5 layers in the twin's recording); or by more than a little to over half a layer above
+/// the twin's render of the plan so far ([`rose`]).
 const MIN_RISE: f32 = 0.4;
 /// ... and only when the twin's render of it scores above this (that dark 2x4 scored 0.75; at
 /// 0.5 and 0.3 layers one of three pyramid demonstrations came out with a wrong step).

@@ -321,3 +321,29 @@ fn salfd_takes_the_dark_grey_2x2_on_dark_grey_not_half_of_it() {
 fn salfd_takes_the_red_2x6_on_red_in_a_second_round_of_duels() {
     assert_salfd_learns(&example("stack_2x6_red"), 5_794_486_681_459_184_474);
 }
+
+/// The evaluation's trial 16 of the bridge (seed 0): the second dark grey 2x4 pressed onto the
+/// first read 1.6 to 1.9 layers (the one under it 0.5 high, itself 0.2 low): no cell rose by
+/// the 0.3 a rise takes, the step was taken for depth noise and every later one went one out.
+/// Its top read 0.8 over the twin's render of the plan so far.
+#[test]
+fn salfd_learns_a_2x4_pressed_onto_one_that_reads_high() {
+    assert_salfd_learns(&example("bridge"), 17_292_605_873_313_133_486);
+}
+
+/// The evaluation's trial 8 of the human (seed 0): the 1x2 on his hand nine layers up lost
+/// the back rows of its first stud to the flying pixels on its edge, which read the plate under
+/// the hand; with them the duel took the brick's top as read eight layers low, and a 1x1 on its
+/// second stud won.
+#[test]
+fn salfd_takes_the_1x2_on_the_humans_hand_whose_back_rows_the_camera_lost() {
+    assert_salfd_learns(&example("human"), 9_530_166_039_232_060_235);
+}
+
+/// The evaluation's trial 10 of the human (seed 0): his black 2x2 head lost most of its depth
+/// returns (black), and what the camera read of it rose too little between the keyframes for
+/// the rise; over the twin's render of the plan so far it rose.
+#[test]
+fn salfd_learns_the_humans_black_head() {
+    assert_salfd_learns(&example("human"), 14_684_937_416_268_937_474);
+}
