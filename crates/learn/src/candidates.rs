@@ -268,7 +268,11 @@ impl StepExtractor for NetworkSteps {
             // footprint rose are verified (noise is turned down without rendering).
             for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
                 let height = |view: &PlateView| view.footprint_height(&candidate.brick);
-                let planned = plan_view.as_ref().and_then(height);
+                // Over the plan only a footprint of more than one cell ([`Rise::between`]).
+                let planned = plan_view
+                    .as_ref()
+                    .filter(|_| candidate.brick.cells().nth(1).is_some())
+                    .and_then(height);
                 let risen = height(&patch_after)
                     .zip(height(&patch_before))
                     .is_some_and(|(after, before)| rose(before, after, planned, MIN_RISE));

@@ -30,14 +30,27 @@ const ROSE: f32 = 0.3;
 const OVER_PLAN: f32 = 0.5;
 /// See [`OVER_PLAN`]: more than the depth noise moves a cell's median between still keyframes.
 const STIRRED: f32 = 0.1;
+/// See [`OVER_PLAN`]: only over a brick's top (the twin reads at least this many layers; on the
+/// plate a new brick rises by more than [`ROSE`] anyway: the plate has no offset of its own
+/// beside the calibration's, and beside the pyramid's walls plate cells the twin reads at 0.0
+/// went from 0.2 to 0.5 between two keyframes of the same state) ...
+const ON_A_BRICK: f32 = 0.5;
+/// ... that the camera read before the step within this many layers of the twin (a brick's
+/// offset and what the calibration's error leaves: the chair's white 1x2 under the one pressed
+/// onto it read 0.6 high); a cell reading further off showed something else, such as the
+/// wall of the human's arm over a cell the twin reads at layer 3, read 7.4 then 7.5.
+const AGREES: f32 = 0.8;
 
 /// Whether a height (layers) that went from `before` to `after`, where the twin's render of the
 /// plan so far reads `plan` (`None`: not rendered, or not seen there), is a brick's top
-/// arriving: up by more than `by`, or up by more than [`STIRRED`] to more than [`OVER_PLAN`]
-/// over the plan.
+/// arriving: up by more than `by`; or, over a brick's top the camera read as the twin does
+/// ([`ON_A_BRICK`], [`AGREES`]), up by more than [`STIRRED`] to more than [`OVER_PLAN`] over
+/// it.
 pub(crate) fn rose(before: f32, after: f32, plan: Option<f32>, by: f32) -> bool {
     let up = after - before;
-    up > by || (up > STIRRED && plan.is_some_and(|plan| after - plan > OVER_PLAN))
+    let over_a_top = |plan: f32| plan >= ON_A_BRICK && (before - plan).abs() <= AGREES;
+    up > by
+        || (up > STIRRED && plan.is_some_and(|plan| over_a_top(plan) && after - plan > OVER_PLAN))
 }
 /// A footprint cell shows the brick's top when its height is no more than this many layers
 /// above it: a top's cells read its studs (the twin's own render reads 0.17 layers over the
@@ -121,22 +134,48 @@ impl Rise {
         plan: Option<&PlateView>,
         sees_past: impl Fn(DVec3) -> bool,
     ) -> Rise {
-        let mut colour = [0.0; 3];
         let planned = plan.map_or_else(
             || vec![None; before.studs * before.studs],
             |plan| plan.seen_cells(),
         );
-        let cells: Vec<Cell> = before
-            .seen_cells()
+        let (seen_before, seen_after) = (before.seen_cells(), after.seen_cells());
+        // Per cell: whether it rose by the depth alone, or only over the plan.
+        let risen: Vec<Option<bool>> = seen_before
             .iter()
-            .zip(after.seen_cells())
-            .zip(planned)
-            .map(|((b, a), p)| match (b, a) {
-                (Some(b), Some(a)) if rose(b[3], a[3], p.map(|p| p[3]), ROSE) => {
+            .zip(&seen_after)
+            .zip(&planned)
+            .map(|((b, a), p)| {
+                let (b, a) = ((*b)?, (*a)?);
+                if a[3] - b[3] > ROSE {
+                    Some(true)
+                } else {
+                    rose(b[3], a[3], p.map(|p| p[3]), ROSE).then_some(false)
+                }
+            })
+            .collect();
+        // A cell that rose only over the plan counts beside another risen cell: a brick's top
+        // rises on all its cells alike, while cells beside a brick placed next to them, their
+        // medians moved by its wall's flying pixels, rose alone (a 1x1 on the human's arm).
+        let studs = after.studs;
+        let beside_risen = |i: usize| {
+            let (x, y) = (i % studs, i / studs);
+            [(0, -1), (0, 1), (-1, 0), (1, 0)]
+                .iter()
+                .any(|&(dx, dy): &(i64, i64)| {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    (0..studs as i64).contains(&nx)
+                        && (0..studs as i64).contains(&ny)
+                        && risen[ny as usize * studs + nx as usize].is_some()
+                })
+        };
+        let mut colour = [0.0; 3];
+        let cells: Vec<Cell> = (0..risen.len())
+            .map(|i| match (seen_after[i], risen[i]) {
+                (Some(a), Some(by_depth)) if by_depth || beside_risen(i) => {
                     colour.iter_mut().zip(a).for_each(|(sum, v)| *sum += v);
                     Cell::Rose(a[3])
                 }
-                (Some(_), Some(_)) => Cell::Stayed,
+                _ if seen_before[i].is_some() && seen_after[i].is_some() => Cell::Stayed,
                 _ => Cell::Unseen,
             })
             .collect();
@@ -377,6 +416,11 @@ mod tests {
         // A brick that reads high but did not move (the noise between keyframes) did not rise.
         let still = view([4, 8], 16, heights(1.65));
         assert!(Rise::between(&before, &still, Some(&plan), saw_past_nothing).is_empty());
+        // Nor does a plate cell beside a wall moving 0.2 to 0.45 (the twin reads it 0.0), nor a
+        // cell showing the wall of an arm over a top the twin reads at layer 3 (7.4 to 7.5).
+        assert!(!rose(0.2, 0.45, Some(0.0), ROSE));
+        assert!(!rose(7.4, 7.55, Some(3.0), ROSE));
+        assert!(rose(1.6, 1.85, Some(1.1), ROSE));
     }
 
     #[test]
