@@ -154,8 +154,8 @@ impl Rise {
             })
             .collect();
         // A cell that rose only over the plan counts beside another risen cell: a brick's top
-        // rises on all its cells alike, while cells beside a brick placed next to them, their
-        // medians moved by its wall's flying pixels, rose alone (a 1x1 on the human's arm).
+        // rises on all its cells alike, while cells over old bricks reading high moved up by
+        // 0.1–0.25 between keyframes alone (phantom 1x1s on the pyramid and the human's arm).
         let studs = after.studs;
         let beside_risen = |i: usize| {
             let (x, y) = (i % studs, i / studs);
@@ -418,6 +418,15 @@ mod tests {
         assert!(Rise::between(&before, &still, Some(&plan), saw_past_nothing).is_empty());
         // Nor does a plate cell beside a wall moving 0.2 to 0.45 (the twin reads it 0.0), nor a
         // cell showing the wall of an arm over a top the twin reads at layer 3 (7.4 to 7.5).
+        // A lone cell rising so over the plan is no brick's top: its neighbours would too.
+        let lone = |x: u32, y: u32| (x, y) == (10, 12);
+        let only = |top: f32, base: f32| move |x, y| if lone(x, y) { top } else { base };
+        let (before, after) = (
+            view([4, 8], 16, only(1.6, 0.0)),
+            view([4, 8], 16, only(1.85, 0.0)),
+        );
+        let plan = view([4, 8], 16, only(1.1, 0.0));
+        assert!(Rise::between(&before, &after, Some(&plan), saw_past_nothing).is_empty());
         assert!(!rose(0.2, 0.45, Some(0.0), ROSE));
         assert!(!rose(7.4, 7.55, Some(3.0), ROSE));
         assert!(rose(1.6, 1.85, Some(1.1), ROSE));

@@ -347,3 +347,12 @@ fn salfd_takes_the_1x2_on_the_humans_hand_whose_back_rows_the_camera_lost() {
 fn salfd_learns_the_humans_black_head() {
     assert_salfd_learns(&example("human"), 14_684_937_416_268_937_474);
 }
+
+/// The evaluation's trial 19 of the pyramid (seed 0): between two keyframes, cells on old
+/// bricks that read 0.45 high moved up 0.1–0.25, alone, to over half a layer above the twin's
+/// render of the plan: no brick's top (a first version of the rise over the plan took a 1x1
+/// there and put every later step one out).
+#[test]
+fn salfd_takes_no_step_for_lone_cells_over_bricks_that_read_high() {
+    assert_salfd_learns(&example("pyramid"), 14_595_380_081_099_839_153);
+}
