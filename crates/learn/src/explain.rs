@@ -33,12 +33,12 @@ const STIRRED: f32 = 0.1;
 /// See [`OVER_PLAN`]: only over a brick's top (the twin reads at least this many layers; on the
 /// plate a new brick rises by more than [`ROSE`] anyway: the plate has no offset of its own
 /// beside the calibration's, and beside the pyramid's walls plate cells the twin reads at 0.0
-/// went from 0.2 to 0.5 between two keyframes of the same state) ...
+/// went from 0.2 to 0.5 between two keyframes) ...
 const ON_A_BRICK: f32 = 0.5;
 /// ... that the camera read before the step within this many layers of the twin (a brick's
 /// offset and what the calibration's error leaves: the chair's white 1x2 under the one pressed
-/// onto it read 0.6 high); a cell reading further off showed something else, such as the
-/// wall of the human's arm over a cell the twin reads at layer 3, read 7.4 then 7.5.
+/// onto it read 0.6 high); a cell reading further off showed something other than the plan's
+/// top there (a wall's points, or what lies past an edge), which says nothing of its offset.
 const AGREES: f32 = 0.8;
 
 /// Whether a height (layers) that went from `before` to `after`, where the twin's render of the
@@ -417,7 +417,7 @@ mod tests {
         let still = view([4, 8], 16, heights(1.65));
         assert!(Rise::between(&before, &still, Some(&plan), saw_past_nothing).is_empty());
         // Nor does a plate cell beside a wall moving 0.2 to 0.45 (the twin reads it 0.0), nor a
-        // cell showing the wall of an arm over a top the twin reads at layer 3 (7.4 to 7.5).
+        // cell that read something other than the plan's top (7.4 where the twin reads 3.0).
         // A lone cell rising so over the plan is no brick's top: its neighbours would too.
         let lone = |x: u32, y: u32| (x, y) == (10, 12);
         let only = |top: f32, base: f32| move |x, y| if lone(x, y) { top } else { base };
