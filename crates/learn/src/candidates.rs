@@ -225,19 +225,28 @@ impl StepExtractor for NetworkSteps {
                 )
             });
         };
-        let view =
-            |frame| PlateView::of(frame, &self.observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        // The twin's view of the plan so far: what each cell's top is, without the sensor's
+        // offsets (a rise is measured against it too, and the duels predict from it); and the
+        // keyframes registered against it there, which the plate-wide registration leaves up
+        // to a third of a stud off (a turn of the camera, its focal length).
+        let (plan_view, observing) = match self.verifier.as_mut() {
+            Some(verifier) => {
+                let (view, camera) = verifier.plan_patch_registered(
+                    context.plan,
+                    origin,
+                    &before.rgbd,
+                    &self.observing,
+                );
+                (Some(view), camera)
+            }
+            None => (None, self.observing),
+        };
+        let view = |frame| PlateView::of(frame, &observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
         let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
         let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
         let mut candidates = considered(&heads, ranked, context);
-        // The twin's view of the plan so far: what each cell's top is, without the sensor's
-        // offsets (a rise is measured against it too, and the duels predict from it).
-        let plan_view = self
-            .verifier
-            .as_mut()
-            .map(|verifier| verifier.plan_patch(context.plan, origin));
         let rise = Rise::between(&patch_before, &patch_after, plan_view.as_ref(), |p| {
-            saw_past(&after.rgbd, &self.observing, p)
+            saw_past(&after.rgbd, &observing, p)
         });
         if context.change.is_none() && rise.is_empty() {
             // Only the depth changed, and no cell the camera saw in both keyframes rose: depth
@@ -307,7 +316,7 @@ impl StepExtractor for NetworkSteps {
                 chosen,
                 (context, &rise),
                 (&patch_after, plan_view),
-                ((&before.rgbd, &after.rgbd), &self.observing),
+                ((&before.rgbd, &after.rgbd), &observing),
             )
         {
             (chosen, score) = won;
