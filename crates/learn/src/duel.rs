@@ -60,12 +60,6 @@ pub struct Scene<'a> {
     pub eye: DVec3,
 }
 
-/// Where two renders' tops differ by more than this many layers, the higher one's brick may
-/// stand over a cavity (an overhang, a bridge's corbel reaching over the plate): the camera
-/// sees the plate under it from the side, and where a dark top lost its returns that reading
-/// is all a pixel has. A brick pressed onto another leaves no cavity: its top is a layer up.
-const CAVITY: f32 = 1.5;
-
 /// A rectangle of a window: min x, max x, min y, max y (studs from its corner).
 type Rect = [f64; 4];
 
@@ -88,11 +82,6 @@ fn swept(rect: &Rect, (dx, dy): (f64, f64)) -> Rect {
         rect[2] + dy.min(0.0),
         rect[3] + dy.max(0.0),
     ]
-}
-
-/// `rect` moved by `(dx, dy)`.
-fn moved(rect: &Rect, (dx, dy): (f64, f64)) -> Rect {
-    [rect[0] + dx, rect[1] + dx, rect[2] + dy, rect[3] + dy]
 }
 
 /// How far the point `(x, y)` lies outside `rect` (Chebyshev distance; 0 inside).
@@ -190,16 +179,13 @@ impl Votes {
                 layers * BRICK_HEIGHT,
             )
         };
-        let moved_by = {
+        let spill = {
             let middle = ((shared[0] + shared[1]) / 2.0, (shared[2] + shared[3]) / 2.0);
             let layers = f64::from(first.1.z.max(second.1.z));
             let ray = scene.eye - plate_point(middle, layers);
             let along = f64::from(offset) * BRICK_HEIGHT / ray.z.max(BRICK_HEIGHT) / STUD_PITCH;
-            (ray.x * along, ray.y * along)
+            swept(&shared, (ray.x * along, ray.y * along))
         };
-        let spill = swept(&shared, moved_by);
-        // Each footprint where the camera shows it: its edges, moved or not, vote for neither.
-        let (ma, mb) = (moved(&fa, moved_by), moved(&fb, moved_by));
         let predicted = |i: usize, shown: f32| {
             if differs_from_plan(i, shown) {
                 shown + offset
@@ -215,9 +201,8 @@ impl Votes {
         for i in 0..n * n {
             let at = centre(i);
             if (any_shared && outside(&spill, at) < EDGE)
-                || [&fa, &fb, &ma, &mb]
-                    .iter()
-                    .any(|rect| on_edge(rect, at, EDGE))
+                || on_edge(&fa, at, EDGE)
+                || on_edge(&fb, at, EDGE)
             {
                 continue;
             }
@@ -231,17 +216,6 @@ impl Votes {
                     );
                     if to_a.min(to_b) > DIFFER {
                         // Neither: the camera saw something else there.
-                        continue;
-                    }
-                    let (higher, lower_won) = if a > b {
-                        (a, to_b < to_a)
-                    } else {
-                        (b, to_a < to_b)
-                    };
-                    if lower_won && (a - b).abs() > CAVITY && !(scene.sees_past)(point(i, higher)) {
-                        // The lower surface may be what lies under the higher top's brick,
-                        // seen along another ray: only a ray through the top that went on
-                        // says no top is there.
                         continue;
                     }
                     to_a < to_b
@@ -380,23 +354,20 @@ mod tests {
 
     #[test]
     fn a_top_read_high_spills_toward_the_camera_not_away_from_it() {
-        // The 2x2 was placed and read 0.3 layers high by the camera in front of it, which
-        // shows its top a quarter of a stud nearer (toward +y); its rival is the 1x2 on its
-        // front row. The back row, away from the camera, votes on its middle pixel row between
-        // its far edge (where it is and where the camera shows it) and the margin beside the
-        // front row: the top's spill went the other way.
+        // The 2x2 was placed and read 0.3 layers high by the camera in front of it; its rival is the 1x2 on its front row. The back row, away from the camera, votes on
+        // all but its far edge and the pixel row beside the front row (the edge margin): the
+        // top's spill went the other way.
         let placed = brick(BrickKind::B2x2, 12, 12, Orientation::AlongY);
         let front = brick(BrickKind::B1x2, 12, 13, Orientation::AlongX);
         let plan = view(|_, _| Some(0.0));
-        let shown = |x: usize, y: usize| (8..16).contains(&x) && (9..17).contains(&y);
-        let after = view(|x, y| Some(if shown(x, y) { 1.4 } else { 0.0 }));
+        let after = view(|x, y| Some(if on(&placed, x, y) { 1.4 } else { 0.0 }));
         let scene = scene_of(&plan, &after, &plan, IN_FRONT);
         let votes = Votes::between(
             &scene,
             (&render(&placed), &placed),
             (&render(&front), &front),
         );
-        assert_eq!(votes, cast(6, 0));
+        assert_eq!(votes, cast(12, 0));
     }
 
     #[test]
@@ -473,57 +444,6 @@ mod tests {
             (&tops(&placed), &placed),
         );
         assert_eq!(votes, cast(0, 2));
-    }
-
-    #[test]
-    fn the_edge_of_a_top_where_the_camera_shows_it_votes_for_neither() {
-        // A 1x2 placed along y and read 0.3 layers high by the camera in front of it: its top
-        // appears moved a quarter of a stud toward the camera, and its far edge's pixel row
-        // there read what lies beyond it. Its rival, the 1x1 on its front stud. Only the
-        // pixels of its back stud clear of both edges, where the camera shows it and where it
-        // is, vote.
-        let placed = brick(BrickKind::B1x2, 12, 12, Orientation::AlongY);
-        let front = brick(BrickKind::B1x1, 12, 13, Orientation::AlongY);
-        let plan = view(|_, _| Some(0.0));
-        let after = view(|x, y| {
-            let on_column = (8..12).contains(&x);
-            Some(if on_column && (10..=16).contains(&y) {
-                1.4
-            } else {
-                0.0
-            })
-        });
-        let scene = scene_of(&plan, &after, &plan, IN_FRONT);
-        let votes = Votes::between(
-            &scene,
-            (&render(&placed), &placed),
-            (&render(&front), &front),
-        );
-        assert_eq!(votes, cast(2, 0));
-    }
-
-    #[test]
-    fn the_plate_seen_under_a_dark_overhang_votes_only_where_the_camera_saw_past_the_top() {
-        // A black 1x2 four layers up, its second stud over nothing (a corbel reaching out);
-        // its rival, the 1x1 on its first stud. Its second stud's top lost its returns, and
-        // what the camera read there is the plate under it, seen from the side: nearer the
-        // 1x1's prediction, but no vote for it unless the ray through the 1x2's top went on.
-        let placed = Brick {
-            z: 4,
-            ..brick(BrickKind::B1x2, 12, 12, Orientation::AlongX)
-        };
-        let first_stud = Brick {
-            kind: BrickKind::B1x1,
-            ..placed.clone()
-        };
-        let tops = |on_top: &Brick| view(|x, y| Some(if on(on_top, x, y) { 4.1 } else { 0.0 }));
-        let plan = view(|_, _| Some(0.0));
-        let after = view(|x, y| Some(if on(&first_stud, x, y) { 4.1 } else { 0.0 }));
-        let mut scene = scene_of(&plan, &after, &plan, OVERHEAD);
-        let rivals = ((&tops(&placed), &placed), (&tops(&first_stud), &first_stud));
-        assert_eq!(Votes::between(&scene, rivals.0, rivals.1), cast(0, 0));
-        scene.sees_past = &|_| true;
-        assert_eq!(Votes::between(&scene, rivals.0, rivals.1), cast(0, 4));
     }
 
     #[test]

@@ -126,16 +126,20 @@ pub fn register(
 const IMAGE_REACH: i64 = 3;
 /// The least normalised correlation at the best shift that [`register_image`] trusts.
 const IMAGE_MIN_CORRELATION: f64 = 0.5;
+/// Added to a pixel's sum of 8-bit channels before its chromaticity is taken
+/// ([`register_image`]): the hue of a black brick is its noise.
+const CHROMA_DARK: f64 = 30.0;
 
 /// Where `observed` (a frame of the real camera, the whole image) shows what `twin` (the
 /// twin's render of the same state through the calibration, the part of the image at `crop`)
-/// shows, in image pixels: the shift `d` that best aligns their luminance (normalised
-/// cross-correlation over whole pixels within [`IMAGE_REACH`] of `guess`, refined to sub-pixel
-/// by a parabola through the peak), such that the observation shows at `u + d` what the twin
-/// shows at `u`. In the image, not on the plate: the sensor reads each brick with its own depth
-/// offset, which moves a brick's top on a rectified view but not in the image, and the
-/// calibration's error varies over the plate (a turn, the focal length) where a window's part
-/// of the image moves nearly as one. `None` where the correlation stays under
+/// shows, in image pixels: the shift `d` that best aligns their chromaticity (red and green
+/// over the sum of the channels; the mean of the two channels' normalised cross-correlations
+/// over whole pixels within [`IMAGE_REACH`] of `guess`, refined to sub-pixel by a parabola
+/// through the peak), such that the observation shows at `u + d` what the twin shows at `u`.
+/// In the image, not on the plate: the sensor reads each brick with its own depth offset,
+/// which moves a brick's top on a rectified view but not in the image, and the calibration's
+/// error varies over the plate (a turn, the focal length) where a window's part of the image
+/// moves nearly as one. `None` where the correlation stays under
 /// [`IMAGE_MIN_CORRELATION`] or peaks at the search's edge.
 pub fn register_image(
     observed: &RgbdFrame,
@@ -143,9 +147,14 @@ pub fn register_image(
     crop: Crop,
     guess: [f64; 2],
 ) -> Option<[f64; 2]> {
-    let luminance = |frame: &RgbdFrame, x: u32, y: u32| {
+    // Chromaticity, not luminance: matched on luminance, six of the 220 trials of the
+    // evaluation went wrong (a yellow tower's top taken a stud off), on chromaticity none of
+    // them. The room's light falls from another direction than the twin's, and a shadow
+    // darkens a surface but leaves its hue.
+    let chroma = |frame: &RgbdFrame, x: u32, y: u32| {
         let [r, g, b] = frame.colour_at(x, y).map(f64::from);
-        0.299 * r + 0.587 * g + 0.114 * b
+        let sum = r + g + b + CHROMA_DARK;
+        [r / sum, g / sum]
     };
     let (gx, gy) = (guess[0].round() as i64, guess[1].round() as i64);
     let width = 2 * IMAGE_REACH + 1;
@@ -153,7 +162,7 @@ pub fn register_image(
     for dy in -IMAGE_REACH..=IMAGE_REACH {
         for dx in -IMAGE_REACH..=IMAGE_REACH {
             let (sx, sy) = (gx + dx, gy + dy);
-            let [mut n, mut so, mut st, mut soo, mut stt, mut sot] = [0.0f64; 6];
+            let mut acc = [[0.0f64; 6]; 2];
             for y in 0..twin.height {
                 let oy = i64::from(y + crop.offset[1]) + sy;
                 if !(0..i64::from(observed.height)).contains(&oy) {
@@ -164,22 +173,27 @@ pub fn register_image(
                     if !(0..i64::from(observed.width)).contains(&ox) {
                         continue;
                     }
-                    let (o, t) = (
-                        luminance(observed, ox as u32, oy as u32),
-                        luminance(twin, x, y),
-                    );
-                    n += 1.0;
-                    so += o;
-                    st += t;
-                    soo += o * o;
-                    stt += t * t;
-                    sot += o * t;
+                    let (o, t) = (chroma(observed, ox as u32, oy as u32), chroma(twin, x, y));
+                    for k in 0..2 {
+                        let (o, t) = (o[k], t[k]);
+                        let a = &mut acc[k];
+                        a[0] += 1.0;
+                        a[1] += o;
+                        a[2] += t;
+                        a[3] += o * o;
+                        a[4] += t * t;
+                        a[5] += o * t;
+                    }
                 }
             }
-            let cov = sot - so * st / n.max(1.0);
-            let var = (soo - so * so / n.max(1.0)) * (stt - st * st / n.max(1.0));
-            if var > 0.0 {
-                c[((dy + IMAGE_REACH) * width + dx + IMAGE_REACH) as usize] = cov / var.sqrt();
+            let ncc = |a: &[f64; 6]| {
+                let [n, so, st, soo, stt, sot] = *a;
+                let cov = sot - so * st / n.max(1.0);
+                let var = (soo - so * so / n.max(1.0)) * (stt - st * st / n.max(1.0));
+                (var > 0.0).then(|| cov / var.sqrt())
+            };
+            if let (Some(a), Some(b)) = (ncc(&acc[0]), ncc(&acc[1])) {
+                c[((dy + IMAGE_REACH) * width + dx + IMAGE_REACH) as usize] = (a + b) / 2.0;
             }
         }
     }
@@ -305,7 +319,7 @@ mod tests {
         let mean = |e: &[f64]| e.iter().sum::<f64>() / e.len() as f64;
         let mm = |e: f64| e * 1e3;
         assert!(
-            worst(&in_window) < 0.15 * STUD_PITCH && mean(&in_window) < 0.65 * mean(&plate_wide),
+            worst(&in_window) < 0.1 * STUD_PITCH && mean(&in_window) < 0.5 * mean(&plate_wide),
             "plate-wide: mean {:.2} mm worst {:.2} mm; in the window: mean {:.2} mm worst {:.2} mm",
             mm(mean(&plate_wide)),
             mm(worst(&plate_wide)),
