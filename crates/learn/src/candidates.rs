@@ -225,10 +225,21 @@ impl StepExtractor for NetworkSteps {
                 )
             });
         };
+        // The networks see the keyframes as they were trained to: through the plate-wide
+        // registration.
+        let view =
+            |frame, camera| PlateView::of(frame, camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let (patch_before, patch_after) = (
+            view(&before.rgbd, &self.observing),
+            view(&after.rgbd, &self.observing),
+        );
+        let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
+        let mut candidates = considered(&heads, ranked, context);
         // The twin's view of the plan so far: what each cell's top is, without the sensor's
         // offsets (a rise is measured against it too, and the duels predict from it); and the
-        // keyframes registered against it there, which the plate-wide registration leaves up
-        // to a third of a stud off (a turn of the camera, its focal length).
+        // keyframes registered against it there for reading the depth, which the plate-wide
+        // registration leaves up to a third of a stud off (a turn of the camera, its focal
+        // length).
         let (plan_view, observing) = match self.verifier.as_mut() {
             Some(verifier) => {
                 let (view, camera) = verifier.plan_patch_registered(
@@ -241,11 +252,11 @@ impl StepExtractor for NetworkSteps {
             }
             None => (None, self.observing),
         };
-        let view = |frame| PlateView::of(frame, &observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
-        let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
-        let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
-        let mut candidates = considered(&heads, ranked, context);
-        let rise = Rise::between(&patch_before, &patch_after, plan_view.as_ref(), |p| {
+        let (depth_before, depth_after) = (
+            view(&before.rgbd, &observing),
+            view(&after.rgbd, &observing),
+        );
+        let rise = Rise::between(&depth_before, &depth_after, plan_view.as_ref(), |p| {
             saw_past(&after.rgbd, &observing, p)
         });
         if context.change.is_none() && rise.is_empty() {
@@ -282,8 +293,8 @@ impl StepExtractor for NetworkSteps {
                     .as_ref()
                     .filter(|_| candidate.brick.cells().nth(1).is_some())
                     .and_then(height);
-                let risen = height(&patch_after)
-                    .zip(height(&patch_before))
+                let risen = height(&depth_after)
+                    .zip(height(&depth_before))
                     .is_some_and(|(after, before)| rose(before, after, planned, MIN_RISE));
                 if !risen {
                     candidate.skipped = Some("its footprint did not rise");
