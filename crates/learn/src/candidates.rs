@@ -225,19 +225,39 @@ impl StepExtractor for NetworkSteps {
                 )
             });
         };
+        // The networks see the keyframes as they were trained to: through the plate-wide
+        // registration.
         let view =
-            |frame| PlateView::of(frame, &self.observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
-        let (patch_before, patch_after) = (view(&before.rgbd), view(&after.rgbd));
+            |frame, camera| PlateView::of(frame, camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let (patch_before, patch_after) = (
+            view(&before.rgbd, &self.observing),
+            view(&after.rgbd, &self.observing),
+        );
         let (heads, ranked) = self.ranked(&patch_before, &patch_after, plate);
         let mut candidates = considered(&heads, ranked, context);
         // The twin's view of the plan so far: what each cell's top is, without the sensor's
-        // offsets (a rise is measured against it too, and the duels predict from it).
-        let plan_view = self
-            .verifier
-            .as_mut()
-            .map(|verifier| verifier.plan_patch(context.plan, origin));
-        let rise = Rise::between(&patch_before, &patch_after, plan_view.as_ref(), |p| {
-            saw_past(&after.rgbd, &self.observing, p)
+        // offsets (a rise is measured against it too, and the duels predict from it); and the
+        // keyframes registered against it there for reading the depth, which the plate-wide
+        // registration leaves up to a third of a stud off (a turn of the camera, its focal
+        // length).
+        let (plan_view, observing) = match self.verifier.as_mut() {
+            Some(verifier) => {
+                let (view, camera) = verifier.plan_patch_registered(
+                    context.plan,
+                    origin,
+                    &before.rgbd,
+                    &self.observing,
+                );
+                (Some(view), camera)
+            }
+            None => (None, self.observing),
+        };
+        let (depth_before, depth_after) = (
+            view(&before.rgbd, &observing),
+            view(&after.rgbd, &observing),
+        );
+        let rise = Rise::between(&depth_before, &depth_after, plan_view.as_ref(), |p| {
+            saw_past(&after.rgbd, &observing, p)
         });
         if context.change.is_none() && rise.is_empty() {
             // Only the depth changed, and no cell the camera saw in both keyframes rose: depth
@@ -273,11 +293,16 @@ impl StepExtractor for NetworkSteps {
                     .as_ref()
                     .filter(|_| candidate.brick.cells().nth(1).is_some())
                     .and_then(height);
-                let risen = height(&patch_after)
-                    .zip(height(&patch_before))
+                let risen = height(&depth_after)
+                    .zip(height(&depth_before))
                     .is_some_and(|(after, before)| rose(before, after, planned, MIN_RISE));
                 if !risen {
                     candidate.skipped = Some("its footprint did not rise");
+                } else if candidate.fit.is_some_and(|fit| fit <= 0.0) {
+                    // Its footprint rose, but to no height its top would read: the plate deep
+                    // in the slot between two tall bricks, seen past one of them in one
+                    // keyframe and not the other (a phantom 1x1 under the bridge's deck).
+                    candidate.skipped = Some("its footprint did not rise to its top");
                 }
             }
         }
@@ -307,7 +332,7 @@ impl StepExtractor for NetworkSteps {
                 chosen,
                 (context, &rise),
                 (&patch_after, plan_view),
-                ((&before.rgbd, &after.rgbd), &self.observing),
+                ((&before.rgbd, &after.rgbd), &observing),
             )
         {
             (chosen, score) = won;

@@ -88,8 +88,9 @@ pub(crate) fn won(
 /// rivals — up to [`RIVALS`] placements that explain the rise best ([`RIVAL_FIT`]) and the
 /// bricks covering it ([`covering`]); only those the verifier scores above [`RIVAL_SCORE`] when
 /// it accepted the chosen one ([`heard`]) — duel each
-/// other ([`Votes`]); the one with the most votes over all its duels wins if it beats the
-/// chosen one in theirs clearly ([`Votes::second_wins`]). All against all, not one after the
+/// other ([`Votes`]); of the rivals beating the chosen one clearly in theirs
+/// ([`Votes::second_wins`]), the one with the most votes over all its duels wins, if it has
+/// more than the chosen one. All against all, not one after the
 /// other: which rival a one-stud brick meets first must not decide (its top loses its edge
 /// rows to depth edges, and a duel over a stud cell may have two pixels to go on).
 fn duelled(
@@ -161,10 +162,12 @@ fn duelled(
             }
         }
     }
-    let winner = (1..entrants.len()).max_by_key(|&k| net[k])?;
-    if net[winner] <= net[0] || !against_chosen[winner].is_some_and(|v| v.second_wins()) {
-        return None;
-    }
+    // The rival with the most votes over all its duels among those beating the chosen one
+    // clearly in theirs: a brick covered by both (a 1x1 under a 1x2 and the 2x2 taken) may
+    // gather more, by agreeing with each where the other differs, and beat neither clearly.
+    let winner = (1..entrants.len())
+        .filter(|&k| net[k] > net[0] && against_chosen[k].is_some_and(|v| v.second_wins()))
+        .max_by_key(|&k| net[k])?;
     let champion = entrants[winner];
     let brick = Brick {
         colour: candidates[chosen].brick.colour,

@@ -4,9 +4,11 @@
 //! patches vision's networks are trained on: [`vision::patch`], [`vision::dataset::twin_patch`]).
 
 use burn::tensor::{Tensor, TensorData};
+use glam::DVec3;
+use lego::catalogue::STUD_PITCH;
 use lego::{Brick, Structure};
-use twin::{Camera, RecordingInfo, Renderer};
-use vision::patch::{PATCH_SIZE, PlateView};
+use twin::{Camera, RecordingInfo, Renderer, RgbdFrame};
+use vision::patch::{PATCH_SIZE, PATCH_STUDS, PIXELS_PER_STUD, PlateView};
 use vision::verify::relative_heights;
 use vision::{Verifier, VerifierInput};
 
@@ -75,6 +77,42 @@ impl TwinVerifier {
     /// The twin's view of the window at `origin` of `plan`.
     pub fn plan_patch(&mut self, plan: &Structure, origin: [u32; 2]) -> PlateView {
         vision::dataset::twin_patch(plan, &self.camera, origin, &mut self.renderer)
+    }
+
+    /// The twin's view of the window at `origin` of `plan` and the camera the `observed` frame
+    /// of that state is best unprojected through there: the calibration with its image moved
+    /// to where the observation shows what the twin draws ([`vision::patch::register_image`],
+    /// searched around where `guess` shows the window's middle), or `guess` itself where the
+    /// images do not correlate well enough.
+    pub fn plan_patch_registered(
+        &mut self,
+        plan: &Structure,
+        origin: [u32; 2],
+        observed: &RgbdFrame,
+        guess: &Camera,
+    ) -> (PlateView, Camera) {
+        let (frame, crop) =
+            vision::dataset::twin_crop(plan, &self.camera, origin, &mut self.renderer);
+        let view = PlateView::of_crop(
+            &frame,
+            crop,
+            &self.camera,
+            origin,
+            PATCH_STUDS,
+            PIXELS_PER_STUD,
+        );
+        let middle = |o: u32| (f64::from(o) + PATCH_STUDS as f64 / 2.0) * STUD_PITCH;
+        let centre = DVec3::new(middle(origin[0]), middle(origin[1]), 0.0);
+        let shift = guess
+            .project(centre)
+            .zip(self.camera.project(centre))
+            .and_then(|((gu, gv, _), (tu, tv, _))| {
+                vision::patch::register_image(observed, &frame, crop, [gu - tu, gv - tv])
+            });
+        let camera = shift.map_or(*guess, |shift| {
+            vision::patch::shifted_image(&self.camera, shift)
+        });
+        (view, camera)
     }
 
     /// A thumbnail of the whole view of `plan` with `brick` added (an eighth of the size).

@@ -356,3 +356,39 @@ fn salfd_learns_the_humans_black_head() {
 fn salfd_takes_no_step_for_lone_cells_over_bricks_that_read_high() {
     assert_salfd_learns(&example("pyramid"), 14_595_380_081_099_839_153);
 }
+
+/// Trial 7 of the bridge in a held-out evaluation (seed 1): the black 2x6 corbel reaching
+/// over the plate from its pier lost a duel to a 2x4 on its middle. The plate-wide
+/// registration left the keyframes a quarter of a stud off there (the camera, turned, saw past
+/// the corbel's far row); registered in that window against the twin's render, they are not.
+#[test]
+fn salfd_takes_the_black_corbel_over_the_plate_not_the_2x4_on_its_middle() {
+    assert_salfd_learns(&example("bridge"), 7_731_762_941_764_158_182);
+}
+
+/// Trial 9 of the bridge in a held-out evaluation (seed 1): the red 2x4 on the corbels read
+/// half a stud toward the camera (what the plate-wide registration left, and its own depth
+/// offset), its third row's cells rose, and the rise, the verifier and the duels took it a stud
+/// out.
+#[test]
+fn salfd_takes_the_red_2x4_where_it_went_not_a_row_toward_the_camera() {
+    assert_salfd_learns(&example("bridge"), 1_335_302_730_827_994_718);
+}
+
+/// The evaluation's trial 17 of the bridge (seed 0): between two keyframes with no brick
+/// placed, the plate deep in the slot between the corbels, seen past one of them in one
+/// keyframe and not the other, rose to no height a brick's top there would read; a black 1x1
+/// verified at 0.90 was taken and put every later step one out.
+#[test]
+fn salfd_takes_no_step_where_the_depth_rose_to_no_brick_top() {
+    assert_salfd_learns(&example("bridge"), 557_049_719_092_584_527);
+}
+
+/// The evaluation's trial 3 of the human (seed 0): the yellow 1x2 pressed onto his yellow arm
+/// beat the 2x2 taken in their duel (4 votes to none), but a 1x1 under both gathered more votes
+/// over all its duels by agreeing with each where the other differed, beat neither clearly,
+/// and the 2x2 stayed.
+#[test]
+fn salfd_takes_the_1x2_on_the_humans_arm_not_the_2x2_covering_it() {
+    assert_salfd_learns(&example("human"), 4_637_762_881_382_116_127);
+}

@@ -333,6 +333,25 @@ pub fn twin_patch(
     origin: [u32; 2],
     renderer: &mut Renderer,
 ) -> PlateView {
+    let (frame, crop) = twin_crop(structure, calibration, origin, renderer);
+    PlateView::of_crop(
+        &frame,
+        crop,
+        calibration,
+        origin,
+        PATCH_STUDS,
+        PIXELS_PER_STUD,
+    )
+}
+
+/// The twin's clean render of the part of `calibration`'s image that sees the window at
+/// `origin` ([`patch::window`]), and where that part lies in the image.
+pub fn twin_crop(
+    structure: &Structure,
+    calibration: &Camera,
+    origin: [u32; 2],
+    renderer: &mut Renderer,
+) -> (RgbdFrame, Crop) {
     let [u0, v0, u1, v1] = patch::window(calibration, origin, PATCH_STUDS);
     let crop = Camera {
         intrinsics: calibration
@@ -340,14 +359,9 @@ pub fn twin_patch(
             .cropped(u0, v0, (u1 - u0).max(1), (v1 - v0).max(1)),
         pose: calibration.pose,
     };
-    let frame = render_twin(structure, &crop, renderer);
-    PlateView::of_crop(
-        &frame,
+    (
+        render_twin(structure, &crop, renderer),
         Crop { offset: [u0, v0] },
-        calibration,
-        origin,
-        PATCH_STUDS,
-        PIXELS_PER_STUD,
     )
 }
 

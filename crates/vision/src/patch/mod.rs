@@ -27,7 +27,7 @@ mod register;
 mod view;
 
 pub use change::{ChangedCells, changed_cells};
-pub use register::{Registration, SEARCH_STUDS, register};
+pub use register::{Registration, SEARCH_STUDS, register, register_image, shifted_image};
 pub use view::{Crop, PlateView, window};
 
 use twin::RgbdFrame;

@@ -122,6 +122,113 @@ pub fn register(
     }
 }
 
+/// Image pixels searched around the guess in [`register_image`].
+const IMAGE_REACH: i64 = 3;
+/// The least normalised correlation at the best shift that [`register_image`] trusts.
+const IMAGE_MIN_CORRELATION: f64 = 0.5;
+/// Added to a pixel's sum of 8-bit channels before its chromaticity is taken
+/// ([`register_image`]): the hue of a black brick is its noise.
+const CHROMA_DARK: f64 = 30.0;
+
+/// Where `observed` (a frame of the real camera, the whole image) shows what `twin` (the
+/// twin's render of the same state through the calibration, the part of the image at `crop`)
+/// shows, in image pixels: the shift `d` that best aligns their chromaticity (red and green
+/// over the sum of the channels; the mean of the two channels' normalised cross-correlations
+/// over whole pixels within [`IMAGE_REACH`] of `guess`, refined to sub-pixel by a parabola
+/// through the peak), such that the observation shows at `u + d` what the twin shows at `u`.
+/// In the image, not on the plate: the sensor reads each brick with its own depth offset,
+/// which moves a brick's top on a rectified view but not in the image, and the calibration's
+/// error varies over the plate (a turn, the focal length) where a window's part of the image
+/// moves nearly as one. `None` where the correlation stays under
+/// [`IMAGE_MIN_CORRELATION`] or peaks at the search's edge.
+pub fn register_image(
+    observed: &RgbdFrame,
+    twin: &RgbdFrame,
+    crop: Crop,
+    guess: [f64; 2],
+) -> Option<[f64; 2]> {
+    // Chromaticity, not luminance: matched on luminance, six of the 220 trials of the
+    // evaluation went wrong (a yellow tower's top taken a stud off), on chromaticity none of
+    // them. The room's light falls from another direction than the twin's, and a shadow
+    // darkens a surface but leaves its hue.
+    let chroma = |frame: &RgbdFrame, x: u32, y: u32| {
+        let [r, g, b] = frame.colour_at(x, y).map(f64::from);
+        let sum = r + g + b + CHROMA_DARK;
+        [r / sum, g / sum]
+    };
+    let (gx, gy) = (guess[0].round() as i64, guess[1].round() as i64);
+    let width = 2 * IMAGE_REACH + 1;
+    let mut c = vec![f64::MIN; (width * width) as usize];
+    for dy in -IMAGE_REACH..=IMAGE_REACH {
+        for dx in -IMAGE_REACH..=IMAGE_REACH {
+            let (sx, sy) = (gx + dx, gy + dy);
+            let mut acc = [[0.0f64; 6]; 2];
+            for y in 0..twin.height {
+                let oy = i64::from(y + crop.offset[1]) + sy;
+                if !(0..i64::from(observed.height)).contains(&oy) {
+                    continue;
+                }
+                for x in 0..twin.width {
+                    let ox = i64::from(x + crop.offset[0]) + sx;
+                    if !(0..i64::from(observed.width)).contains(&ox) {
+                        continue;
+                    }
+                    let (o, t) = (chroma(observed, ox as u32, oy as u32), chroma(twin, x, y));
+                    for k in 0..2 {
+                        let (o, t) = (o[k], t[k]);
+                        let a = &mut acc[k];
+                        a[0] += 1.0;
+                        a[1] += o;
+                        a[2] += t;
+                        a[3] += o * o;
+                        a[4] += t * t;
+                        a[5] += o * t;
+                    }
+                }
+            }
+            let ncc = |a: &[f64; 6]| {
+                let [n, so, st, soo, stt, sot] = *a;
+                let cov = sot - so * st / n.max(1.0);
+                let var = (soo - so * so / n.max(1.0)) * (stt - st * st / n.max(1.0));
+                (var > 0.0).then(|| cov / var.sqrt())
+            };
+            if let (Some(a), Some(b)) = (ncc(&acc[0]), ncc(&acc[1])) {
+                c[((dy + IMAGE_REACH) * width + dx + IMAGE_REACH) as usize] = (a + b) / 2.0;
+            }
+        }
+    }
+    let best = (0..c.len()).max_by(|&a, &b| c[a].total_cmp(&c[b]))?;
+    let (bx, by) = (best as i64 % width, best as i64 / width);
+    if c[best] < IMAGE_MIN_CORRELATION || [bx, by].iter().any(|&b| b == 0 || b == width - 1) {
+        return None;
+    }
+    let at = |x: i64, y: i64| c[(y * width + x) as usize];
+    let refine = |m: f64, centre: f64, p: f64| {
+        let curve = m + p - 2.0 * centre;
+        if curve < 0.0 {
+            (0.5 * (m - p) / curve).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        }
+    };
+    let centre = at(bx, by);
+    let fx = refine(at(bx - 1, by), centre, at(bx + 1, by));
+    let fy = refine(at(bx, by - 1), centre, at(bx, by + 1));
+    Some([
+        (gx + bx - IMAGE_REACH) as f64 + fx,
+        (gy + by - IMAGE_REACH) as f64 + fy,
+    ])
+}
+
+/// `calibration` with its image moved by `shift` pixels ([`register_image`]): unprojecting the
+/// observation through it puts what the camera saw where the twin draws it.
+pub fn shifted_image(calibration: &Camera, shift: [f64; 2]) -> Camera {
+    let mut camera = *calibration;
+    camera.intrinsics.cx += shift[0];
+    camera.intrinsics.cy += shift[1];
+    camera
+}
+
 /// The luminance of a `[3, n, n]` colour grid, shifted and scaled to mean 0 and variance 1.
 fn standardised(colour: &[f32], n: usize) -> Vec<f32> {
     let plane = n * n;
@@ -138,7 +245,7 @@ fn standardised(colour: &[f32], n: usize) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dataset::{Moment, observe, render_twin};
+    use crate::dataset::{Moment, observe, render_twin, twin_crop};
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
     use twin::render::{GBuffer, Renderer};
     use twin::{Lighting, SensorModel, SensorProfile, SimToReal};
@@ -151,6 +258,74 @@ mod tests {
         let t = (p.z - calibration.pose.translation.z) / ray.z;
         let _ = depth;
         calibration.pose.translation + ray * t
+    }
+
+    #[test]
+    fn a_window_registered_in_the_image_is_nearer_than_the_plate_wide_registration_leaves_it() {
+        let plate = Plate::STANDARD;
+        let calibration = Camera::default_for(plate);
+        let profile = SensorProfile::default();
+        // A window off the plate's middle (a turn of the camera and its focal length move it
+        // most there), with bricks in it.
+        let origin = [8, 8];
+        let brick = |kind, colour, x, y, ori| Brick::new(kind, colour, x, y, 1, ori);
+        let structure = Structure::new(
+            plate,
+            vec![
+                brick(BrickKind::B2x4, Colour::Red, 10, 10, Orientation::AlongX),
+                brick(BrickKind::B2x2, Colour::Blue, 16, 14, Orientation::AlongY),
+                brick(BrickKind::B1x6, Colour::Yellow, 11, 18, Orientation::AlongX),
+            ],
+        );
+        let mut renderer = Renderer::new();
+        let mut g = GBuffer::default();
+        let (mut plate_wide, mut in_window) = (Vec::new(), Vec::new());
+        let start = Moment {
+            index: 0,
+            time_s: 0.0,
+        };
+        for seed in 0..6 {
+            let real = SimToReal::sample(&profile, &calibration, &Lighting::nominal(), seed);
+            let sensor = SensorModel::new(profile.clone(), seed);
+            let observed = observe(&structure, &real, &sensor, start, &mut renderer, &mut g);
+            let twin = render_twin(&structure, &calibration, &mut renderer);
+            let registered =
+                register(&observed, &twin, &calibration, plate).corrected(&calibration);
+            let (window, crop) = twin_crop(&structure, &calibration, origin, &mut renderer);
+            let middle = DVec3::new(16.0 * STUD_PITCH, 16.0 * STUD_PITCH, 0.0);
+            let (gu, gv, _) = registered.project(middle).unwrap();
+            let (tu, tv, _) = calibration.project(middle).unwrap();
+            let shift = register_image(&observed, &window, crop, [gu - tu, gv - tv])
+                .expect("the window correlates");
+            let local = shifted_image(&calibration, shift);
+            for (x, y) in [
+                (12.0, 12.0),
+                (16.0, 16.0),
+                (20.0, 12.0),
+                (12.0, 20.0),
+                (20.0, 20.0),
+            ] {
+                for layers in [0.0, 4.0] {
+                    let p = DVec3::new(x * STUD_PITCH, y * STUD_PITCH, layers * 0.0096);
+                    let error = |camera: &Camera| {
+                        (seen_at(p, &real.camera, camera) - p).truncate().length()
+                    };
+                    plate_wide.push(error(&registered));
+                    in_window.push(error(&local));
+                }
+            }
+        }
+        let worst = |e: &[f64]| e.iter().cloned().fold(0.0, f64::max);
+        let mean = |e: &[f64]| e.iter().sum::<f64>() / e.len() as f64;
+        let mm = |e: f64| e * 1e3;
+        assert!(
+            worst(&in_window) < 0.1 * STUD_PITCH && mean(&in_window) < 0.5 * mean(&plate_wide),
+            "plate-wide: mean {:.2} mm worst {:.2} mm; in the window: mean {:.2} mm worst {:.2} mm",
+            mm(mean(&plate_wide)),
+            mm(worst(&plate_wide)),
+            mm(mean(&in_window)),
+            mm(worst(&in_window))
+        );
     }
 
     #[test]
