@@ -128,9 +128,14 @@ pub struct Trial {
     pub methods: Vec<MethodResult>,
 }
 
-/// The seed of trial `trial` of task number `task`.
+/// The seed of trial `trial` of task number `task` in the evaluation of seed `seed`: the task
+/// and trial key the generator, the evaluation's seed picks its stream, so that evaluations of
+/// different seeds share no demonstration (the seed once went into the key beside the trial,
+/// and seeds 0 to 3 made the same twenty demonstrations of every task, in another order).
+/// Stream 0 is the generator's own, so seed 0 keeps the trials it always had.
 pub fn trial_seed(seed: u64, task: usize, trial: usize) -> u64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ ((task as u64) << 32) ^ trial as u64);
+    let mut rng = ChaCha8Rng::seed_from_u64(((task as u64) << 32) ^ trial as u64);
+    rng.set_stream(seed);
     rng.random()
 }
 
@@ -326,4 +331,32 @@ pub fn markdown(rows: &[Row], methods: &[Method]) -> String {
         out += "\n";
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    #[test]
+    fn evaluations_of_different_seeds_share_no_demonstration() {
+        let trials = |seed| -> HashSet<u64> {
+            (0..11)
+                .flat_map(|task| (0..20).map(move |trial| trial_seed(seed, task, trial)))
+                .collect()
+        };
+        let seeds: Vec<HashSet<u64>> = (0..5).map(trials).collect();
+        for (a, first) in seeds.iter().enumerate() {
+            assert_eq!(first.len(), 220, "seed {a} repeats a trial");
+            for (b, second) in seeds.iter().enumerate().skip(a + 1) {
+                assert!(first.is_disjoint(second), "seeds {a} and {b} share trials");
+            }
+        }
+    }
+
+    #[test]
+    fn seed_zero_keeps_its_trials() {
+        // Trial 17 of the bridge (the examples' second task) in the README's evaluation.
+        assert_eq!(trial_seed(0, 1, 17), 557_049_719_092_584_527);
+    }
 }

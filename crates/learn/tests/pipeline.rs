@@ -357,19 +357,20 @@ fn salfd_takes_no_step_for_lone_cells_over_bricks_that_read_high() {
     assert_salfd_learns(&example("pyramid"), 14_595_380_081_099_839_153);
 }
 
-/// Trial 7 of the bridge in a held-out evaluation (seed 1): the black 2x6 corbel reaching
-/// over the plate from its pier lost a duel to a 2x4 on its middle. The plate-wide
-/// registration left the keyframes a quarter of a stud off there (the camera, turned, saw past
-/// the corbel's far row); registered in that window against the twin's render, they are not.
+/// Trial 7 of the bridge in a held-out evaluation of four prompts (seed 1, as trials were
+/// seeded until session 12): the black 2x6 corbel reaching over the plate from its pier lost
+/// a duel to a 2x4 on its middle. The plate-wide registration left the keyframes a quarter of
+/// a stud off there (the camera, turned, saw past the corbel's far row); registered in that
+/// window against the twin's render, they are not.
 #[test]
 fn salfd_takes_the_black_corbel_over_the_plate_not_the_2x4_on_its_middle() {
     assert_salfd_learns(&example("bridge"), 7_731_762_941_764_158_182);
 }
 
-/// Trial 9 of the bridge in a held-out evaluation (seed 1): the red 2x4 on the corbels read
-/// half a stud toward the camera (what the plate-wide registration left, and its own depth
-/// offset), its third row's cells rose, and the rise, the verifier and the duels took it a stud
-/// out.
+/// Trial 9 of the bridge in a held-out evaluation of four prompts (seed 1, as trials were
+/// seeded until session 12): the red 2x4 on the corbels read half a stud toward the camera
+/// (what the plate-wide registration left, and its own depth offset), its third row's cells
+/// rose, and the rise, the verifier and the duels took it a stud out.
 #[test]
 fn salfd_takes_the_red_2x4_where_it_went_not_a_row_toward_the_camera() {
     assert_salfd_learns(&example("bridge"), 1_335_302_730_827_994_718);
