@@ -18,7 +18,7 @@ use vision::weights::{Network, WeightsSource};
 use vision::{Extractor, HeadOutputs, KeyframeNet, Verifier};
 
 use crate::error::LearnError;
-use crate::explain::{Rise, rose, saw_past};
+use crate::explain::{ROSE, Rise, rose, saw_past};
 use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
 use crate::rivals;
@@ -214,9 +214,15 @@ impl StepExtractor for NetworkSteps {
             context.change?;
         }
         let plate = context.info.plate;
-        let Some(origin) =
-            vision::patch::changed_cells(&before.rgbd, &after.rgbd, &self.observing, plate)
-                .map(|c| c.origin)
+        let (frames, camera) = ((&before.rgbd, &after.rgbd), &self.observing);
+        let Some(origin) = vision::patch::changed_cells(frames.0, frames.1, camera, plate)
+            .or_else(|| {
+                // The colour image changed and no cell by half a layer: a brick pressed onto
+                // one of its colour that reads low on one that read high rose by less.
+                context.change?;
+                vision::patch::risen_cells(frames.0, frames.1, camera, plate, ROSE)
+            })
+            .map(|c| c.origin)
         else {
             return context.change.map(|_| {
                 StepFinding::none(

@@ -20,7 +20,7 @@ use vision::patch::PlateView;
 
 /// A cell rose when its height (the median of the tops of the pixels the camera saw in it,
 /// [`PlateView::seen_cells`]) grew by more than this many layers ...
-const ROSE: f32 = 0.3;
+pub(crate) const ROSE: f32 = 0.3;
 /// ... or grew by more than [`STIRRED`] to more than this many layers over the twin's render of
 /// the plan so far ([`rose`]). The sensor reads each brick with its own offset of up to 0.42
 /// layers (4 mm): a brick pressed onto one that reads 0.4 high and reading 0.4 low itself rises

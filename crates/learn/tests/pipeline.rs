@@ -393,3 +393,12 @@ fn salfd_takes_no_step_where_the_depth_rose_to_no_brick_top() {
 fn salfd_takes_the_1x2_on_the_humans_arm_not_the_2x2_covering_it() {
     assert_salfd_learns(&example("human"), 4_637_762_881_382_116_127);
 }
+
+/// Trial 11 of the yellow 1x6 tower in the first fresh evaluation (seed 1, session 12): the
+/// fourth brick, pressed on the third, read 3.6 to 3.95 layers (its depth offset low, the
+/// third's high), under the half layer the change detection asks of a cell's mean; the step
+/// went unlearned and every later one a layer out.
+#[test]
+fn salfd_learns_a_tower_brick_that_rose_a_third_of_a_layer() {
+    assert_salfd_learns(&example("stack_1x6_yellow"), 17_469_349_204_655_849_072);
+}

@@ -57,7 +57,38 @@ pub fn changed_cells(
         (Some(a), Some(b)) if b[3] - a[3] > RISEN => RISEN_WEIGHT,
         _ => 1,
     };
-    let group = heaviest_group(&changed, studs, weight);
+    centred(heaviest_group(&changed, studs, weight), studs, plate)
+}
+
+/// The heaviest 8-connected group of stud cells the camera saw in both keyframes whose top rose
+/// by more than `by` layers ([`PlateView::seen_cells`], on the whole-plate views of
+/// [`changed_cells`]), as [`changed_cells`] gives it, or `None` when none rose. For a step
+/// [`changed_cells`] finds nothing in though the colour image changed: the sensor reads each
+/// brick with its own depth offset (up to 0.42 layer), so a brick pressed onto one of its own
+/// colour and size may rise by little more than a third of a layer (the yellow 1x6 tower's
+/// fourth brick, 3.6 to 3.95), under the half layer a cell's mean must move.
+pub fn risen_cells(
+    before: &RgbdFrame,
+    after: &RgbdFrame,
+    camera: &Camera,
+    plate: Plate,
+    by: f32,
+) -> Option<ChangedCells> {
+    let studs = plate.width.max(plate.depth) as usize;
+    let seen = |frame: &RgbdFrame| {
+        PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD).seen_cells()
+    };
+    let risen: Vec<bool> = seen(before)
+        .iter()
+        .zip(&seen(after))
+        .map(|(a, b)| a.zip(*b).is_some_and(|(a, b)| b[3] - a[3] > by))
+        .collect();
+    centred(heaviest_group(&risen, studs, |_| 1), studs, plate)
+}
+
+/// The patch around `group` (cells of a `studs`-wide grid over `plate`): centred on its
+/// centroid and kept on the plate; `None` for an empty group.
+fn centred(group: Vec<usize>, studs: usize, plate: Plate) -> Option<ChangedCells> {
     if group.is_empty() {
         return None;
     }
@@ -180,5 +211,41 @@ mod tests {
             "{origin:?}"
         );
         assert_eq!(changed_cells(&b, &b, &camera, plate), None);
+    }
+
+    #[test]
+    fn cells_whose_top_rose_a_third_of_a_layer_centre_the_patch() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let brick = Brick::new(
+            BrickKind::B1x6,
+            Colour::Yellow,
+            23,
+            21,
+            1,
+            Orientation::AlongY,
+        );
+        let empty = clean(&Structure::new(plate, Vec::new()), &camera);
+        let before = clean(&Structure::new(plate, vec![brick]), &camera);
+        // The same tower read 0.35 layer nearer after (a brick pressed onto it reading low, on
+        // one that read high): less than the half layer a cell's mean must move for
+        // [`changed_cells`].
+        let nearer =
+            (0.4 * lego::catalogue::BRICK_HEIGHT / twin::camera::DEPTH_UNIT_M).round() as u16;
+        let mut after = before.clone();
+        for (depth, plate_depth) in after.depth.iter_mut().zip(&empty.depth) {
+            if *depth > 0 && *depth + 2 * nearer < *plate_depth {
+                *depth -= nearer;
+            }
+        }
+        let risen = risen_cells(&before, &after, &camera, plate, 0.3).expect("a rise");
+        let origin = risen.origin;
+        assert!(risen.cells >= 4, "{risen:?}");
+        // The 1x6 covers x 23, y 21..27: centre (23.5, 24), patch origin 8 studs less.
+        assert!(
+            origin[0].abs_diff(15) <= 1 && origin[1].abs_diff(16) <= 1,
+            "{origin:?}"
+        );
+        assert_eq!(risen_cells(&before, &before, &camera, plate, 0.3), None);
     }
 }

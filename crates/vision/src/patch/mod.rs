@@ -26,7 +26,7 @@ mod change;
 mod register;
 mod view;
 
-pub use change::{ChangedCells, changed_cells};
+pub use change::{ChangedCells, changed_cells, risen_cells};
 pub use register::{Registration, SEARCH_STUDS, register, register_image, shifted_image};
 pub use view::{Crop, PlateView, window};
 
