@@ -227,7 +227,7 @@ mod tests {
         );
         let empty = clean(&Structure::new(plate, Vec::new()), &camera);
         let before = clean(&Structure::new(plate, vec![brick]), &camera);
-        // The same tower read 0.35 layer nearer after (a brick pressed onto it reading low, on
+        // The same tower read 0.4 layer nearer after (a brick pressed onto it reading low, on
         // one that read high): less than the half layer a cell's mean must move for
         // [`changed_cells`].
         let nearer =
