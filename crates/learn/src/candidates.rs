@@ -85,8 +85,17 @@ const POSITIONS: usize = 6;
 /// the twin's render of the plan so far ([`rose`]).
 const MIN_RISE: f32 = 0.4;
 /// ... and only when the twin's render of it scores above this (that dark 2x4 scored 0.75; at
-/// 0.5 and 0.3 layers one of three pyramid demonstrations came out with a wrong step).
+/// 0.5 and 0.3 layers one of three pyramid demonstrations came out with a wrong step) ...
 const DEPTH_ONLY_SCORE: f32 = 0.7;
+/// ... or above this while the twin's render of the plan without it scores under
+/// [`UNCHANGED_FRACTION`] of its score: the brick explains the observation and nothing else
+/// does. The bridge's dark grey 2x4 pressed onto dark grey scored 0.29 against 0.0000017
+/// without it (fresh-seed trial 2385856860711135613); phantoms in the slot between its
+/// corbels, cells the camera did not see, score as the plan itself does (a 1x1 0.305 against
+/// 0.309, another 0.402 against 0.402).
+const DEPTH_ONLY_FLOOR: f32 = 0.2;
+/// See [`DEPTH_ONLY_FLOOR`].
+const UNCHANGED_FRACTION: f32 = 0.01;
 /// Candidates that could not be placed kept for the report, at most.
 const SKIPPED_KEPT: usize = 20;
 /// Candidates that explain where the depth rose less than this fraction as well as the best
@@ -315,8 +324,19 @@ impl StepExtractor for NetworkSteps {
         let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
         let mut unsure = accepted.is_none();
         let taken = accepted.or(best);
-        // ... and the twin's render of the one taken matches well.
-        if context.change.is_none() && !taken.is_some_and(|(_, score)| score > DEPTH_ONLY_SCORE) {
+        // ... and the twin's render of the one taken matches well, or far better than the
+        // plan's without it.
+        if context.change.is_none()
+            && !taken.is_some_and(|(i, score)| {
+                score > DEPTH_ONLY_SCORE
+                    || score > DEPTH_ONLY_FLOOR
+                        && verifier.unchanged_score(
+                            context.plan,
+                            candidates[i].brick.z,
+                            &patch_after,
+                        ) < UNCHANGED_FRACTION * score
+            })
+        {
             return None;
         }
         let Some((mut chosen, mut score)) = taken else {

@@ -121,6 +121,28 @@ pub struct Rise {
     /// Per stud cell, bit `z − 1` set where the cell is [`Cell::Unseen`] and the camera saw
     /// past the middle of a brick's top at layer z there (so no brick's top is there).
     seen_past: Vec<u32>,
+    /// How many layers the camera read the window high before the step ([`read_high`]).
+    high: f32,
+}
+
+/// How many layers `before` reads the window higher than the twin's render of the plan
+/// (`plan`, per stud cell): the median over the cells both saw, leaving out those more than
+/// [`AGREES`] apart (a wall's points, what lies past an edge); 0 when none. The calibration's
+/// error moves the plate's heights as a whole: the chair's fresh-seed trial 493451402765437473
+/// read the plate 0.5 to 0.7 layers high all around the chair, and its seat's second 2x6 at
+/// layer 4 at 4.84 to 5.02, past [`ABOVE_TOP`] over its top.
+fn read_high(before: &[Option<[f32; 4]>], plan: &[Option<[f32; 4]>]) -> f32 {
+    let mut offsets: Vec<f32> = before
+        .iter()
+        .zip(plan)
+        .filter_map(|(b, p)| Some(b.as_ref()?[3] - p.as_ref()?[3]))
+        .filter(|d| d.abs() <= AGREES)
+        .collect();
+    if offsets.is_empty() {
+        return 0.0;
+    }
+    let middle = offsets.len() / 2;
+    *offsets.select_nth_unstable_by(middle, f32::total_cmp).1
 }
 
 impl Rise {
@@ -206,6 +228,7 @@ impl Rise {
             cells,
             colour,
             seen_past,
+            high: read_high(&seen_before, &planned),
         }
     }
 
@@ -235,14 +258,16 @@ impl Rise {
     }
 
     /// How well `brick` explains the rise, in [0, 1]: footprint cells that rose to its top
-    /// (layer z, from [`BELOW_TOP`] under it to [`ABOVE_TOP`] over it) over the union of its
+    /// (layer z, as high as the window read before the step, [`read_high`]; from [`BELOW_TOP`]
+    /// under it to [`ABOVE_TOP`] over it) over the union of its
     /// footprint and the risen cells, leaving out the footprint cells not seen (the far end of
     /// a 1x8 on the human's shoulder was hidden behind his head, the end of a one-stud arm
     /// lost its pixels to depth edges: the 1x6 then fitted better) unless the camera saw past
     /// the brick's top there: then it counts against (a 2x2 on the human's hand, half over the
     /// plate hidden behind his body, fitted as well as the 1x2 placed).
     pub fn fit(&self, brick: &Brick) -> f32 {
-        let top = brick.z as f32;
+        // Where the camera would read the top, as it read the window before.
+        let top = brick.z as f32 + self.high;
         let seen_past = |i: usize| {
             (1..=SIGHT_LAYERS).contains(&brick.z) && self.seen_past[i] & 1 << (brick.z - 1) != 0
         };
@@ -430,6 +455,30 @@ mod tests {
         assert!(!rose(0.2, 0.45, Some(0.0), ROSE));
         assert!(!rose(7.4, 7.55, Some(3.0), ROSE));
         assert!(rose(1.6, 1.85, Some(1.1), ROSE));
+    }
+
+    #[test]
+    fn a_top_is_read_as_high_as_the_camera_read_the_window() {
+        // The calibration's error lifts the whole window 0.6 layers; a 2x4 pressed onto the
+        // plate reads 1.95 (its top, the twin's studs and its own offset on that).
+        let inside = |x: u32, y: u32| (10..14).contains(&x) && (12..14).contains(&y);
+        let before = view([4, 8], 16, |_, _| 0.6);
+        let after = view([4, 8], 16, |x, y| if inside(x, y) { 1.95 } else { 0.6 });
+        let plan = view([4, 8], 16, |_, _| 0.0);
+        let placed = Brick::new(BrickKind::B2x4, Colour::Red, 10, 12, 1, Orientation::AlongX);
+        // Against the plate's nominal height its top reads too high to be its top ...
+        assert_eq!(
+            Rise::between(&before, &after, None, saw_past_nothing).fit(&placed),
+            0.0
+        );
+        // ... against the window as the camera read it before, it is.
+        let rise = Rise::between(&before, &after, Some(&plan), saw_past_nothing);
+        assert_eq!(rise.fit(&placed), 1.0);
+        // Cells reading far from the plan (a wall's points) say nothing of the window's height.
+        let walls = view([4, 8], 16, |x, _| if x < 8 { 3.0 } else { 0.6 });
+        let cells = |view: &PlateView| view.seen_cells();
+        assert!((read_high(&cells(&walls), &cells(&plan)) - 0.6).abs() < 1e-6);
+        assert_eq!(read_high(&cells(&walls), &vec![None; 256]), 0.0);
     }
 
     #[test]

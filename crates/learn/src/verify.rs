@@ -39,13 +39,30 @@ impl TwinVerifier {
         candidates: &[&Brick],
         observed: &PlateView,
     ) -> Vec<f32> {
-        let n = candidates.len();
+        let twins = candidates
+            .iter()
+            .map(|candidate| (self.patch(plan, candidate, observed.origin), candidate.z))
+            .collect();
+        self.similarities(twins, observed)
+    }
+
+    /// The similarity s in [0, 1] to the `observed` view of `plan` itself, nothing added, its
+    /// heights taken relative to `layer` as a brick's there would be: how well the observation
+    /// is explained without a new brick.
+    pub fn unchanged_score(&mut self, plan: &Structure, layer: u32, observed: &PlateView) -> f32 {
+        let twin = self.plan_patch(plan, observed.origin);
+        self.similarities(vec![(twin, layer)], observed)[0]
+    }
+
+    /// The network's similarity of `observed` to each twin view, its heights taken relative to
+    /// the layer beside it (one batch).
+    fn similarities(&mut self, twins: Vec<(PlateView, u32)>, observed: &PlateView) -> Vec<f32> {
+        let n = twins.len();
         let (mut colour, mut height, mut observed_height) = (Vec::new(), Vec::new(), Vec::new());
-        for candidate in candidates {
-            let twin = self.patch(plan, candidate, observed.origin);
+        for (twin, layer) in twins {
             colour.extend_from_slice(&twin.colour);
-            height.extend(relative_heights(&twin.height, candidate.z));
-            observed_height.extend(relative_heights(&observed.height, candidate.z));
+            height.extend(relative_heights(&twin.height, layer));
+            observed_height.extend(relative_heights(&observed.height, layer));
         }
         let device = vision::device();
         let tensor = |values: Vec<f32>, channels: usize| {

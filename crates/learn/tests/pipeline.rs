@@ -402,3 +402,28 @@ fn salfd_takes_the_1x2_on_the_humans_arm_not_the_2x2_covering_it() {
 fn salfd_learns_a_tower_brick_that_rose_a_third_of_a_layer() {
     assert_salfd_learns(&example("stack_1x6_yellow"), 17_469_349_204_655_849_072);
 }
+
+/// Bridge trial 10 of the fresh evaluation (seed 1): the first pier's second dark grey 2x4,
+/// pressed onto the first, changed the depth alone, and the twin's render of it scored 0.29,
+/// under the 0.7 a depth-only step asked; the plan without it scored 0.0000017. The step went
+/// unlearned and every later one a brick out.
+#[test]
+fn salfd_learns_a_depth_only_brick_the_plan_without_it_cannot_explain() {
+    assert_salfd_learns(&example("bridge"), 2_385_856_860_711_135_613);
+}
+
+/// Bridge trial 3 of the fresh evaluation (seed 1): eight cells hidden behind the pier changed
+/// between two keyframes as much as the eight of the red 2x4 pressed onto the black deck, and
+/// were found first; the patch was cut around them and a green 1x2 taken on the plate.
+#[test]
+fn salfd_cuts_the_patch_around_cells_the_camera_saw_change() {
+    assert_salfd_learns(&example("bridge"), 7_393_642_243_933_495_438);
+}
+
+/// Chair trial 15 of the fresh evaluation (seed 1): the camera read the whole window 0.5 to 0.7
+/// layers high, and the seat's second 2x6 at 4.84 to 5.02, more than the 0.8 over its top a
+/// cell may read to show it; nothing explained the rise, and a 1x6 was taken.
+#[test]
+fn salfd_reads_a_brick_top_as_high_as_the_camera_read_the_window() {
+    assert_salfd_learns(&example("chair"), 493_451_402_765_437_473);
+}

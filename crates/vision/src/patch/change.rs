@@ -32,7 +32,13 @@ const RISEN_WEIGHT: usize = 4;
 /// cell; a cell changed when its mean height moved by more than half a layer or its mean colour
 /// by more than 0.3 (summed over the channels). Noise leaves scattered changed cells; the brick
 /// is the heaviest 8-connected group of them (a cell weighs one, a cell whose seen top rose
-/// [`RISEN_WEIGHT`]), and the patch is centred on that group's centroid and kept on the plate.
+/// [`RISEN_WEIGHT`], a cell the camera saw in neither keyframe nothing; of groups as heavy, the
+/// one of more cells), and the patch is centred on that group's centroid and kept on the plate.
+/// A cell hidden in both keyframes takes its neighbours' heights and colours, which move with
+/// the depth noise: behind the bridge's pier eight hidden cells changed between two keyframes
+/// as much as the eight of a red 2x4 pressed onto the black deck beside it, which rose by only
+/// 0.2 to 0.5 layer (each brick reads with its own depth offset) and, found first, took the
+/// patch (fresh-seed trial 7393642243933495438).
 pub fn changed_cells(
     before: &RgbdFrame,
     after: &RgbdFrame,
@@ -55,6 +61,7 @@ pub fn changed_cells(
         .collect();
     let weight = |i: usize| match (seen_a[i], seen_b[i]) {
         (Some(a), Some(b)) if b[3] - a[3] > RISEN => RISEN_WEIGHT,
+        (None, None) => 0,
         _ => 1,
     };
     centred(heaviest_group(&changed, studs, weight), studs, plate)
@@ -108,10 +115,10 @@ fn centred(group: Vec<usize>, studs: usize, plate: Plate) -> Option<ChangedCells
 }
 
 /// The cells of the 8-connected group of `set` cells in a `side` x `side` grid whose cells'
-/// `weight`s sum highest.
+/// `weight`s sum highest; of groups as heavy, the one of more cells.
 fn heaviest_group(set: &[bool], side: usize, weight: impl Fn(usize) -> usize) -> Vec<usize> {
     let mut seen = vec![false; set.len()];
-    let (mut best, mut heaviest) = (Vec::new(), 0);
+    let (mut best, mut heaviest) = (Vec::new(), (0, 0));
     for start in 0..set.len() {
         if !set[start] || seen[start] {
             continue;
@@ -143,7 +150,7 @@ fn heaviest_group(set: &[bool], side: usize, weight: impl Fn(usize) -> usize) ->
                 }
             }
         }
-        let weight: usize = group.iter().map(|&i| weight(i)).sum();
+        let weight = (group.iter().map(|&i| weight(i)).sum::<usize>(), group.len());
         if weight > heaviest {
             (best, heaviest) = (group, weight);
         }
@@ -176,6 +183,24 @@ mod tests {
         assert_eq!(heaviest_group(&set, side, weight), rose.to_vec());
         // By count alone the six win.
         assert_eq!(heaviest_group(&set, side, |_| 1).len(), 6);
+    }
+
+    #[test]
+    fn cells_hidden_in_both_keyframes_weigh_nothing() {
+        // Eight hidden cells at y = 1 (behind a pier, taking their neighbours' heights) found
+        // first, eight seen at y = 8 (a brick whose top rose too little to count more).
+        let side = 10;
+        let mut set = vec![false; side * side];
+        let hidden: Vec<usize> = (1..9).map(|x| side + x).collect();
+        let seen: Vec<usize> = (1..9).map(|x| 8 * side + x).collect();
+        hidden.iter().chain(&seen).for_each(|&i| set[i] = true);
+        let weight = |i: usize| usize::from(!hidden.contains(&i));
+        assert_eq!(heaviest_group(&set, side, weight), seen);
+        // By count alone, the first found; of groups as heavy, the one of more cells (when
+        // every changed cell was hidden, the biggest group still gives the patch).
+        assert_eq!(heaviest_group(&set, side, |_| 1), hidden);
+        set[8 * side + 9] = true;
+        assert_eq!(heaviest_group(&set, side, |_| 0).len(), 9);
     }
 
     #[test]
