@@ -101,6 +101,8 @@ const SKIPPED_KEPT: usize = 20;
 /// Candidates that explain where the depth rose less than this fraction as well as the best
 /// one are skipped ([`Rise::fit`]).
 const FIT_KEPT: f32 = 0.5;
+/// Why a candidate whose top the camera saw past is skipped ([`Rise::seen_through`]).
+const SEEN_THROUGH: &str = "the camera saw past its top";
 /// Why a candidate that explains the rise less than [`FIT_KEPT`] as well as the best one is
 /// skipped.
 pub(crate) const EXPLAINS_LESS: &str = "explains less of where the depth rose";
@@ -477,7 +479,8 @@ fn explained(
             };
             if known.insert(key_of(&brick)) {
                 added.push(CandidateRecord {
-                    skipped: placement_problem(&brick, context),
+                    skipped: placement_problem(&brick, context)
+                        .or_else(|| rise.seen_through(&brick).then_some(SEEN_THROUGH)),
                     confidence: class_confidence(heads, &brick),
                     brick,
                     fit: Some(fit),
@@ -488,6 +491,9 @@ fn explained(
     }
     for candidate in candidates.iter_mut() {
         candidate.fit = Some(rise.fit(&candidate.brick));
+        if candidate.skipped.is_none() && rise.seen_through(&candidate.brick) {
+            candidate.skipped = Some(SEEN_THROUGH);
+        }
     }
     let best = candidates
         .iter()

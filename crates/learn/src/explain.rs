@@ -268,9 +268,7 @@ impl Rise {
     pub fn fit(&self, brick: &Brick) -> f32 {
         // Where the camera would read the top, as it read the window before.
         let top = brick.z as f32 + self.high;
-        let seen_past = |i: usize| {
-            (1..=SIGHT_LAYERS).contains(&brick.z) && self.seen_past[i] & 1 << (brick.z - 1) != 0
-        };
+        let seen_past = |i: usize| self.saw_past_top(i, brick.z);
         let (mut footprint, mut explained, mut risen_inside) = (0usize, 0usize, 0usize);
         for (x, y) in brick.cells() {
             if let Some(i) = self.cell(x, y) {
@@ -293,6 +291,24 @@ impl Rise {
         } else {
             explained as f32 / union as f32
         }
+    }
+
+    /// Whether the camera saw past `brick`'s top on a footprint cell it saw nothing on: where
+    /// the brick would show its top in plain sight, the camera looked through to farther down.
+    /// A brick placed shows its top where the camera looks; a wider one taken for it need not
+    /// (the human's blue 2x4 taken over the gap between his legs for the 2x2 pressed onto one:
+    /// the far leg's face, read a little off by the calibration's error, lent the gap's first
+    /// row a blue top at the legs' height, and the verifier scored the 2x4 0.99).
+    pub fn seen_through(&self, brick: &Brick) -> bool {
+        brick
+            .cells()
+            .filter_map(|(x, y)| self.cell(x, y))
+            .any(|i| self.cells[i] == Cell::Unseen && self.saw_past_top(i, brick.z))
+    }
+
+    /// Whether the camera saw past the middle of a top at `layer` on cell `i` (an unseen one).
+    fn saw_past_top(&self, i: usize, layer: u32) -> bool {
+        (1..=SIGHT_LAYERS).contains(&layer) && self.seen_past[i] & 1 << (layer - 1) != 0
     }
 
     /// Every brick of `shape` (kind and orientation) resting on `occupancy` (on the plate or on
@@ -517,6 +533,9 @@ mod tests {
         let wider = Brick::new(BrickKind::B2x2, Colour::Red, 10, 11, 1, Orientation::AlongX);
         assert_eq!(rise.fit(&placed), 1.0);
         assert_eq!(rise.fit(&wider), 0.5);
+        // So the wider one is no candidate; the placed one, whose top the camera saw, is.
+        assert!(rise.seen_through(&wider));
+        assert!(!rise.seen_through(&placed));
     }
 
     #[test]

@@ -427,3 +427,11 @@ fn salfd_cuts_the_patch_around_cells_the_camera_saw_change() {
 fn salfd_reads_a_brick_top_as_high_as_the_camera_read_the_window() {
     assert_salfd_learns(&example("chair"), 493_451_402_765_437_473);
 }
+
+/// Human trial 3 of the fresh evaluation (seed 1): a blue 2x4 over the gap between the legs was
+/// accepted at 0.99 for the 2x2 pressed onto the near one (the far leg's face lent the gap's
+/// first row a blue top), though the camera saw past its top on the gap's second row.
+#[test]
+fn salfd_takes_no_brick_whose_top_the_camera_saw_past() {
+    assert_salfd_learns(&example("human"), 9_056_053_348_289_634_509);
+}
