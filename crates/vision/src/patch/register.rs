@@ -158,6 +158,24 @@ pub fn register_image(
     };
     let (gx, gy) = (guess[0].round() as i64, guess[1].round() as i64);
     let width = 2 * IMAGE_REACH + 1;
+    // Each image's chromaticity once, not once per shift: the twin's crop, and the observed
+    // pixels any shift reaches (their first column and row, and how many columns).
+    let twin_chroma: Vec<[f64; 2]> = (0..twin.height)
+        .flat_map(|y| (0..twin.width).map(move |x| (x, y)))
+        .map(|(x, y)| chroma(twin, x, y))
+        .collect();
+    let reach = |offset: u32, guess: i64, size: u32, limit: u32| {
+        let from = (i64::from(offset) + guess - IMAGE_REACH).clamp(0, i64::from(limit));
+        let to = (i64::from(offset + size) + guess + IMAGE_REACH).clamp(0, i64::from(limit));
+        (from, to)
+    };
+    let (x0, x1) = reach(crop.offset[0], gx, twin.width, observed.width);
+    let (y0, y1) = reach(crop.offset[1], gy, twin.height, observed.height);
+    let columns = x1 - x0;
+    let observed_chroma: Vec<[f64; 2]> = (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .map(|(x, y)| chroma(observed, x as u32, y as u32))
+        .collect();
     let mut c = vec![f64::MIN; (width * width) as usize];
     for dy in -IMAGE_REACH..=IMAGE_REACH {
         for dx in -IMAGE_REACH..=IMAGE_REACH {
@@ -173,7 +191,8 @@ pub fn register_image(
                     if !(0..i64::from(observed.width)).contains(&ox) {
                         continue;
                     }
-                    let (o, t) = (chroma(observed, ox as u32, oy as u32), chroma(twin, x, y));
+                    let o = observed_chroma[((oy - y0) * columns + ox - x0) as usize];
+                    let t = twin_chroma[(y * twin.width + x) as usize];
                     for k in 0..2 {
                         let (o, t) = (o[k], t[k]);
                         let a = &mut acc[k];
