@@ -23,7 +23,7 @@ use crate::keyframes::Keyframe;
 use crate::pipeline::{CandidateRecord, Method, StepContext, StepExtractor, StepFinding};
 use crate::rivals;
 use crate::top_colour;
-use crate::verify::TwinVerifier;
+use crate::verify::{Observed, TwinVerifier};
 
 /// The three networks.
 #[derive(Clone, Debug)]
@@ -85,7 +85,8 @@ const POSITIONS: usize = 6;
 /// the twin's render of the plan so far ([`rose`]).
 const MIN_RISE: f32 = 0.4;
 /// ... and only when the twin's render of it scores above this (that dark 2x4 scored 0.75; at
-/// 0.5 and 0.3 layers one of three pyramid demonstrations came out with a wrong step) ...
+/// 0.5 and 0.3 layers one of three pyramid demonstrations came out with a wrong step) and the
+/// plan without it scores under [`UNCHANGED_HALF`] of that ...
 const DEPTH_ONLY_SCORE: f32 = 0.7;
 /// ... or above this while the twin's render of the plan without it scores under
 /// [`UNCHANGED_FRACTION`] of its score: the brick explains the observation and nothing else
@@ -96,6 +97,12 @@ const DEPTH_ONLY_SCORE: f32 = 0.7;
 const DEPTH_ONLY_FLOOR: f32 = 0.2;
 /// See [`DEPTH_ONLY_FLOOR`].
 const UNCHANGED_FRACTION: f32 = 0.01;
+/// A brick scoring above [`DEPTH_ONLY_SCORE`] is taken only while the plan without it scores
+/// under this fraction of its score: between two keyframes of the same state (a hand passing
+/// over between them), a white 1x1 in the deep slot beside the human's hand scored 0.907, and so
+/// did the plan without it (fresh-seed human trial 2602484207314938741); bricks pressed onto
+/// their own colour score over 0.9 against under 0.0001 for the plan without them.
+const UNCHANGED_HALF: f32 = 0.5;
 /// Candidates that could not be placed kept for the report, at most.
 const SKIPPED_KEPT: usize = 20;
 /// Candidates that explain where the depth rose less than this fraction as well as the best
@@ -323,20 +330,23 @@ impl StepExtractor for NetworkSteps {
                 }
             }
         }
-        let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &patch_after);
+        let observed = Observed {
+            plate: patch_after,
+            window: depth_after,
+        };
+        let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &observed);
         let mut unsure = accepted.is_none();
         let taken = accepted.or(best);
         // ... and the twin's render of the one taken matches well, or far better than the
         // plan's without it.
         if context.change.is_none()
             && !taken.is_some_and(|(i, score)| {
-                score > DEPTH_ONLY_SCORE
-                    || score > DEPTH_ONLY_FLOOR
-                        && verifier.unchanged_score(
-                            context.plan,
-                            candidates[i].brick.z,
-                            &patch_after,
-                        ) < UNCHANGED_FRACTION * score
+                score > DEPTH_ONLY_FLOOR && {
+                    let unchanged =
+                        verifier.unchanged_score(context.plan, candidates[i].brick.z, &observed);
+                    unchanged < UNCHANGED_FRACTION * score
+                        || score > DEPTH_ONLY_SCORE && unchanged < UNCHANGED_HALF * score
+                }
             })
         {
             return None;
@@ -359,15 +369,14 @@ impl StepExtractor for NetworkSteps {
                 &mut candidates,
                 chosen,
                 (context, &rise),
-                (&patch_after, plan_view),
+                (&observed, plan_view),
                 ((&before.rgbd, &after.rgbd), &observing),
             )
         {
             (chosen, score) = won;
             unsure = score <= context.options.delta_s;
         }
-        if let Some(recoloured) =
-            recoloured(verifier, &mut candidates, chosen, context, &patch_after)
+        if let Some(recoloured) = recoloured(verifier, &mut candidates, chosen, context, &observed)
         {
             (chosen, score) = recoloured;
             unsure = score <= context.options.delta_s;
@@ -586,11 +595,11 @@ fn recoloured(
     candidates: &mut Vec<CandidateRecord>,
     chosen: usize,
     context: &StepContext,
-    observed: &PlateView,
+    observed: &Observed,
 ) -> Option<Scored> {
     let taken = &candidates[chosen];
-    let twin = verifier.patch(context.plan, &taken.brick, observed.origin);
-    let colour = top_colour::read(observed, &twin, &taken.brick)?;
+    let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
+    let colour = top_colour::read(&observed.window, &twin, &taken.brick)?;
     if colour == taken.brick.colour {
         return None;
     }
@@ -611,7 +620,7 @@ pub(crate) fn scored(
     brick: Brick,
     like: usize,
     context: &StepContext,
-    observed: &PlateView,
+    observed: &Observed,
 ) -> Scored {
     let index = match candidates.iter().position(|c| c.brick == brick) {
         Some(i) => i,
@@ -665,7 +674,7 @@ fn verify_in_order(
     verifier: &mut TwinVerifier,
     candidates: &mut [CandidateRecord],
     context: &StepContext,
-    observed: &PlateView,
+    observed: &Observed,
 ) -> (Option<Scored>, Option<Scored>) {
     let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
     let mut queue: Vec<usize> = (0..candidates.len())

@@ -16,7 +16,7 @@ use crate::candidates::{
 use crate::duel::{Scene, Votes};
 use crate::explain::{Rise, saw_past};
 use crate::pipeline::{CandidateRecord, StepContext};
-use crate::verify::TwinVerifier;
+use crate::verify::{Observed, TwinVerifier};
 
 /// Pixels per stud of the observed views a duel votes on: the twin's views stay at
 /// [`vision::patch::PIXELS_PER_STUD`] (a top is flat over a stud), the camera's pixel (about a
@@ -44,7 +44,7 @@ pub(crate) fn won(
     candidates: &mut Vec<CandidateRecord>,
     chosen: usize,
     (context, rise): (&StepContext, &Rise),
-    (observed, plan_view): (&PlateView, &PlateView),
+    (observed, plan_view): (&Observed, &PlateView),
     ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
 ) -> Option<Scored> {
     let sees_past = |p| saw_past(after_frame, observing, p);
@@ -52,7 +52,7 @@ pub(crate) fn won(
         PlateView::of(
             frame,
             observing,
-            observed.origin,
+            observed.origin(),
             PATCH_STUDS,
             DUEL_PIXELS_PER_STUD,
         )
@@ -98,7 +98,7 @@ fn duelled(
     candidates: &mut Vec<CandidateRecord>,
     chosen: usize,
     (context, rise): (&StepContext, &Rise),
-    observed: &PlateView,
+    observed: &Observed,
     scene: &Scene,
 ) -> Option<Scored> {
     let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
@@ -146,7 +146,7 @@ fn duelled(
     let entrants: Vec<usize> = std::iter::once(chosen).chain(rivals).collect();
     let views: Vec<PlateView> = entrants
         .iter()
-        .map(|&i| verifier.patch(context.plan, &candidates[i].brick, observed.origin))
+        .map(|&i| verifier.patch(context.plan, &candidates[i].brick, observed.origin()))
         .collect();
     let entrant = |k: usize| (&views[k], &candidates[entrants[k]].brick);
     let mut net = vec![0i64; entrants.len()];
@@ -250,7 +250,7 @@ fn heard(
     chosen: usize,
     covering: &[usize],
     context: &StepContext,
-    observed: &PlateView,
+    observed: &Observed,
 ) {
     let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
     let taken = candidates[chosen].clone();

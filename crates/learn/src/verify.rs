@@ -1,7 +1,8 @@
 //! Stage 3: simulation verification. The twin renders the plan verified so far with a candidate
 //! added, from the recording's calibration, under nominal light and without sensor noise; the
 //! verifier network scores that render against the observed keyframe, patch against patch (the
-//! patches vision's networks are trained on: [`vision::patch`], [`vision::dataset::twin_patch`]).
+//! patches vision's networks are trained on: [`vision::patch`], [`vision::dataset::twin_patch`]),
+//! the observation rectified two ways ([`Observed`]).
 
 use burn::tensor::{Tensor, TensorData};
 use glam::DVec3;
@@ -13,6 +14,30 @@ use vision::verify::relative_heights;
 use vision::{Verifier, VerifierInput};
 
 use crate::observe::Small;
+
+/// An observed keyframe's window as the verifier reads it, rectified through two registrations
+/// of the camera: the plate-wide one ([`vision::patch::register`], as the networks' training
+/// data were) and the one refined on the window ([`TwinVerifier::plan_patch_registered`]). A
+/// score is the mean of the network's over the two. Each alone loses trials the other learns:
+/// the plate-wide one leaves a window nine layers up a third of a stud off (a turn of the
+/// camera, its focal length), and the human's yellow hands there scored under 0.02 in every
+/// colour (seed-0 trial 1335302730827994718); the refined one, matched on colour, can take a
+/// tall tower's shaded side for its top, and a red 1x8 pressed onto a red tower, seen half a
+/// stud off, scored 0.29 to a 1x6's 0.97 (seed-0 trial 1557079817353284272).
+pub struct Observed {
+    /// Through the plate-wide registration.
+    pub plate: PlateView,
+    /// Through the registration refined on the window: the one the depth and the top's colour
+    /// are read through.
+    pub window: PlateView,
+}
+
+impl Observed {
+    /// The plate cell at the window's minimum corner.
+    pub fn origin(&self) -> [u32; 2] {
+        self.window.origin
+    }
+}
 
 /// The twin and the verifier network, ready to score candidates.
 pub struct TwinVerifier {
@@ -37,11 +62,11 @@ impl TwinVerifier {
         &mut self,
         plan: &Structure,
         candidates: &[&Brick],
-        observed: &PlateView,
+        observed: &Observed,
     ) -> Vec<f32> {
         let twins = candidates
             .iter()
-            .map(|candidate| (self.patch(plan, candidate, observed.origin), candidate.z))
+            .map(|candidate| (self.patch(plan, candidate, observed.origin()), candidate.z))
             .collect();
         self.similarities(twins, observed)
     }
@@ -49,39 +74,47 @@ impl TwinVerifier {
     /// The similarity s in [0, 1] to the `observed` view of `plan` itself, nothing added, its
     /// heights taken relative to `layer` as a brick's there would be: how well the observation
     /// is explained without a new brick.
-    pub fn unchanged_score(&mut self, plan: &Structure, layer: u32, observed: &PlateView) -> f32 {
-        let twin = self.plan_patch(plan, observed.origin);
+    pub fn unchanged_score(&mut self, plan: &Structure, layer: u32, observed: &Observed) -> f32 {
+        let twin = self.plan_patch(plan, observed.origin());
         self.similarities(vec![(twin, layer)], observed)[0]
     }
 
-    /// The network's similarity of `observed` to each twin view, its heights taken relative to
-    /// the layer beside it (one batch).
-    fn similarities(&mut self, twins: Vec<(PlateView, u32)>, observed: &PlateView) -> Vec<f32> {
+    /// The network's similarity of each twin view to `observed`, its heights taken relative to
+    /// the layer beside it: the mean over the observation's two views (one batch of both).
+    fn similarities(&mut self, twins: Vec<(PlateView, u32)>, observed: &Observed) -> Vec<f32> {
         let n = twins.len();
-        let (mut colour, mut height, mut observed_height) = (Vec::new(), Vec::new(), Vec::new());
-        for (twin, layer) in twins {
-            colour.extend_from_slice(&twin.colour);
-            height.extend(relative_heights(&twin.height, layer));
-            observed_height.extend(relative_heights(&observed.height, layer));
+        let views = [&observed.window, &observed.plate];
+        let (mut colour, mut height) = (Vec::new(), Vec::new());
+        let (mut observed_colour, mut observed_height) = (Vec::new(), Vec::new());
+        for view in views {
+            for (twin, layer) in &twins {
+                colour.extend_from_slice(&twin.colour);
+                height.extend(relative_heights(&twin.height, *layer));
+                observed_colour.extend_from_slice(&view.colour);
+                observed_height.extend(relative_heights(&view.height, *layer));
+            }
         }
+        let batch = views.len() * n;
         let device = vision::device();
         let tensor = |values: Vec<f32>, channels: usize| {
             Tensor::from_data(
-                TensorData::new(values, [n, channels, PATCH_SIZE, PATCH_SIZE]),
+                TensorData::new(values, [batch, channels, PATCH_SIZE, PATCH_SIZE]),
                 &device,
             )
         };
         let input = VerifierInput {
-            observed_colour: tensor(observed.colour.repeat(n), 3),
+            observed_colour: tensor(observed_colour, 3),
             observed_depth: tensor(observed_height, 1),
             twin_colour: tensor(colour, 3),
             twin_depth: tensor(height, 1),
         };
-        self.net
+        let s = self
+            .net
             .similarity(input)
             .into_data()
             .try_into_vec::<f32>()
-            .expect("f32 output")
+            .expect("f32 output");
+        (0..n).map(|i| (s[i] + s[n + i]) / 2.0).collect()
     }
 
     /// The twin's view of the window at `origin` of `plan` with `brick` added.

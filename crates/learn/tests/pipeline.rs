@@ -435,3 +435,44 @@ fn salfd_reads_a_brick_top_as_high_as_the_camera_read_the_window() {
 fn salfd_takes_no_brick_whose_top_the_camera_saw_past() {
     assert_salfd_learns(&example("human"), 9_056_053_348_289_634_509);
 }
+
+/// Human trial 8 of the evaluation (seed 0): the window of the yellow 1x2 pressed onto his
+/// yellow hand nine layers up, seen through the plate-wide registration, sat a third of a stud
+/// off the twin's render, and every colour scored under 0.02 (an orange one was taken). Scored
+/// through the registration refined on the window too, it is taken yellow.
+#[test]
+fn salfd_takes_the_yellow_1x2_on_the_humans_hand_yellow() {
+    assert_salfd_learns(&example("human"), 1_335_302_730_827_994_718);
+}
+
+/// Human trial 14 of the evaluation (seed 0): his black 2x2 head scored 0.07 and a black 2x4
+/// over it, 0.33, was taken.
+#[test]
+fn salfd_takes_the_humans_2x2_head_not_a_2x4_over_it() {
+    assert_salfd_learns(&example("human"), 12_677_863_645_857_594_230);
+}
+
+/// Human trial 13 of the fresh evaluation (seed 2): the yellow 1x2 on his arm scored best
+/// (0.38) through the plate-wide registration, and the colour read off its top there, orange
+/// (0.09), replaced it.
+#[test]
+fn salfd_reads_the_humans_yellow_hand_yellow() {
+    assert_salfd_learns(&example("human"), 14_114_708_990_752_734_112);
+}
+
+/// Human trial 17 of the fresh evaluation (seed 2): between two keyframes of the same state (a
+/// hand passing over between them) the depth "rose" in the deep slot beside his hand, and a
+/// white 1x1 there scored 0.91; so did the plan without it.
+#[test]
+fn salfd_takes_no_step_the_plan_without_it_explains_as_well() {
+    assert_salfd_learns(&example("human"), 2_602_484_207_314_938_741);
+}
+
+/// Trial 7 of the red 1x8 tower (seed 0): through the registration refined on the window alone
+/// (matched on colour, the tower's shaded side pulling it), the 1x8 pressed onto the tower read
+/// half a stud off and scored 0.29, and a 1x6 at 0.97 was taken; through the plate-wide one it
+/// scores 0.998.
+#[test]
+fn salfd_takes_the_red_1x8_on_its_tower_not_a_1x6() {
+    assert_salfd_learns(&example("stack_1x8_red"), 1_557_079_817_353_284_272);
+}
