@@ -180,3 +180,56 @@ impl TwinVerifier {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lego::{BrickKind, Colour, Orientation, Plate};
+
+    #[test]
+    fn a_score_is_the_mean_over_the_observations_two_views() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let info = RecordingInfo::new(camera, 30.0, 1, plate);
+        let net = crate::candidates::Networks::initial(7).verifier;
+        let mut verifier = TwinVerifier::new(net, &info);
+        let plan = Structure::new(plate, Vec::new());
+        let origin = [16, 16];
+        let placed = Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongY);
+        let other = Brick::new(
+            BrickKind::B1x2,
+            Colour::Blue,
+            18,
+            22,
+            1,
+            Orientation::AlongX,
+        );
+        // Two views unlike each other: the plan with the brick and the plan with another.
+        let (a, b) = (
+            verifier.patch(&plan, &placed, origin),
+            verifier.patch(&plan, &other, origin),
+        );
+        let mut score = |plate: &PlateView, window: &PlateView| {
+            let observed = Observed {
+                plate: plate.clone(),
+                window: window.clone(),
+            };
+            verifier.scores(&plan, &[&placed, &other], &observed)
+        };
+        let (both_a, both_b, mixed) = (score(&a, &a), score(&b, &b), score(&a, &b));
+        assert_ne!(both_a, both_b);
+        for k in 0..2 {
+            assert!((mixed[k] - (both_a[k] + both_b[k]) / 2.0).abs() < 1e-5);
+        }
+        // Each candidate keeps its own score in the batch.
+        let alone = verifier.scores(
+            &plan,
+            &[&other],
+            &Observed {
+                plate: a.clone(),
+                window: b,
+            },
+        );
+        assert!((alone[0] - mixed[1]).abs() < 1e-5);
+    }
+}
