@@ -261,9 +261,9 @@ impl StepExtractor for NetworkSteps {
         let mut candidates = considered(&heads, ranked, context);
         // The twin's view of the plan so far: what each cell's top is, without the sensor's
         // offsets (a rise is measured against it too, and the duels predict from it); and the
-        // keyframes registered against it there for reading the depth, which the plate-wide
-        // registration leaves up to a third of a stud off (a turn of the camera, its focal
-        // length).
+        // keyframes registered against it there for reading the depth (and, with the plate-wide
+        // view, for the verifier: [`Observed`]), which the plate-wide registration leaves up to
+        // a third of a stud off (a turn of the camera, its focal length).
         let (plan_view, observing) = match self.verifier.as_mut() {
             Some(verifier) => {
                 let (view, camera) = verifier.plan_patch_registered(
@@ -337,8 +337,8 @@ impl StepExtractor for NetworkSteps {
         let (accepted, best) = verify_in_order(verifier, &mut candidates, context, &observed);
         let mut unsure = accepted.is_none();
         let taken = accepted.or(best);
-        // ... and the twin's render of the one taken matches well, or far better than the
-        // plan's without it.
+        // ... and the twin's render of the one taken matches well and twice as well as the
+        // plan's without it, or far better than that.
         if context.change.is_none()
             && !taken.is_some_and(|(i, score)| {
                 score > DEPTH_ONLY_FLOOR && {
