@@ -114,7 +114,10 @@ impl TwinVerifier {
             .into_data()
             .try_into_vec::<f32>()
             .expect("f32 output");
-        (0..n).map(|i| (s[i] + s[n + i]) / 2.0).collect()
+        let per_view = views.len() as f32;
+        (0..n)
+            .map(|i| s.iter().skip(i).step_by(n).sum::<f32>() / per_view)
+            .collect()
     }
 
     /// The twin's view of the window at `origin` of `plan` with `brick` added.
