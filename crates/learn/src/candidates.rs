@@ -449,8 +449,8 @@ fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
 /// best-fitting placements in every colour: a colour the heads and the mean colour both miss
 /// is still verified), then orders the placeable ones by how well they explain the rise and how
 /// confident the heads are ([`fit_weight`] times the class confidence, which becomes each
-/// candidate's confidence), skipping those that explain it less than [`FIT_KEPT`] as well as
-/// the best one and those beyond the first [`MAX_VERIFIED`]; of the skipped, the first
+/// candidate's confidence), skipping those (the heads' own among them) that explain it less
+/// than [`FIT_KEPT`] as well as the best one and those beyond the first [`MAX_VERIFIED`]; of the skipped, the first
 /// [`SKIPPED_KEPT`] are kept for the report. Without a rise (a change in colour alone) the
 /// ranking's order stands.
 fn explained(
@@ -510,12 +510,12 @@ fn explained(
         .filter(|c| c.skipped.is_none())
         .filter_map(|c| c.fit)
         .fold(0.0, f32::max);
-    for candidate in &mut added {
+    candidates.append(&mut added);
+    for candidate in candidates.iter_mut() {
         if candidate.skipped.is_none() && candidate.fit.unwrap_or(0.0) < FIT_KEPT * best {
-            candidate.skipped = Some("explains less of where the depth rose");
+            candidate.skipped = Some(EXPLAINS_LESS);
         }
     }
-    candidates.append(&mut added);
     for candidate in candidates.iter_mut().filter(|c| c.skipped.is_none()) {
         candidate.confidence = fit_weight(candidate) * class_confidence(heads, &candidate.brick);
     }

@@ -476,3 +476,12 @@ fn salfd_takes_no_step_the_plan_without_it_explains_as_well() {
 fn salfd_takes_the_red_1x8_on_its_tower_not_a_1x6() {
     assert_salfd_learns(&example("stack_1x8_red"), 1_557_079_817_353_284_272);
 }
+
+/// Human trial 0 of the fresh evaluation (seed 2): the blue 2x2 on his near leg, which explains
+/// the rise wholly, scored 0.91 (under δ_s), and a blue 1x1 beside it that explains none of the
+/// rise — one of the heads' own candidates, which the fit did not skip — scored 0.97 and was
+/// taken.
+#[test]
+fn salfd_skips_the_heads_candidates_that_explain_none_of_the_rise() {
+    assert_salfd_learns(&example("human"), 16_491_094_976_904_918_990);
+}
