@@ -450,8 +450,8 @@ fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
 /// is still verified), then orders the placeable ones by how well they explain the rise and how
 /// confident the heads are ([`fit_weight`] times the class confidence, which becomes each
 /// candidate's confidence), skipping those (the heads' own among them) that explain it less
-/// than [`FIT_KEPT`] as well as the best one and those beyond the first [`MAX_VERIFIED`]; of the skipped, the first
-/// [`SKIPPED_KEPT`] are kept for the report. Without a rise (a change in colour alone) the
+/// than [`FIT_KEPT`] as well as the best one and those beyond the first [`MAX_VERIFIED`]; of
+/// the skipped, the first [`SKIPPED_KEPT`] are kept for the report. Without a rise (a change in colour alone) the
 /// ranking's order stands.
 fn explained(
     candidates: &mut Vec<CandidateRecord>,
@@ -504,13 +504,12 @@ fn explained(
             candidate.skipped = Some(SEEN_THROUGH);
         }
     }
+    candidates.append(&mut added);
     let best = candidates
         .iter()
-        .chain(&added)
         .filter(|c| c.skipped.is_none())
         .filter_map(|c| c.fit)
         .fold(0.0, f32::max);
-    candidates.append(&mut added);
     for candidate in candidates.iter_mut() {
         if candidate.skipped.is_none() && candidate.fit.unwrap_or(0.0) < FIT_KEPT * best {
             candidate.skipped = Some(EXPLAINS_LESS);
