@@ -451,8 +451,8 @@ fn class_confidence(heads: &HeadOutputs, brick: &Brick) -> f32 {
 /// confident the heads are ([`fit_weight`] times the class confidence, which becomes each
 /// candidate's confidence), skipping those (the heads' own among them) that explain it less
 /// than [`FIT_KEPT`] as well as the best one and those beyond the first [`MAX_VERIFIED`]; of
-/// the skipped, the first [`SKIPPED_KEPT`] are kept for the report. Without a rise (a change in colour alone) the
-/// ranking's order stands.
+/// the skipped, the first [`SKIPPED_KEPT`] are kept for the report. Without a rise (a change
+/// in colour alone) the ranking's order stands.
 fn explained(
     candidates: &mut Vec<CandidateRecord>,
     heads: &HeadOutputs,
