@@ -10,8 +10,8 @@ use twin::{Camera, RgbdFrame};
 use vision::patch::{PATCH_STUDS, PlateView};
 
 use crate::candidates::{
-    EXPLAINS_LESS, RANKED_AFTER, Scored, VERIFY_BATCH, every_shape, placement_problem, scored,
-    shape_of,
+    EXPLAINS_LESS, FIT_MARGIN, RANKED_AFTER, Scored, VERIFY_BATCH, every_shape, placement_problem,
+    scored, shape_of,
 };
 use crate::duel::{Scene, Votes};
 use crate::explain::{Rise, saw_past};
@@ -173,9 +173,25 @@ fn duelled(
         colour: candidates[chosen].brick.colour,
         ..candidates[champion].brick.clone()
     };
-    Some(scored(
-        verifier, candidates, brick, champion, context, observed,
-    ))
+    let in_chosen_colour = scored(verifier, candidates, brick, champion, context, observed);
+    Some(best_coloured(candidates, in_chosen_colour))
+}
+
+/// `taken`, or the verified candidate of its placement in another colour that scores higher: a
+/// duel decides the shape by the depth, the verifier the colour. The chosen one's colour came
+/// with the shape it lost (ri's yellow 1x2, 0.63, went as medium lime, 0.27: the lime 2x2 over
+/// it had been taken, the rise explaining the 2x2 twice as well).
+fn best_coloured(candidates: &[CandidateRecord], taken: Scored) -> Scored {
+    let placement = placement_of(&candidates[taken.0].brick);
+    candidates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| placement_of(&c.brick) == placement)
+        .filter_map(|(i, c)| Some((i, c.score?)))
+        .fold(
+            taken,
+            |best, other| if other.1 > best.1 { other } else { best },
+        )
 }
 
 /// The bricks of other shapes in `chosen`'s colour, at its layer, whose footprint covers its
@@ -241,9 +257,11 @@ fn admitted(
 /// Verifies, in the colour of the candidate `chosen`, the never verified `covering` ones and up
 /// to [`VERIFY_BATCH`] placements that explain the rise better than it (verification stops at
 /// the first one above δ_s unless a later one explains the rise by more than [`FIT_MARGIN`]
-/// better): a rival of a chosen one the verifier accepted is heard in its duels only if the
-/// verifier finds it plausible too (a 1x4 accepted at 0.996 where a 2x4 went that explained the
-/// rise better, never verified).
+/// better) or, never verified, lie inside its footprint and explain the rise about as well
+/// (within [`FIT_MARGIN`]): a rival of a chosen one the verifier accepted is heard in its duels
+/// only if the verifier finds it plausible too (a 1x4 accepted at 0.996 where a 2x4 went that
+/// explained the rise better, never verified; ri's blue 2x2 accepted at 0.952 over the blue 1x2
+/// placed, which was never verified).
 fn heard(
     verifier: &mut TwinVerifier,
     candidates: &mut Vec<CandidateRecord>,
@@ -257,7 +275,7 @@ fn heard(
     let mut better: Vec<usize> = (0..candidates.len())
         .filter(|&i| {
             let c = &candidates[i];
-            in_play(c) && fit(c) > fit(&taken)
+            in_play(c) && (fit(c) > fit(&taken) || covered_by(c, &taken, fit(&taken)))
         })
         .collect();
     better.sort_by(|&a, &b| fit(&candidates[b]).total_cmp(&fit(&candidates[a])));
@@ -276,6 +294,21 @@ fn heard(
         };
         scored(verifier, candidates, brick, i, context, observed);
     }
+}
+
+/// Whether `candidate`, never verified, lies inside the footprint of `taken` at its layer and
+/// explains the rise about as well as it (`taken_fit` less [`FIT_MARGIN`] or more).
+fn covered_by(candidate: &CandidateRecord, taken: &CandidateRecord, taken_fit: f32) -> bool {
+    let inside = |brick: &Brick| {
+        brick
+            .cells()
+            .all(|cell| taken.brick.cells().any(|t| t == cell))
+    };
+    candidate.score.is_none()
+        && candidate.brick.z == taken.brick.z
+        && candidate.brick != taken.brick
+        && inside(&candidate.brick)
+        && candidate.fit.unwrap_or(0.0) >= taken_fit - FIT_MARGIN
 }
 
 /// Whether a candidate can still be taken: not skipped, or skipped only for ranking after the

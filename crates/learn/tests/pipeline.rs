@@ -485,3 +485,12 @@ fn salfd_takes_the_red_1x8_on_its_tower_not_a_1x6() {
 fn salfd_skips_the_heads_candidates_that_explain_none_of_the_rise() {
     assert_salfd_learns(&example("human"), 16_491_094_976_904_918_990);
 }
+
+/// Ri trial 18 of the fresh evaluation (seed 3): step 5's yellow 1x2 scored 0.63 and a lime 2x2
+/// over it 0.30, which the rise explained twice as well and was taken; its duel gave back the
+/// 1x2's placement in the lime of the shape it beat. Then step 7's blue 2x2 passed δ_s over the
+/// blue 1x2 placed inside it, which was never verified and so never heard in the duels.
+#[test]
+fn salfd_takes_the_colour_the_verifier_saw_and_hears_the_bricks_an_accepted_one_covers() {
+    assert_salfd_learns(&example("ri"), 5_482_329_070_491_792_409);
+}
