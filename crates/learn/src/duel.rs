@@ -119,7 +119,8 @@ impl Votes {
     /// footprint both bricks cover swept by where that offset moves it (toward the camera or
     /// away) nor of either footprint's edge:
     /// - where both show a top and the camera saw one within [`DIFFER`] of either prediction,
-    ///   the render whose prediction it is nearer to;
+    ///   the render whose prediction it is nearer to — unless one leaves the plan's top there
+    ///   and the camera read, before, more than [`MAX_OFFSET`] off it (it did not see that top);
     /// - where one shows the new brick's top and the other none (its brick hides the pixel):
     ///   the other when the camera saw past that top, the one when it read it (within
     ///   [`DIFFER`] of the prediction). A pixel the camera read no depth for says nothing (dark
@@ -193,6 +194,17 @@ impl Votes {
                 top(scene.before, i).unwrap_or(shown)
             }
         };
+        // Where a render leaves the plan's top and the camera read it, before, further off
+        // than a brick's offset, the camera did not see that top there, and what it reads after
+        // says nothing of whether a new top covers the pixel: the far edge of a 1x2 on the
+        // human's hand, nine layers up, read the plate seen under the hand before and after the
+        // 1x2 was pressed on, and voted for the 1x1 beside it that leaves the hand's top there.
+        let unread = |i: usize, shown: f32| {
+            !differs_from_plan(i, shown)
+                && top(scene.before, i)
+                    .zip(top(scene.plan, i))
+                    .is_some_and(|(before, plan)| (before - plan).abs() > MAX_OFFSET)
+        };
         let point = |i: usize, shown: f32| plate_point(centre(i), f64::from(shown));
         let mut votes = Votes {
             first: 0,
@@ -210,6 +222,9 @@ impl Votes {
             let for_first = match (a, b) {
                 (Some(a), Some(b)) if (a - b).abs() > DIFFER => {
                     let Some(seen) = seen else { continue };
+                    if unread(i, a) || unread(i, b) {
+                        continue;
+                    }
                     let (to_a, to_b) = (
                         (seen - predicted(i, a)).abs(),
                         (seen - predicted(i, b)).abs(),
@@ -396,6 +411,51 @@ mod tests {
         // Its second stud's two middle pixel rows vote, two pixels each (the first row is the
         // margin beside the footprint both cover, the last the longer one's edge).
         assert_eq!(votes, cast(4, 0));
+    }
+
+    #[test]
+    fn where_the_camera_did_not_see_the_plans_top_before_no_pixel_votes_for_leaving_it() {
+        // A 1x2 pressed onto a 1x2 (its top 2.1, the one under 1.1); its rival, the 1x1 on its
+        // first stud. The back half of the second stud read the plate (0.0) before and after:
+        // the camera saw past the old top's far edge there, and past the new one's.
+        let under = brick(BrickKind::B1x2, 12, 12, Orientation::AlongX);
+        let placed = Brick {
+            z: 2,
+            ..brick(BrickKind::B1x2, 12, 12, Orientation::AlongX)
+        };
+        let rival = Brick {
+            z: 2,
+            ..brick(BrickKind::B1x1, 12, 12, Orientation::AlongY)
+        };
+        let hole = |x: usize, y: usize| x >= 3 * PPS && y < 2 * PPS + PPS / 2;
+        let tops = |top: &Brick, hole_reads: Option<f32>| {
+            view(
+                |x, y| match hole_reads.filter(|_| on(&under, x, y) && hole(x, y)) {
+                    Some(reading) => Some(reading),
+                    None if on(top, x, y) => Some(2.1),
+                    None if on(&under, x, y) => Some(1.1),
+                    None => Some(0.0),
+                },
+            )
+        };
+        let plan = render(&under);
+        let before = view(|x, y| {
+            Some(if on(&under, x, y) && !hole(x, y) {
+                1.1
+            } else {
+                0.0
+            })
+        });
+        let after = tops(&placed, Some(0.0));
+        let scene = scene_of(&before, &after, &plan, OVERHEAD);
+        let votes = Votes::between(
+            &scene,
+            (&tops(&rival, None), &rival),
+            (&tops(&placed, None), &placed),
+        );
+        // The second stud's two middle columns vote on its two middle pixel rows (the others
+        // are the footprints' edges); the one in the hole votes for neither.
+        assert_eq!(votes, cast(0, 2));
     }
 
     #[test]

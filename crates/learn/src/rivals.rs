@@ -134,9 +134,16 @@ fn duelled(
             .total_cmp(&fit(a))
             .then(b.confidence.total_cmp(&a.confidence))
     });
-    let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
-    rivals.retain(|&i| placements.insert(placement_of(&candidates[i].brick)));
+    let mut distinct = HashSet::from([placement_of(&candidates[chosen].brick)]);
+    rivals.retain(|&i| distinct.insert(placement_of(&candidates[i].brick)));
     rivals.truncate(RIVALS);
+    // The bricks covering the chosen one duel whether or not they explain the rise among the
+    // best: only the placements of the rivals kept stand in their way (the human's yellow 1x2,
+    // the eleventh placement by fit, was left out of the duels of the 1x1 it covers).
+    let mut placements: HashSet<_> = std::iter::once(chosen)
+        .chain(rivals.iter().copied())
+        .map(|i| placement_of(&candidates[i].brick))
+        .collect();
     rivals.extend(covering.into_iter().filter(|&i| {
         eligible(&candidates[i]) && placements.insert(placement_of(&candidates[i].brick))
     }));

@@ -494,3 +494,12 @@ fn salfd_skips_the_heads_candidates_that_explain_none_of_the_rise() {
 fn salfd_takes_the_colour_the_verifier_saw_and_hears_the_bricks_an_accepted_one_covers() {
     assert_salfd_learns(&example("ri"), 5_482_329_070_491_792_409);
 }
+
+/// Human trial 10 of the fresh evaluation (seed 2): step 16's yellow 1x2 on his hand nine
+/// layers up read its far half-stud as the plate seen under the hand, before and after, so the
+/// rise held one of its two cells. It was the eleventh placement by fit, left out of the duels
+/// of the 1x1 taken that it covers, and there the far half-stud voted for the 1x1.
+#[test]
+fn salfd_takes_the_1x2_on_the_humans_hand_whose_far_half_stud_the_camera_saw_past() {
+    assert_salfd_learns(&example("human"), 17_299_578_890_712_986_884);
+}
