@@ -282,7 +282,7 @@ fn heard(
     let mut better: Vec<usize> = (0..candidates.len())
         .filter(|&i| {
             let c = &candidates[i];
-            in_play(c) && (fit(c) > fit(&taken) || covered_by(c, &taken, fit(&taken)))
+            in_play(c) && (fit(c) > fit(&taken) || covered_by(c, &taken))
         })
         .collect();
     better.sort_by(|&a, &b| fit(&candidates[b]).total_cmp(&fit(&candidates[a])));
@@ -304,8 +304,8 @@ fn heard(
 }
 
 /// Whether `candidate`, never verified, lies inside the footprint of `taken` at its layer and
-/// explains the rise about as well as it (`taken_fit` less [`FIT_MARGIN`] or more).
-fn covered_by(candidate: &CandidateRecord, taken: &CandidateRecord, taken_fit: f32) -> bool {
+/// explains the rise about as well as it (its fit less [`FIT_MARGIN`] or more).
+fn covered_by(candidate: &CandidateRecord, taken: &CandidateRecord) -> bool {
     let inside = |brick: &Brick| {
         brick
             .cells()
@@ -315,7 +315,7 @@ fn covered_by(candidate: &CandidateRecord, taken: &CandidateRecord, taken_fit: f
         && candidate.brick.z == taken.brick.z
         && candidate.brick != taken.brick
         && inside(&candidate.brick)
-        && candidate.fit.unwrap_or(0.0) >= taken_fit - FIT_MARGIN
+        && candidate.fit.unwrap_or(0.0) >= taken.fit.unwrap_or(0.0) - FIT_MARGIN
 }
 
 /// Whether a candidate can still be taken: not skipped, or skipped only for ranking after the
