@@ -187,23 +187,20 @@ impl Votes {
             let along = f64::from(offset) * BRICK_HEIGHT / ray.z.max(BRICK_HEIGHT) / STUD_PITCH;
             swept(&shared, (ray.x * along, ray.y * along))
         };
-        let predicted = |i: usize, shown: f32| {
-            if differs_from_plan(i, shown) {
-                shown + offset
-            } else {
-                top(scene.before, i).unwrap_or(shown)
-            }
-        };
         // Where a render leaves the plan's top and the camera read it, before, further off
         // than a brick's offset, the camera did not see that top there, and what it reads after
-        // says nothing of whether a new top covers the pixel: the far edge of a 1x2 on the
-        // human's hand, nine layers up, read the plate seen under the hand before and after the
-        // 1x2 was pressed on, and voted for the 1x1 beside it that leaves the hand's top there.
-        let unread = |i: usize, shown: f32| {
-            !differs_from_plan(i, shown)
-                && top(scene.before, i)
-                    .zip(top(scene.plan, i))
-                    .is_some_and(|(before, plan)| (before - plan).abs() > MAX_OFFSET)
+        // says nothing of whether a new top covers the pixel (no prediction): the far edge of a
+        // 1x2 on the human's hand, nine layers up, read the plate seen under the hand before
+        // and after the 1x2 was pressed on, and voted for the 1x1 beside it that leaves the
+        // hand's top there.
+        let predicted = |i: usize, shown: f32| {
+            if differs_from_plan(i, shown) {
+                return Some(shown + offset);
+            }
+            match (top(scene.before, i), top(scene.plan, i)) {
+                (Some(before), Some(plan)) if (before - plan).abs() > MAX_OFFSET => None,
+                (before, _) => Some(before.unwrap_or(shown)),
+            }
         };
         let point = |i: usize, shown: f32| plate_point(centre(i), f64::from(shown));
         let mut votes = Votes {
@@ -221,14 +218,12 @@ impl Votes {
             let (seen, a, b) = (after.top[i], top(first.0, i), top(second.0, i));
             let for_first = match (a, b) {
                 (Some(a), Some(b)) if (a - b).abs() > DIFFER => {
-                    let Some(seen) = seen else { continue };
-                    if unread(i, a) || unread(i, b) {
+                    let (Some(seen), Some(for_a), Some(for_b)) =
+                        (seen, predicted(i, a), predicted(i, b))
+                    else {
                         continue;
-                    }
-                    let (to_a, to_b) = (
-                        (seen - predicted(i, a)).abs(),
-                        (seen - predicted(i, b)).abs(),
-                    );
+                    };
+                    let (to_a, to_b) = ((seen - for_a).abs(), (seen - for_b).abs());
                     if to_a.min(to_b) > DIFFER {
                         // Neither: the camera saw something else there.
                         continue;
@@ -238,7 +233,9 @@ impl Votes {
                 (Some(shown), None) | (None, Some(shown)) if differs_from_plan(i, shown) => {
                     if (scene.sees_past)(point(i, shown)) {
                         b.is_some()
-                    } else if seen.is_some_and(|seen| (seen - predicted(i, shown)).abs() <= DIFFER)
+                    } else if seen
+                        .zip(predicted(i, shown))
+                        .is_some_and(|(seen, predicted)| (seen - predicted).abs() <= DIFFER)
                     {
                         a.is_some()
                     } else {

@@ -134,16 +134,14 @@ fn duelled(
             .total_cmp(&fit(a))
             .then(b.confidence.total_cmp(&a.confidence))
     });
-    let mut distinct = HashSet::from([placement_of(&candidates[chosen].brick)]);
-    rivals.retain(|&i| distinct.insert(placement_of(&candidates[i].brick)));
-    rivals.truncate(RIVALS);
-    // The bricks covering the chosen one duel whether or not they explain the rise among the
-    // best: only the placements of the rivals kept stand in their way (the human's yellow 1x2,
-    // the eleventh placement by fit, was left out of the duels of the 1x1 it covers).
-    let mut placements: HashSet<_> = std::iter::once(chosen)
-        .chain(rivals.iter().copied())
-        .map(|i| placement_of(&candidates[i].brick))
-        .collect();
+    // The first RIVALS distinct placements, and only theirs in the set: the bricks covering
+    // the chosen one duel whether or not they explain the rise among the best (the human's
+    // yellow 1x2, the eleventh placement by fit, was left out of the duels of the 1x1 it
+    // covers while the placements cut from the ten stayed in the set).
+    let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
+    rivals.retain(|&i| {
+        placements.len() <= RIVALS && placements.insert(placement_of(&candidates[i].brick))
+    });
     rivals.extend(covering.into_iter().filter(|&i| {
         eligible(&candidates[i]) && placements.insert(placement_of(&candidates[i].brick))
     }));
@@ -306,15 +304,12 @@ fn heard(
 /// Whether `candidate`, never verified, lies inside the footprint of `taken` at its layer and
 /// explains the rise about as well as it (its fit less [`FIT_MARGIN`] or more).
 fn covered_by(candidate: &CandidateRecord, taken: &CandidateRecord) -> bool {
-    let inside = |brick: &Brick| {
-        brick
-            .cells()
-            .all(|cell| taken.brick.cells().any(|t| t == cell))
-    };
+    let (c, t) = (&candidate.brick, &taken.brick);
+    let inside = t.x <= c.x && c.x_end() <= t.x_end() && t.y <= c.y && c.y_end() <= t.y_end();
     candidate.score.is_none()
-        && candidate.brick.z == taken.brick.z
-        && candidate.brick != taken.brick
-        && inside(&candidate.brick)
+        && c.z == t.z
+        && c != t
+        && inside
         && candidate.fit.unwrap_or(0.0) >= taken.fit.unwrap_or(0.0) - FIT_MARGIN
 }
 
