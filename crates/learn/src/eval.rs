@@ -107,6 +107,10 @@ pub struct MethodResult {
     pub unsure_steps: usize,
     /// Seconds spent learning (frames in to plan out; rendering the demonstration excluded).
     pub compute_s: f64,
+    /// The plan learned (task JSON), when learning finished.
+    pub plan: Option<serde_json::Value>,
+    /// Each learned step's verification score (SaLfD), in order.
+    pub step_scores: Vec<Option<f32>>,
 }
 
 /// One trial of one task.
@@ -203,6 +207,8 @@ pub fn run_trial(
                 loss: [0.0; 4],
                 unsure_steps: 0,
                 compute_s: seconds,
+                plan: None,
+                step_scores: Vec::new(),
             };
             match learned {
                 Ok(learned) => {
@@ -214,6 +220,12 @@ pub fn run_trial(
                     result.differing_steps = comparison.differences.len();
                     result.loss = [loss.position, loss.kind, loss.orientation, loss.colour];
                     result.unsure_steps = learned.steps.iter().filter(|s| s.unsure).count();
+                    result.step_scores = learned.steps.iter().map(|s| s.score).collect();
+                    result.plan = serde_json::from_str(&lego::formats::task_json::write(
+                        &learned.structure,
+                        &lego::formats::WriteOptions::default(),
+                    ))
+                    .ok();
                 }
                 Err(e) => result.error = Some(e),
             }
