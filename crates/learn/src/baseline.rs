@@ -6,10 +6,11 @@
 
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Occupancy, Orientation};
-use twin::Camera;
+use rgbd::Camera;
 
 use crate::change::Change;
-use crate::observe::on_plane;
+use crate::keyframes::Keyframe;
+use crate::step::{StepContext, StepExtractor, StepFinding};
 
 /// What the baseline read from a change.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,7 +44,7 @@ pub fn read_box(change: &Change, camera: &Camera) -> Option<BoxReading> {
         if d2 > TOP_COLOUR_DISTANCE * TOP_COLOUR_DISTANCE {
             continue;
         }
-        let p = on_plane(camera, u, v, BRICK_HEIGHT)?;
+        let p = camera.on_plane(u, v, BRICK_HEIGHT)?;
         xs.push(p.x / STUD_PITCH);
         ys.push(p.y / STUD_PITCH);
     }
@@ -105,6 +106,35 @@ pub fn brick_from_change(
         brick.z += 1;
     }
     Ok(brick)
+}
+
+/// The baseline as a step extractor.
+pub struct BaselineSteps;
+
+impl StepExtractor for BaselineSteps {
+    /// The baseline sees colour only: keyframes differ when the colour image changed.
+    fn extract(
+        &mut self,
+        _: &Keyframe,
+        _: &Keyframe,
+        context: &StepContext,
+    ) -> Option<StepFinding> {
+        let brick = brick_from_change(context.change?, &context.info.camera, context.occupancy)
+            .and_then(|b| {
+                if context.occupancy.is_supported(&b) || b.z == 1 {
+                    Ok(b)
+                } else {
+                    Err(format!("{b} would float"))
+                }
+            });
+        Some(StepFinding {
+            brick,
+            candidates: Vec::new(),
+            score: None,
+            unsure: false,
+            twin_view: None,
+        })
+    }
 }
 
 #[cfg(test)]

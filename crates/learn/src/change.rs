@@ -3,9 +3,9 @@
 
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
-use twin::{Camera, RgbdFrame};
+use rgbd::{Camera, RgbdFrame};
 
-use crate::observe::{Small, on_plane};
+use crate::thumbnail::Thumbnail;
 
 /// A changed region between two frames of the same size.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,7 +57,8 @@ pub fn plate_pixels(camera: &Camera, plate: Plate, factor: usize) -> Vec<bool> {
                 ((i % w) as f64 + 0.5) * f as f64,
                 ((i / w) as f64 + 0.5) * f as f64,
             );
-            on_plane(camera, u, v, 0.0)
+            camera
+                .on_plane(u, v, 0.0)
                 .is_some_and(|p| (0.0..x1).contains(&p.x) && (0.0..y1).contains(&p.y))
         })
         .collect()
@@ -66,15 +67,15 @@ pub fn plate_pixels(camera: &Camera, plate: Plate, factor: usize) -> Vec<bool> {
 impl Change {
     /// The largest changed region from `before` to `after` among the pixels `watched` (at the
     /// averaged resolution; all when `None`), or `None` when nothing changed.
-    pub fn between(
+    pub fn detect(
         before: &RgbdFrame,
         after: &RgbdFrame,
         options: &ChangeOptions,
         watched: Option<&[bool]>,
     ) -> Option<Change> {
         let (a, b) = (
-            Small::of(before, options.factor),
-            Small::of(after, options.factor),
+            Thumbnail::of(before, options.factor),
+            Thumbnail::of(after, options.factor),
         );
         let (w, h) = (a.width, a.height);
         let changed: Vec<bool> = a
@@ -175,17 +176,17 @@ mod tests {
             }
         };
         assert_eq!(
-            Change::between(&before, &after, &ChangeOptions::default(), None),
+            Change::detect(&before, &after, &ChangeOptions::default(), None),
             None
         );
         paint(&mut after, 2, 2, 2);
         assert_eq!(
-            Change::between(&before, &after, &ChangeOptions::default(), None),
+            Change::detect(&before, &after, &ChangeOptions::default(), None),
             None,
             "a speck"
         );
         paint(&mut after, 20, 10, 8);
-        let change = Change::between(&before, &after, &ChangeOptions::default(), None).unwrap();
+        let change = Change::detect(&before, &after, &ChangeOptions::default(), None).unwrap();
         assert_eq!(change.pixels.len(), 16);
         assert_eq!(change.bounds, [21.0, 11.0, 27.0, 17.0]);
         assert_eq!(change.centre(), (24.0, 14.0));

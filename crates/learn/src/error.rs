@@ -9,7 +9,7 @@ use thiserror::Error;
 pub enum LearnError {
     /// The recording could not be read.
     #[error(transparent)]
-    Recording(#[from] twin::TwinError),
+    Recording(#[from] rgbd::RgbdError),
     /// No frames arrived.
     #[error("the recording has no frames")]
     Empty,

@@ -15,11 +15,13 @@ use lego::formats::{ReadOptions, read_path};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use rgbd::RecordingInfo;
 use serde::Serialize;
-use twin::{DemoOptions, Demonstration, RecordingInfo, SensorProfile};
+use twin::{DemoOptions, Demonstration, SensorProfile};
 
-use crate::candidates::Networks;
-use crate::pipeline::{LearnOptions, Learner, Method};
+use crate::learner::Learner;
+use crate::options::{LearnOptions, Method};
+use vision::Networks;
 
 /// A plan to demonstrate.
 #[derive(Clone, Debug)]

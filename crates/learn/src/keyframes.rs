@@ -10,13 +10,11 @@
 use std::collections::VecDeque;
 use std::ops::Range;
 
-use burn::tensor::{Tensor, TensorData};
-use twin::RgbdFrame;
+use rgbd::RgbdFrame;
 use vision::KeyframeNet;
-use vision::keyframe::{KEYFRAME_HEIGHT, KEYFRAME_WIDTH};
 use vision::sliding::SlidingFilter;
 
-use crate::observe::Small;
+use crate::thumbnail::Thumbnail;
 
 /// A per-frame judge: how likely a person is operating in this frame.
 pub trait OperatingScore {
@@ -49,8 +47,8 @@ pub struct ChangeScore {
     pub lag: usize,
     /// Frames without motion after which the scene is still in any case (1.5 s).
     pub settle: usize,
-    history: VecDeque<Small>,
-    reference: Option<Small>,
+    history: VecDeque<Thumbnail>,
+    reference: Option<Thumbnail>,
     quiet: usize,
 }
 
@@ -75,7 +73,7 @@ impl ChangeScore {
 
 impl OperatingScore for ChangeScore {
     fn operating(&mut self, frame: &RgbdFrame) -> f32 {
-        let small = Small::of(frame, self.factor);
+        let small = Thumbnail::of(frame, self.factor);
         let moving = self.history.front().is_some_and(|p| {
             small.changed_fraction(p, self.pixel_threshold) >= self.motion_fraction
         });
@@ -109,20 +107,7 @@ impl NetScore {
 
 impl OperatingScore for NetScore {
     fn operating(&mut self, frame: &RgbdFrame) -> f32 {
-        let input = Tensor::from_data(
-            TensorData::new(
-                vision::patch::keyframe_input(frame),
-                [1, 3, KEYFRAME_HEIGHT, KEYFRAME_WIDTH],
-            ),
-            &vision::device(),
-        );
-        let p: Vec<f32> = self
-            .net
-            .probability(input)
-            .into_data()
-            .try_into_vec::<f32>()
-            .expect("f32 output");
-        p[0]
+        self.net.operating(&[frame])[0]
     }
 }
 

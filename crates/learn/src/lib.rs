@@ -5,21 +5,27 @@
 //! Everything streams: frames go into a [`Learner`] one at a time in recording order and only the
 //! last few frames, the keyframes of the current step and small thumbnails are kept, so a live
 //! camera could feed it.
+//!
+//! The crate's layout follows the data: [`Learner`] turns frames into keyframes (`keyframes`)
+//! and pairs of keyframes into steps; a step is read by the baseline (`baseline`) or, for the
+//! networks' methods, in stages (`step`: propose, rise, verify, duel, colour, choose); what came
+//! out is a [`Learned`], which [`report`] draws and [`eval`] scores.
 
-pub mod baseline;
-pub mod candidates;
-pub mod change;
-pub mod duel;
-pub mod error;
+mod baseline;
+mod change;
+mod error;
 pub mod eval;
-pub mod explain;
-pub mod keyframes;
-pub mod observe;
-pub mod pipeline;
+mod keyframes;
+mod learned;
+mod learner;
+mod options;
 pub mod report;
-mod rivals;
-pub mod top_colour;
-pub mod verify;
+mod step;
+mod thumbnail;
 
+pub use change::ChangeOptions;
 pub use error::LearnError;
-pub use pipeline::{Learned, Learner, Method, StepRecord};
+pub use learned::{CandidateRecord, KeyframeRecord, Learned, Skip, StepRecord};
+pub use learner::{DepthFill, Learner, learn_recording};
+pub use options::{DELTA_S, LearnOptions, Method};
+pub use thumbnail::Thumbnail;

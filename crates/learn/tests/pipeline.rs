@@ -1,10 +1,11 @@
 //! The pipeline on the twin's demonstrations: the baseline learns flat plans, and bad recordings
 //! are refused with a message saying what was found.
 
-use learn::pipeline::{LearnOptions, Learner};
 use learn::{LearnError, Method};
+use learn::{LearnOptions, Learner};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-use twin::{DemoOptions, Demonstration, RecordingInfo, RgbdFrame};
+use rgbd::{RecordingInfo, RgbdFrame};
+use twin::{DemoOptions, Demonstration};
 
 fn flat_plan() -> Structure {
     Structure::new(
@@ -201,14 +202,12 @@ fn dark_stack() -> Structure {
 }
 
 /// The embedded networks, loaded once for every test of this file.
-fn networks() -> &'static learn::candidates::Networks {
-    static NETS: std::sync::OnceLock<learn::candidates::Networks> = std::sync::OnceLock::new();
-    NETS.get_or_init(|| {
-        learn::candidates::Networks::load(&vision::weights::WeightsSource::Embedded).unwrap()
-    })
+fn networks() -> &'static vision::Networks {
+    static NETS: std::sync::OnceLock<vision::Networks> = std::sync::OnceLock::new();
+    NETS.get_or_init(|| vision::Networks::load(&vision::weights::WeightsSource::Embedded).unwrap())
 }
 
-fn learned_with(method: Method, demo: &Demonstration) -> learn::pipeline::Learned {
+fn learned_with(method: Method, demo: &Demonstration) -> learn::Learned {
     let mut learner =
         Learner::for_method(&info_of(demo), LearnOptions::new(method), networks()).unwrap();
     for frame in demo.frames() {

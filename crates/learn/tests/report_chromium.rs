@@ -5,10 +5,11 @@
 use std::path::Path;
 use std::process::Command;
 
-use learn::pipeline::{LearnOptions, Learner};
+use learn::{LearnOptions, Learner};
 use learn::{Method, report};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-use twin::{DemoOptions, Demonstration, RecordingInfo};
+use rgbd::RecordingInfo;
+use twin::{DemoOptions, Demonstration};
 
 const CHROMIUM: &str = "/usr/bin/chromium";
 

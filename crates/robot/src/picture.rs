@@ -18,7 +18,8 @@
 use glam::DVec3;
 use image::RgbImage;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
-use twin::{Camera, GBuffer, RenderOptions, Renderer, Scene};
+use rgbd::Camera;
+use twin::{GBuffer, RenderOptions, Renderer, Scene};
 
 use crate::dh::ToolFrame;
 use crate::error::RobotError;

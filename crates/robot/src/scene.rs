@@ -22,7 +22,7 @@ use glam::{DVec3, Mat3, Vec2, Vec3};
 use lego::Plate;
 use lego::catalogue::{STUD_DIAMETER, STUD_HEIGHT, STUD_PITCH};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
-use twin::colour::srgb_to_linear_rgb;
+use rgbd::colour::srgb_to_linear_rgb;
 use twin::geometry::{Capsule, OrientedBox, Shape};
 use twin::scene::Baseplate;
 use twin::{BrickInstance, Primitive, Scene};

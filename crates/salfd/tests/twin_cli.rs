@@ -43,9 +43,18 @@ fn demo_writes_a_recording_the_reader_accepts() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let rec = twin::Recording::open(&out).unwrap();
+    let rec = rgbd::Recording::open(&out).unwrap();
     assert_eq!(rec.info.camera.intrinsics.width, 64);
-    assert_eq!(rec.truth().unwrap().unwrap().frames.last().unwrap().step, 2);
+    assert_eq!(
+        twin::recording::read_truth(&rec)
+            .unwrap()
+            .unwrap()
+            .frames
+            .last()
+            .unwrap()
+            .step,
+        2
+    );
 }
 
 #[test]

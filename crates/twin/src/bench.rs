@@ -8,12 +8,12 @@ use glam::Vec3;
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
 use rayon::prelude::*;
 
-use crate::camera::{Camera, Intrinsics};
 use crate::demo::Hand;
-use crate::frame::RgbdFrame;
 use crate::render::{GBuffer, RenderOptions, Renderer};
 use crate::scene::{Scene, Surface};
 use crate::sensor::{SensorModel, SensorProfile};
+use rgbd::camera::{Camera, Intrinsics};
+use rgbd::frame::RgbdFrame;
 
 /// Fifty bricks of every paper kind and palette colour, in a 5 x 10 grid over the plate's
 /// middle, every other brick with a second brick on top.

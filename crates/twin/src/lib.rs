@@ -1,10 +1,11 @@
-//! The digital twin: the scene (baseplate, bricks with studs, hand, extra shapes), the RealSense
-//! L515 camera, a fast exact ray-casting renderer of shaded colour and metric depth, the sensor
-//! model (noise, bias, dropouts, drift, calibration error), synthetic human demonstrations and
-//! recordings in the Open3D / RealSense layout.
+//! The digital twin: the scene (baseplate, bricks with studs, hand, extra shapes), a fast exact
+//! ray-casting renderer of shaded colour and metric depth through an L515-like camera
+//! ([`rgbd::Camera`]), the sensor model (noise, bias, dropouts, drift, calibration error),
+//! synthetic human demonstrations, and their recordings in the camera's layout with the truth
+//! beside them.
 //!
-//! Frames: the plate frame in metres has its origin at the minimum corner of stud cell (0, 0) on
-//! the plate's top face, x and y along the stud indices, z up.
+//! Frames are [`rgbd`]'s: the plate frame in metres has its origin at the minimum corner of stud
+//! cell (0, 0) on the plate's top face, x and y along the stud indices, z up.
 //!
 //! # Use
 //!
@@ -12,7 +13,8 @@
 //!
 //! ```
 //! # use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-//! use twin::{Camera, GBuffer, RenderOptions, Renderer, RgbdFrame, Scene};
+//! use rgbd::{Camera, RgbdFrame};
+//! use twin::{GBuffer, RenderOptions, Renderer, Scene};
 //! let plan = Structure::new(Plate::STANDARD, vec![
 //!     Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongY),
 //! ]);
@@ -27,25 +29,19 @@
 //!
 //! Make a demonstration in memory ([`Demonstration::frames`] streams with bounded memory,
 //! [`Demonstration::frame`] makes any frame), or write it with
-//! [`recording::write_demonstration`] and read any recording back with [`Recording::open`].
+//! [`recording::write_demonstration`] and read any recording back with [`rgbd::Recording::open`].
 
+#[cfg(feature = "bench")]
 pub mod bench;
-pub mod camera;
-pub mod colour;
 pub mod demo;
-pub mod error;
-pub mod frame;
 pub mod geometry;
 pub mod recording;
 pub mod render;
 pub mod scene;
 pub mod sensor;
 
-pub use camera::{Camera, Intrinsics, Pose};
 pub use demo::{DemoFrame, DemoOptions, Demonstration, FrameLabel};
-pub use error::TwinError;
-pub use frame::RgbdFrame;
-pub use recording::{Recording, RecordingInfo};
+pub use recording::{Truth, write_demonstration};
 pub use render::{GBuffer, RenderOptions, Renderer, render};
 pub use scene::{BrickInstance, Lighting, Primitive, Scene, Surface};
 pub use sensor::{SensorModel, SensorProfile, SimToReal};

@@ -5,8 +5,8 @@ use glam::{Vec2, Vec3};
 use lego::catalogue::{BRICK_HEIGHT, SIDE_CLEARANCE, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
 
-use crate::colour::srgb_to_linear_rgb;
 use crate::geometry::{Aabb, Hit, Ray, Shape, StudGrid};
+use rgbd::colour::srgb_to_linear_rgb;
 
 /// Baseplate thickness below its top face, metres.
 pub const BASEPLATE_THICKNESS: f32 = 0.0032;

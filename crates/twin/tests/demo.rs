@@ -1,8 +1,9 @@
 //! Synthetic demonstrations: order, labels, hand, reproducibility.
 
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+use rgbd::Camera;
 use twin::demo::Phase;
-use twin::{Camera, DemoOptions, Demonstration};
+use twin::{DemoOptions, Demonstration};
 
 fn plan() -> Structure {
     Structure::new(

@@ -4,8 +4,10 @@ use std::fs;
 use std::path::Path;
 
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-use twin::recording::{ColourFormat, write_demonstration};
-use twin::{Camera, DemoOptions, Demonstration, Recording};
+use rgbd::ColourFormat;
+use rgbd::{Camera, Recording};
+use twin::recording::write_demonstration;
+use twin::{DemoOptions, Demonstration};
 
 fn demo() -> Demonstration {
     let plan = Structure::new(
@@ -43,7 +45,7 @@ fn a_written_demonstration_reads_back_frame_for_frame() {
     for (read, made) in rec.frames().zip(d.frames()) {
         assert_eq!(read.unwrap(), made.rgbd);
     }
-    let truth = rec.truth().unwrap().unwrap();
+    let truth = twin::recording::read_truth(&rec).unwrap().unwrap();
     let labels: Vec<_> = d.frames().map(|f| f.label).collect();
     assert_eq!(truth.frames, labels);
     assert_eq!(truth.task["1"]["brick_id"], 12);

@@ -3,8 +3,9 @@
 use glam::{DVec3, Vec3};
 use lego::catalogue::{BRICK_HEIGHT, STUD_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+use rgbd::{Camera, Intrinsics, Pose};
 use twin::render::cast;
-use twin::{Camera, Intrinsics, Pose, Scene, Surface, render};
+use twin::{Scene, Surface, render};
 
 fn brick(kind: BrickKind, colour: Colour, x: u32, y: u32, z: u32) -> Brick {
     Brick::new(kind, colour, x, y, z, Orientation::AlongY)

@@ -2,11 +2,9 @@
 
 use glam::DVec3;
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-use twin::camera::DEPTH_UNIT_M;
-use twin::{
-    Camera, GBuffer, Intrinsics, Pose, RgbdFrame, Scene, SensorModel, SensorProfile, SimToReal,
-    Surface, render,
-};
+use rgbd::camera::DEPTH_UNIT_M;
+use rgbd::{Camera, Intrinsics, Pose, RgbdFrame};
+use twin::{GBuffer, Scene, SensorModel, SensorProfile, SimToReal, Surface, render};
 
 fn looking_down(height: f64) -> Camera {
     let target = DVec3::new(0.1, 0.1, 0.0);

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use burn::tensor::{Device, Tensor};
 
-use crate::samples::{COLOUR_SHAPE, DEPTH_SHAPE, FRAME_SHAPE, RGBD_SHAPE};
+use crate::training::samples::{COLOUR_SHAPE, DEPTH_SHAPE, FRAME_SHAPE, RGBD_SHAPE};
 use crate::verify::VerifierInput;
 use crate::{ExtractorConfig, KeyframeNetConfig, VerifierConfig};
 
@@ -76,13 +76,13 @@ pub fn keyframe(frames: usize, batch: usize) -> KeyframeBench {
 /// brick first, untimed).
 pub fn brick(bricks: usize, candidates: usize) -> BrickBench {
     use rand::SeedableRng;
-    let data = crate::dataset::DataConfig {
+    let data = crate::training::dataset::DataConfig {
         max_bricks: 12,
         ..Default::default()
     };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let mut structure = data.structure(&mut rng);
-    let calibration = twin::Camera::default_for(data.plate);
+    let calibration = rgbd::Camera::default_for(data.plate);
     let mut renderer = twin::Renderer::new();
     let device = crate::device();
     let (extractor, verifier) = crate::seeded(0, &device, |d| {
@@ -108,8 +108,7 @@ pub fn brick(bricks: usize, candidates: usize) -> BrickBench {
         let extracted = Instant::now();
         for candidate in ranked.iter().take(k) {
             structure.bricks.push(candidate.brick.clone());
-            let view =
-                crate::dataset::twin_patch(&structure, &calibration, [16, 16], &mut renderer);
+            let view = crate::patch::twin_patch(&structure, &calibration, [16, 16], &mut renderer);
             std::hint::black_box(view);
             structure.bricks.pop();
         }

@@ -18,10 +18,10 @@
 use burn::config::Config;
 use burn::module::Module;
 use burn::tensor::activation::softmax;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 use lego::{BrickKind, Colour};
 
-use crate::patch::{PATCH_SIZE, PATCH_STUDS, RGBD_CHANNELS};
+use crate::patch::{PATCH_SIZE, PATCH_STUDS, PlateView, RGBD_CHANNELS};
 use crate::tower::{ConvTower, ConvTowerConfig, Mlp, MlpConfig};
 
 #[cfg(doc)]
@@ -117,6 +117,18 @@ impl Extractor {
             colour,
             position: position + prior,
         }
+    }
+}
+
+impl Extractor {
+    /// What the extractor reads from the patches of one step's keyframes, before and after.
+    pub fn read(&self, before: &PlateView, after: &PlateView) -> HeadOutputs {
+        let shape = [1, RGBD_CHANNELS, PATCH_SIZE, PATCH_SIZE];
+        let patch =
+            |v: &PlateView| Tensor::from_data(TensorData::new(v.rgbd(), shape), &crate::device());
+        self.forward(patch(before), patch(after))
+            .into_outputs()
+            .remove(0)
     }
 }
 

@@ -6,29 +6,33 @@
 //!   ranked candidate bricks (stage 2).
 //! - [`verify`]: does the twin's rendering of a candidate match the observation? (stage 3).
 //!
-//! [`patch`] cuts what the networks read from camera frames with the calibration, [`dataset`]
-//! makes training data with the digital twin, [`train`] trains from a seed, [`weights`] saves and
-//! loads safetensors files and [`bench`] times inference. The networks run on burn's Flex CPU
-//! backend ([`device`]).
+//! Inference takes the project's own types and returns typed results, so that no caller builds a
+//! tensor: [`Networks`] holds the three (embedded or from a directory, [`weights`]);
+//! [`KeyframeNet::operating`] judges frames, [`Extractor::read`] reads a step's patches,
+//! [`Verifier::score`] compares observed and rendered patches. [`patch`] cuts what the networks
+//! read from camera frames with the calibration, and the twin's patches of a plan.
+//!
+//! Training is apart ([`training`]: data made with the digital twin, training from a seed,
+//! held-out figures); inference never imports it. The networks run on burn's Flex CPU backend
+//! ([`device`]).
 
+#[cfg(feature = "bench")]
 pub mod bench;
-pub mod dataset;
 pub mod extract;
-pub mod heldout;
 pub mod keyframe;
-pub mod metrics;
+pub mod networks;
 pub mod patch;
 pub mod ranking;
-pub mod samples;
 pub mod sliding;
 mod tower;
-pub mod train;
+pub mod training;
 pub mod verify;
 pub mod weights;
 
 pub use extract::{Extraction, Extractor, ExtractorConfig, HeadOutputs};
 pub use keyframe::{KeyframeNet, KeyframeNetConfig};
-pub use verify::{Verifier, VerifierConfig, VerifierInput};
+pub use networks::Networks;
+pub use verify::{Comparison, Verifier, VerifierConfig, VerifierInput};
 
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::tensor::{Device, Tensor};

@@ -19,9 +19,9 @@
 use burn::config::Config;
 use burn::module::Module;
 use burn::tensor::activation::sigmoid;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 
-use crate::patch::PATCH_SIZE;
+use crate::patch::{PATCH_SIZE, PlateView};
 use crate::tower::{ConvTower, ConvTowerConfig, Mlp, MlpConfig};
 
 /// Heights below the candidate's bottom read as this many layers under it, at most: how far
@@ -116,4 +116,46 @@ impl Verifier {
     pub fn similarity(&self, input: VerifierInput) -> Tensor<1> {
         sigmoid(self.forward(input))
     }
+
+    /// The similarity s in [0, 1] of each comparison, in order (one batch).
+    pub fn score(&self, comparisons: &[Comparison]) -> Vec<f32> {
+        let (mut observed_colour, mut observed_height) = (Vec::new(), Vec::new());
+        let (mut twin_colour, mut twin_height) = (Vec::new(), Vec::new());
+        for c in comparisons {
+            twin_colour.extend_from_slice(&c.twin.colour);
+            twin_height.extend(relative_heights(&c.twin.height, c.layer));
+            observed_colour.extend_from_slice(&c.observed.colour);
+            observed_height.extend(relative_heights(&c.observed.height, c.layer));
+        }
+        let batch = comparisons.len();
+        let device = crate::device();
+        let tensor = |values: Vec<f32>, channels: usize| {
+            Tensor::from_data(
+                TensorData::new(values, [batch, channels, PATCH_SIZE, PATCH_SIZE]),
+                &device,
+            )
+        };
+        let input = VerifierInput {
+            observed_colour: tensor(observed_colour, 3),
+            observed_depth: tensor(observed_height, 1),
+            twin_colour: tensor(twin_colour, 3),
+            twin_depth: tensor(twin_height, 1),
+        };
+        self.similarity(input)
+            .into_data()
+            .try_into_vec::<f32>()
+            .expect("network outputs are f32")
+    }
+}
+
+/// An observed patch and the twin's patch of a candidate's end state, as the verifier compares
+/// them: heights read relative to the candidate's `layer` ([`relative_heights`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Comparison<'a> {
+    /// What the camera saw.
+    pub observed: &'a PlateView,
+    /// The twin's render of the plan with the candidate.
+    pub twin: &'a PlateView,
+    /// The candidate's layer.
+    pub layer: u32,
 }

@@ -216,7 +216,7 @@ fn apply<M: Module>(mut module: M, bytes: Vec<u8>, origin: &str) -> Result<M, We
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::samples::{FRAME_SHAPE, stack};
+    use crate::training::samples::{FRAME_SHAPE, stack};
     use crate::{KeyframeNet, KeyframeNetConfig};
 
     fn outputs(net: &KeyframeNet) -> Vec<f32> {

@@ -2,7 +2,7 @@
 //! small held-out set made now: the first demonstrations and steps of the card's own held-out
 //! set (same seed), within margins of about three standard errors at these sample sizes.
 
-use vision::heldout::{self, HeldOut, HeldOutConfig};
+use vision::training::heldout::{self, HeldOut, HeldOutConfig};
 use vision::weights::{Network, WeightsSource};
 use vision::{ExtractorConfig, KeyframeNetConfig, VerifierConfig};
 

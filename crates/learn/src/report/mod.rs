@@ -11,10 +11,11 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 use lego::Structure;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
-use twin::{Camera, GBuffer, RenderOptions, Renderer, RgbdFrame, Scene};
+use rgbd::{Camera, RgbdFrame};
+use twin::{GBuffer, RenderOptions, Renderer, Scene};
 
 use crate::error::LearnError;
-use crate::pipeline::Learned;
+use crate::learned::{Learned, Skip};
 
 pub use png::{base64, data_uri};
 
@@ -146,7 +147,8 @@ pub fn html(learned: &Learned) -> String {
                     c.confidence,
                     c.fit.map_or("–".into(), |f| format!("{f:.2}")),
                     c.score.map_or("–".into(), |s| format!("{s:.3}")),
-                    c.skipped.unwrap_or(if chosen { "taken" } else { "" })
+                    c.skipped
+                        .map_or(if chosen { "taken" } else { "" }, Skip::reason)
                 );
             }
             h += "</table>";

@@ -10,9 +10,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use indicatif::ProgressBar;
 use learn::Method;
-use learn::pipeline::{LearnOptions, Learner, learn_recording};
-use twin::recording::{ColourFormat, write_demonstration};
-use twin::{DemoOptions, Demonstration, Recording};
+use learn::{LearnOptions, Learner, learn_recording};
+use rgbd::ColourFormat;
+use rgbd::Recording;
+use twin::recording::write_demonstration;
+use twin::{DemoOptions, Demonstration};
 
 /// The plan the benchmark's recording shows: the paper's temple.
 const TEMPLE: &str = include_str!("../../../../examples/temple.json");

@@ -1,5 +1,5 @@
 //! `salfd card [--weights DIR] [--demos N] [--steps N] [--json OUT]`: the model card's
-//! figures, the networks measured on the held-out set (`vision::heldout`).
+//! figures, the networks measured on the held-out set (`vision::training::heldout`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::ProgressBar;
-use vision::heldout::{self, HeldOut, HeldOutConfig};
+use vision::training::heldout::{self, HeldOut, HeldOutConfig};
 
 /// Arguments of `salfd card`.
 #[derive(clap::Args)]

@@ -6,8 +6,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use twin::recording::{ColourFormat, write_demonstration};
-use twin::{Camera, DemoOptions, Demonstration, SensorProfile};
+use rgbd::Camera;
+use rgbd::ColourFormat;
+use twin::recording::write_demonstration;
+use twin::{DemoOptions, Demonstration, SensorProfile};
 
 use super::plan_args::PlanArgs;
 use super::render::parse_size;

@@ -5,11 +5,11 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
+use learn::LearnOptions;
 use learn::Method;
-use learn::candidates::Networks;
 use learn::eval::{EvalOptions, evaluate, markdown, read_tasks, summarise};
-use learn::pipeline::LearnOptions;
 use twin::SensorProfile;
+use vision::Networks;
 
 use super::learn::{load_networks, parse_method};
 
@@ -32,7 +32,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Verification threshold.
-    #[arg(long, default_value_t = learn::pipeline::DELTA_S)]
+    #[arg(long, default_value_t = learn::DELTA_S)]
     delta_s: f32,
     /// Network weights directory instead of the embedded weights.
     #[arg(long)]

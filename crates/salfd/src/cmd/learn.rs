@@ -6,12 +6,13 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use learn::candidates::Networks;
-use learn::pipeline::{LearnOptions, Learner, learn_recording};
 use learn::{LearnError, Method};
+use learn::{LearnOptions, Learner, learn_recording};
 use lego::Structure;
 use lego::formats::{Format, ReadOptions, WriteOptions, write_path};
-use twin::{DemoOptions, Demonstration, Recording};
+use rgbd::Recording;
+use twin::{DemoOptions, Demonstration};
+use vision::Networks;
 use vision::weights::WeightsSource;
 
 /// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), which the
@@ -38,7 +39,7 @@ pub struct Args {
     #[arg(long, default_value = "salfd", value_parser = parse_method)]
     method: Method,
     /// Verification accepts the first candidate whose similarity exceeds this.
-    #[arg(long, default_value_t = learn::pipeline::DELTA_S)]
+    #[arg(long, default_value_t = learn::DELTA_S)]
     delta_s: f32,
     /// A directory of network weights (keyframe, extractor and verifier .safetensors) instead
     /// of the embedded ones.
@@ -104,7 +105,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         true => Some(load_networks(args.weights.clone())?),
         false => None,
     };
-    let make = |info: &twin::RecordingInfo| match &nets {
+    let make = |info: &rgbd::RecordingInfo| match &nets {
         Some(nets) => Learner::for_method(info, options, nets),
         None => Learner::baseline(info, options),
     };
@@ -117,7 +118,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 ..DemoOptions::new(truth.plate)
             },
         );
-        let info = twin::RecordingInfo::new(
+        let info = rgbd::RecordingInfo::new(
             *demo.calibration(),
             demo.options().fps,
             demo.len(),

@@ -8,8 +8,9 @@ use anyhow::{Context, Result};
 use clap::ValueEnum;
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
+use rgbd::{Camera, RgbdFrame};
 use twin::render::Renderer;
-use twin::{Camera, GBuffer, RenderOptions, RgbdFrame, Scene};
+use twin::{GBuffer, RenderOptions, Scene};
 
 use super::plan_args::PlanArgs;
 use super::wxh::{WxhError, parse_wxh};

@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use vision::dataset::{self, DataConfig};
-use vision::train::{self, EpochReport, Objective, Progress, TrainConfig};
+use vision::training::dataset::{self, DataConfig};
+use vision::training::train::{self, EpochReport, Objective, Progress, TrainConfig};
 use vision::weights::{self, Network};
 
 /// Which network to train.

@@ -2,9 +2,9 @@
 
 use glam::{Mat3, Vec3};
 
-use crate::colour::srgb_to_linear_rgb;
 use crate::geometry::{Capsule, Ellipsoid, Shape};
 use crate::scene::Primitive;
+use rgbd::colour::srgb_to_linear_rgb;
 
 /// A hand: its skin colour.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -17,11 +17,11 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::camera::Camera;
-use crate::frame::RgbdFrame;
 use crate::render::{GBuffer, RenderOptions, Renderer};
 use crate::scene::{BrickInstance, Lighting, Scene, Surface};
 use crate::sensor::{SensorModel, SensorProfile, SimToReal};
+use rgbd::camera::Camera;
+use rgbd::frame::RgbdFrame;
 
 /// Everything that shapes a demonstration besides the plan.
 #[derive(Clone, Debug, PartialEq)]

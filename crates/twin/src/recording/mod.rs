@@ -1,17 +1,13 @@
-//! Recordings on disk in the Open3D / RealSense layout, written by the twin or by a real camera:
+//! Synthetic recordings: a demonstration written in the camera's layout ([`rgbd::recording`])
+//! with its truth beside it:
 //!
 //! ```text
-//! DIR/color/000000.png      8-bit sRGB colour (.png or .jpg), aligned to depth
-//! DIR/depth/000000.png      16-bit depth in counts of depth_unit_m (0 = no return)
-//! DIR/camera_intrinsic.json Open3D's form: width, height, intrinsic_matrix (column-major)
-//! DIR/recording.json        fps, depth unit, calibrated camera pose in the plate frame, plate
-//! DIR/truth.json            (synthetic only) the plan as demonstrated and per-frame labels
+//! DIR/truth.json            the plan as demonstrated, the camera that really recorded, and
+//!                           per-frame labels
 //! ```
 
-mod layout;
-mod read;
+mod truth;
 mod write;
 
-pub use layout::{RecordingInfo, Truth};
-pub use read::Recording;
-pub use write::{ColourFormat, write_demonstration};
+pub use truth::{TRUTH_FILE, Truth, read_truth};
+pub use write::write_demonstration;

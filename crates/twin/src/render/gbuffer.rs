@@ -3,9 +3,9 @@
 
 use image::RgbImage;
 
-use crate::colour::{SrgbEncoder, linear_to_srgb};
-use crate::frame::{RgbdFrame, depth_counts};
 use crate::scene::Surface;
+use rgbd::colour::{SrgbEncoder, linear_to_srgb};
+use rgbd::frame::{RgbdFrame, depth_counts};
 
 /// One pixel of a render.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -27,14 +27,14 @@ impl GroundHit {
 /// What the ground looks like to the camera: everything its hits depend on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct GroundKey {
-    pub(super) camera: crate::camera::Camera,
+    pub(super) camera: rgbd::camera::Camera,
     pub(super) baseplate: Option<(lego::Plate, glam::Vec2)>,
     pub(super) storage: Option<(lego::Plate, glam::Vec2)>,
     pub(super) table_height: f32,
 }
 
 impl GroundKey {
-    pub(super) fn of(scene: &Scene, camera: &crate::camera::Camera) -> GroundKey {
+    pub(super) fn of(scene: &Scene, camera: &rgbd::camera::Camera) -> GroundKey {
         GroundKey {
             camera: *camera,
             baseplate: scene.baseplate.map(|b| (b.plate, b.origin)),

@@ -21,12 +21,12 @@ use gbuffer::encode_clean;
 use glam::{Mat3, Vec3};
 use rayon::prelude::*;
 
-use crate::camera::Camera;
-use crate::frame::RgbdFrame;
 use crate::geometry::Ray;
 use crate::scene::Scene;
 use ground::{GroundHit, GroundKey, ground_hit};
 use items::Items;
+use rgbd::camera::Camera;
+use rgbd::frame::RgbdFrame;
 use shadow::ShadowGrid;
 use tiles::TileBins;
 use trace::Tracer;

@@ -7,9 +7,9 @@ use super::gbuffer::Sample;
 use super::ground::{GroundHit, ground_hit};
 use super::items::Items;
 use super::shadow::ShadowGrid;
-use crate::colour::LUMA;
 use crate::geometry::{Hit, Ray};
 use crate::scene::{Scene, Surface};
+use rgbd::colour::LUMA;
 
 pub(super) struct Tracer<'a> {
     pub(super) scene: &'a Scene,

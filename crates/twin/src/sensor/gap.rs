@@ -6,8 +6,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::SensorProfile;
-use crate::camera::Camera;
 use crate::scene::Lighting;
+use rgbd::camera::Camera;
 
 /// The real recording set-up of one demonstration.
 #[derive(Clone, Copy, Debug, PartialEq)]

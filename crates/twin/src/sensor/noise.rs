@@ -3,10 +3,10 @@
 use rayon::prelude::*;
 
 use super::{SensorProfile, mix};
-use crate::colour::SrgbEncoder;
-use crate::frame::{RgbdFrame, depth_counts};
 use crate::render::{GBuffer, RenderOptions, Sample};
 use crate::scene::Surface;
+use rgbd::colour::SrgbEncoder;
+use rgbd::frame::{RgbdFrame, depth_counts};
 
 /// A sensor profile bound to one recording's seed: the per-brick biases and drift phases are
 /// fixed by the seed; per-pixel noise depends on (seed, frame index, pixel).

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::TwinError;
+use rgbd::RgbdError;
 
 macro_rules! profile {
     ($( $(#[doc = $doc:literal])+ $field:ident = $default:expr; )+) => {
@@ -123,13 +123,13 @@ impl SensorProfile {
     }
 
     /// Reads a TOML profile; missing keys keep their defaults, unknown keys are errors.
-    pub fn read(path: &Path) -> Result<SensorProfile, TwinError> {
-        let text = std::fs::read_to_string(path).map_err(|e| TwinError::io(path, e))?;
+    pub fn read(path: &Path) -> Result<SensorProfile, RgbdError> {
+        let text = std::fs::read_to_string(path).map_err(|e| RgbdError::io(path, e))?;
         let profile: SensorProfile =
-            toml::from_str(&text).map_err(|e| TwinError::malformed(path, e.to_string()))?;
+            toml::from_str(&text).map_err(|e| RgbdError::malformed(path, e.to_string()))?;
         profile
             .validate()
-            .map_err(|message| TwinError::malformed(path, message))?;
+            .map_err(|message| RgbdError::malformed(path, message))?;
         Ok(profile)
     }
 

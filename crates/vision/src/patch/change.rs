@@ -1,7 +1,7 @@
 //! Where the brick went: the patch origin around what changed between two keyframes.
 
 use lego::Plate;
-use twin::{Camera, RgbdFrame};
+use rgbd::{Camera, RgbdFrame};
 
 use super::{PATCH_STUDS, PlateView};
 
@@ -161,7 +161,7 @@ fn heaviest_group(set: &[bool], side: usize, weight: impl Fn(usize) -> usize) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dataset::render_twin;
+    use crate::patch::render_twin;
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
     use twin::Renderer;
 
@@ -256,7 +256,7 @@ mod tests {
         // one that read high): less than the half layer a cell's mean must move for
         // [`changed_cells`].
         let nearer =
-            (0.4 * lego::catalogue::BRICK_HEIGHT / twin::camera::DEPTH_UNIT_M).round() as u16;
+            (0.4 * lego::catalogue::BRICK_HEIGHT / rgbd::camera::DEPTH_UNIT_M).round() as u16;
         let mut after = before.clone();
         for (depth, plate_depth) in after.depth.iter_mut().zip(&empty.depth) {
             if *depth > 0 && *depth + 2 * nearer < *plate_depth {

@@ -17,7 +17,7 @@
 use glam::DVec3;
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
-use twin::{Camera, RgbdFrame};
+use rgbd::{Camera, RgbdFrame};
 
 use super::view::{Crop, Grid};
 
@@ -264,7 +264,8 @@ fn standardised(colour: &[f32], n: usize) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dataset::{Moment, observe, render_twin, twin_crop};
+    use crate::patch::{render_twin, twin_crop};
+    use crate::training::dataset::{Moment, observe};
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
     use twin::render::{GBuffer, Renderer};
     use twin::{Lighting, SensorModel, SensorProfile, SimToReal};

@@ -8,7 +8,7 @@
 
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
-use twin::{Camera, RgbdFrame};
+use rgbd::{Camera, RgbdFrame};
 
 /// The tallest structure a view is cut for, in layers: bounds the image rectangle that can see
 /// a window of the plate.
@@ -389,7 +389,7 @@ fn fill_holes(height: &mut [f32], colour: &mut [f32], n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dataset::render_twin;
+    use crate::patch::render_twin;
     use crate::patch::{PATCH_STUDS, PIXELS_PER_STUD};
     use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
     use twin::Renderer;

@@ -2,8 +2,7 @@
 //! twin's render of it.
 //!
 //! The verifier network tells near colours apart poorly (yellow from medium lime, light from
-//! dark bluish grey: seven of the 35 trials SaLfD failed in session 6's evaluation failed on
-//! colour alone), while the twin knows how its light falls: it shades Lambertian surfaces, so a
+//! dark bluish grey), while the twin knows how its light falls: it shades Lambertian surfaces, so a
 //! pixel's linear colour is the surface's albedo times the irradiance there, and under the
 //! twin's nominal (white) light the render of the brick gives that irradiance pixel by pixel,
 //! shadows included. The room differs from the twin by the light's intensity, ambient and tint
@@ -11,12 +10,16 @@
 //! observed to rendered colour over the window's pixels where the plan so far and the
 //! observation agree, takes them out. Each pixel of the brick's top then estimates its albedo;
 //! the median over them names the palette colour nearest in log space (ratios, as light
-//! scales colours).
+//! scales colours). The brick a step takes gets that colour ([`recoloured`]).
 
 use glam::Vec3;
 use lego::{Brick, Colour};
-use twin::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
+use rgbd::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
 use vision::patch::PlateView;
+
+use super::context::StepContext;
+use super::verify::{Observed, Scored, TwinVerifier, scored};
+use crate::learned::CandidateRecord;
 
 /// Pixels of the brick's top, both seen and away from its edges, below which the observation
 /// says nothing of the colour (the top is hidden, or a dark brick lost its depth there).
@@ -30,7 +33,7 @@ const SAME_HEIGHT: f32 = 0.3;
 /// of the top (its studs read up to 0.17 over it) ...
 const TWIN_TOP: [f32; 2] = [-0.25, 0.5];
 /// ... and in the observation within these (each brick reads with its own depth offset of up
-/// to 0.4 layers, on what the calibration's error leaves; see `explain`).
+/// to 0.4 layers, on what the calibration's error leaves; see [`super::rise`]).
 const OBSERVED_TOP: [f32; 2] = [-0.6, 0.8];
 /// Added to linear values before taking logs: a channel a colour lacks (yellow's blue) is then
 /// compared in absolute terms, not as a ratio of two noisy near-zeros.
@@ -123,13 +126,38 @@ fn median(values: &mut [Vec3]) -> Vec3 {
     }))
 }
 
+/// The candidate `chosen` in the colour its top shows ([`read`]) and that one's
+/// verification score, when that colour is another: among `candidates` (scored now if it was
+/// not verified), or added to them.
+pub(crate) fn recoloured(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    chosen: usize,
+    context: &StepContext,
+    observed: &Observed,
+) -> Option<Scored> {
+    let taken = &candidates[chosen];
+    let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
+    let colour = read(&observed.window, &twin, &taken.brick)?;
+    if colour == taken.brick.colour {
+        return None;
+    }
+    let brick = Brick {
+        colour,
+        ..taken.brick.clone()
+    };
+    Some(scored(
+        verifier, candidates, brick, chosen, context, observed,
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use lego::{BrickKind, Orientation, Plate, Structure};
     use twin::{DemoOptions, Demonstration, Renderer};
-    use vision::dataset::{render_twin, twin_patch};
     use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD};
+    use vision::patch::{render_twin, twin_patch};
 
     /// Four bricks on the plate, each in a colour the verifier confuses with the one beside it
     /// in the palette.

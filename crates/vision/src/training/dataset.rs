@@ -23,16 +23,15 @@ use glam::DVec3;
 use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Plate, Structure};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rgbd::{Camera, RgbdFrame};
 use twin::demo::Phase;
 use twin::render::{GBuffer, RenderOptions, Renderer};
-use twin::{
-    Camera, DemoOptions, Demonstration, RgbdFrame, Scene, SensorModel, SensorProfile, SimToReal,
-};
+use twin::{DemoOptions, Demonstration, Scene, SensorModel, SensorProfile, SimToReal};
 
 use rayon::prelude::*;
 
-use crate::patch::{self, Crop, PATCH_STUDS, PIXELS_PER_STUD, PlateView};
-use crate::samples::{ExtractSample, KeyframeSample, VerifySample};
+use crate::patch::{self, PATCH_STUDS, PIXELS_PER_STUD, PlateView, render_twin, twin_patch};
+use crate::training::samples::{ExtractSample, KeyframeSample, VerifySample};
 use crate::verify::relative_heights;
 
 /// What the generated data covers.
@@ -217,7 +216,7 @@ pub fn demo_frames(
             let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
             let phase = frame.label.phase;
             let sample = KeyframeSample {
-                frame: patch::keyframe_input(&frame.rgbd),
+                frame: crate::keyframe::keyframe_input(&frame.rgbd),
                 operating: phase != Phase::Still,
             };
             (sample, phase)
@@ -306,63 +305,6 @@ pub(crate) fn observe(
     let mut frame = RgbdFrame::default();
     sensor.apply(g, moment.index, moment.time_s, &mut frame, serial);
     frame
-}
-
-/// Renders `structure` as the twin sees it: the calibrated camera, nominal light, no noise.
-pub fn render_twin(
-    structure: &Structure,
-    calibration: &Camera,
-    renderer: &mut Renderer,
-) -> RgbdFrame {
-    let mut frame = RgbdFrame::default();
-    renderer.render_clean(
-        &Scene::of_structure(structure),
-        calibration,
-        &mut GBuffer::default(),
-        &mut frame,
-        RenderOptions { parallel: false },
-    );
-    frame
-}
-
-/// The twin's patch of `structure` at `origin` through `calibration`: only the part of the
-/// image that sees the window is rendered.
-pub fn twin_patch(
-    structure: &Structure,
-    calibration: &Camera,
-    origin: [u32; 2],
-    renderer: &mut Renderer,
-) -> PlateView {
-    let (frame, crop) = twin_crop(structure, calibration, origin, renderer);
-    PlateView::of_crop(
-        &frame,
-        crop,
-        calibration,
-        origin,
-        PATCH_STUDS,
-        PIXELS_PER_STUD,
-    )
-}
-
-/// The twin's clean render of the part of `calibration`'s image that sees the window at
-/// `origin` ([`patch::window`]), and where that part lies in the image.
-pub fn twin_crop(
-    structure: &Structure,
-    calibration: &Camera,
-    origin: [u32; 2],
-    renderer: &mut Renderer,
-) -> (RgbdFrame, Crop) {
-    let [u0, v0, u1, v1] = patch::window(calibration, origin, PATCH_STUDS);
-    let crop = Camera {
-        intrinsics: calibration
-            .intrinsics
-            .cropped(u0, v0, (u1 - u0).max(1), (v1 - v0).max(1)),
-        pose: calibration.pose,
-    };
-    (
-        render_twin(structure, &crop, renderer),
-        Crop { offset: [u0, v0] },
-    )
 }
 
 /// What a hard negative changes about the true brick.

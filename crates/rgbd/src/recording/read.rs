@@ -8,9 +8,9 @@ use image::DynamicImage;
 
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
-    RecordingJson, TRUTH_FILE, Truth,
+    RecordingJson,
 };
-use crate::error::TwinError;
+use crate::error::RgbdError;
 use crate::frame::RgbdFrame;
 
 /// An opened recording.
@@ -24,18 +24,19 @@ pub struct Recording {
     depth: Vec<PathBuf>,
 }
 
-fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, TwinError> {
-    let text = fs::read_to_string(path).map_err(|e| TwinError::io(path, e))?;
-    serde_json::from_str(&text).map_err(|e| TwinError::malformed(path, e.to_string()))
+/// Reads the JSON file at `path` as a `T`, naming the file in any error.
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, RgbdError> {
+    let text = fs::read_to_string(path).map_err(|e| RgbdError::io(path, e))?;
+    serde_json::from_str(&text).map_err(|e| RgbdError::malformed(path, e.to_string()))
 }
 
 /// The frame images of one folder, in index order: names must be `NNNNNN.ext` with an accepted
 /// extension and the indices 0, 1, 2, … without gaps.
-fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, TwinError> {
-    let entries = fs::read_dir(dir).map_err(|e| TwinError::io(dir, e))?;
+fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, RgbdError> {
+    let entries = fs::read_dir(dir).map_err(|e| RgbdError::io(dir, e))?;
     let mut indexed = Vec::new();
     for entry in entries {
-        let path = entry.map_err(|e| TwinError::io(dir, e))?.path();
+        let path = entry.map_err(|e| RgbdError::io(dir, e))?.path();
         let (Some(stem), Some(ext)) = (
             path.file_stem().and_then(|s| s.to_str()),
             path.extension().and_then(|s| s.to_str()),
@@ -46,7 +47,7 @@ fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, TwinErro
             continue;
         }
         let index: usize = stem.parse().map_err(|_| {
-            TwinError::malformed(
+            RgbdError::malformed(
                 &path,
                 "frame files must be named by their number, e.g. 000000.png",
             )
@@ -57,7 +58,7 @@ fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, TwinErro
     for (expected, (index, path)) in indexed.iter().enumerate() {
         if *index != expected {
             let missing = dir.join(format!("{expected:06}"));
-            return Err(TwinError::malformed(
+            return Err(RgbdError::malformed(
                 &missing,
                 format!(
                     "frame {expected} is missing (the next frame is {})",
@@ -69,7 +70,7 @@ fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, TwinErro
             .get(expected + 1)
             .is_some_and(|(next, _)| next == index)
         {
-            return Err(TwinError::malformed(
+            return Err(RgbdError::malformed(
                 path,
                 format!("frame {index} appears twice"),
             ));
@@ -80,9 +81,9 @@ fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, TwinErro
 
 impl Recording {
     /// Opens the recording in `dir`.
-    pub fn open(dir: &Path) -> Result<Recording, TwinError> {
+    pub fn open(dir: &Path) -> Result<Recording, RgbdError> {
         if !dir.is_dir() {
-            return Err(TwinError::malformed(dir, "is not a recording directory"));
+            return Err(RgbdError::malformed(dir, "is not a recording directory"));
         }
         let intrinsic_path = dir.join(INTRINSIC_FILE);
         let intrinsics =
@@ -98,7 +99,7 @@ impl Recording {
             } else {
                 (&depth, colour.len())
             };
-            return Err(TwinError::malformed(
+            return Err(RgbdError::malformed(
                 &longer[n],
                 format!(
                     "has no partner: {} colour frames but {} depth frames",
@@ -108,7 +109,7 @@ impl Recording {
             ));
         }
         if colour.len() != info.frames {
-            return Err(TwinError::malformed(
+            return Err(RgbdError::malformed(
                 &recording_path,
                 format!(
                     "states {} frames but color/ and depth/ hold {}",
@@ -118,7 +119,7 @@ impl Recording {
             ));
         }
         if colour.is_empty() {
-            return Err(TwinError::malformed(
+            return Err(RgbdError::malformed(
                 &dir.join(COLOUR_DIR),
                 "holds no frames",
             ));
@@ -142,7 +143,7 @@ impl Recording {
     }
 
     /// Reads frame `index`.
-    pub fn read_frame(&self, index: usize) -> Result<RgbdFrame, TwinError> {
+    pub fn read_frame(&self, index: usize) -> Result<RgbdFrame, RgbdError> {
         let mut frame = self.read_colour(index)?;
         frame.depth = self.read_depth(index)?;
         Ok(frame)
@@ -151,10 +152,10 @@ impl Recording {
     /// Reads frame `index`'s colour image only; its depth reads 0 (no return) everywhere. For
     /// readers that look at depth in a few frames only ([`Recording::read_depth`]): decoding
     /// the depth image is much of the cost of reading a frame.
-    pub fn read_colour(&self, index: usize) -> Result<RgbdFrame, TwinError> {
+    pub fn read_colour(&self, index: usize) -> Result<RgbdFrame, RgbdError> {
         let path = &self.colour[index];
         let colour = image::open(path)
-            .map_err(|e| TwinError::malformed(path, e.to_string()))?
+            .map_err(|e| RgbdError::malformed(path, e.to_string()))?
             .into_rgb8();
         self.check_size(path, colour.dimensions())?;
         let (w, h) = colour.dimensions();
@@ -163,13 +164,13 @@ impl Recording {
     }
 
     /// Reads frame `index`'s depth image, in depth counts row by row.
-    pub fn read_depth(&self, index: usize) -> Result<Vec<u16>, TwinError> {
+    pub fn read_depth(&self, index: usize) -> Result<Vec<u16>, RgbdError> {
         let path = &self.depth[index];
         let depth =
-            match image::open(path).map_err(|e| TwinError::malformed(path, e.to_string()))? {
+            match image::open(path).map_err(|e| RgbdError::malformed(path, e.to_string()))? {
                 DynamicImage::ImageLuma16(d) => d,
                 other => {
-                    return Err(TwinError::malformed(
+                    return Err(RgbdError::malformed(
                         path,
                         format!(
                             "depth must be a 16-bit greyscale PNG, this is {:?}",
@@ -183,12 +184,12 @@ impl Recording {
     }
 
     /// Refuses an image of another size than the calibration's.
-    fn check_size(&self, path: &Path, size: (u32, u32)) -> Result<(), TwinError> {
+    fn check_size(&self, path: &Path, size: (u32, u32)) -> Result<(), RgbdError> {
         let k = self.info.camera.intrinsics;
         if size == (k.width, k.height) {
             return Ok(());
         }
-        Err(TwinError::malformed(
+        Err(RgbdError::malformed(
             path,
             format!(
                 "is {}x{} but camera_intrinsic.json says {}x{}",
@@ -198,27 +199,7 @@ impl Recording {
     }
 
     /// Every frame in order, read one at a time.
-    pub fn frames(&self) -> impl Iterator<Item = Result<RgbdFrame, TwinError>> + '_ {
+    pub fn frames(&self) -> impl Iterator<Item = Result<RgbdFrame, RgbdError>> + '_ {
         (0..self.len()).map(|i| self.read_frame(i))
-    }
-
-    /// The synthetic truth, if the recording has a `truth.json`.
-    pub fn truth(&self) -> Result<Option<Truth>, TwinError> {
-        let path = self.dir.join(TRUTH_FILE);
-        if !path.exists() {
-            return Ok(None);
-        }
-        let truth: Truth = read_json(&path)?;
-        if truth.frames.len() != self.len() {
-            return Err(TwinError::malformed(
-                &path,
-                format!(
-                    "labels {} frames, the recording has {}",
-                    truth.frames.len(),
-                    self.len()
-                ),
-            ));
-        }
-        Ok(Some(truth))
     }
 }

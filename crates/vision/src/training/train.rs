@@ -20,8 +20,8 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::extract::Extractor;
 use crate::keyframe::KeyframeNet;
-use crate::metrics;
-use crate::samples::{ExtractSample, KeyframeSample, VerifySample, classes, floats};
+use crate::training::metrics;
+use crate::training::samples::{ExtractSample, KeyframeSample, VerifySample, classes, floats};
 use crate::verify::Verifier;
 
 /// Settings of a training run.
@@ -379,7 +379,7 @@ impl Objective for VerifyObjective {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::samples::FRAME_SHAPE;
+    use crate::training::samples::FRAME_SHAPE;
     use rand::RngExt;
 
     /// Frames of noise in which "operating" frames carry a bright skin-coloured square somewhere:

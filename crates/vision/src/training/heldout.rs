@@ -17,13 +17,13 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use twin::demo::Phase;
 
-use crate::dataset::{DataConfig, demo_frames, pair_samples};
 use crate::extract::HeadOutputs;
-use crate::metrics;
 use crate::ranking::RankingConfig;
-use crate::samples::{ExtractSample, KeyframeSample, VerifySample};
 use crate::sliding::SlidingFilter;
-use crate::train::{in_batches, values};
+use crate::training::dataset::{DataConfig, demo_frames, pair_samples};
+use crate::training::metrics;
+use crate::training::samples::{ExtractSample, KeyframeSample, VerifySample};
+use crate::training::train::{in_batches, values};
 use crate::{Extractor, KeyframeNet, Verifier};
 
 /// How much held-out data to make.

@@ -15,7 +15,7 @@
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Occupancy, Orientation};
-use twin::{Camera, RgbdFrame};
+use rgbd::{Camera, RgbdFrame};
 use vision::patch::PlateView;
 
 /// A cell rose when its height (the median of the tops of the pixels the camera saw in it,
@@ -63,7 +63,7 @@ const ABOVE_TOP: f32 = 0.8;
 const BELOW_TOP: f32 = 1.2;
 
 /// The layers up to which a cell the camera did not see is asked whether the camera saw past
-/// a brick's top there ([`Rise::between`]); above them it counts neither way.
+/// a brick's top there ([`Rise::measure`]); above them it counts neither way.
 const SIGHT_LAYERS: u32 = 32;
 
 /// Depth beyond a point, metres, at which a camera is taken to have seen past it: well over
@@ -150,7 +150,7 @@ impl Rise {
     /// twin's view of the plan so far there ([`rose`]; `None` without a twin); `sees_past(p)`
     /// says whether the camera, in the frame of `after`, saw past the plate-frame point `p`
     /// (metres): the depth it measured along the ray through `p` is well beyond it.
-    pub fn between(
+    pub fn measure(
         before: &PlateView,
         after: &PlateView,
         plan: Option<&PlateView>,
@@ -409,7 +409,7 @@ mod tests {
         // Before: the 1x8 at layer 1; after: a second one on it (a noisy top, 2.3 layers).
         let before = view([4, 8], 16, |x, y| if inside(x, y) { 1.1 } else { 0.0 });
         let after = view([4, 8], 16, |x, y| if inside(x, y) { 2.3 } else { 0.0 });
-        let rise = Rise::between(&before, &after, None, saw_past_nothing);
+        let rise = Rise::measure(&before, &after, None, saw_past_nothing);
         let truth = Brick {
             z: 2,
             ..below.clone()
@@ -435,7 +435,7 @@ mod tests {
             assert_eq!(brick.z, 2, "{brick:?}");
             assert!((fit - 1.0 / 15.0).abs() < 1e-6, "{brick:?} {fit}");
         }
-        assert!(Rise::between(&before, &before, None, saw_past_nothing).is_empty());
+        assert!(Rise::measure(&before, &before, None, saw_past_nothing).is_empty());
     }
 
     #[test]
@@ -451,12 +451,12 @@ mod tests {
         );
         let plan = view([4, 8], 16, heights(1.1));
         let placed = Brick { z: 2, ..below };
-        assert!(Rise::between(&before, &after, None, saw_past_nothing).is_empty());
-        let rise = Rise::between(&before, &after, Some(&plan), saw_past_nothing);
+        assert!(Rise::measure(&before, &after, None, saw_past_nothing).is_empty());
+        let rise = Rise::measure(&before, &after, Some(&plan), saw_past_nothing);
         assert_eq!(rise.fit(&placed), 1.0);
         // A brick that reads high but did not move (the noise between keyframes) did not rise.
         let still = view([4, 8], 16, heights(1.65));
-        assert!(Rise::between(&before, &still, Some(&plan), saw_past_nothing).is_empty());
+        assert!(Rise::measure(&before, &still, Some(&plan), saw_past_nothing).is_empty());
         // Nor does a plate cell beside a wall moving 0.2 to 0.45 (the twin reads it 0.0), nor a
         // cell that read something other than the plan's top (7.4 where the twin reads 3.0).
         // A lone cell rising so over the plan is no brick's top: its neighbours would too.
@@ -467,7 +467,7 @@ mod tests {
             view([4, 8], 16, only(1.85, 0.0)),
         );
         let plan = view([4, 8], 16, only(1.1, 0.0));
-        assert!(Rise::between(&before, &after, Some(&plan), saw_past_nothing).is_empty());
+        assert!(Rise::measure(&before, &after, Some(&plan), saw_past_nothing).is_empty());
         assert!(!rose(0.2, 0.45, Some(0.0), ROSE));
         assert!(!rose(7.4, 7.55, Some(3.0), ROSE));
         assert!(rose(1.6, 1.85, Some(1.1), ROSE));
@@ -484,11 +484,11 @@ mod tests {
         let placed = Brick::new(BrickKind::B2x4, Colour::Red, 10, 12, 1, Orientation::AlongX);
         // Against the plate's nominal height its top reads too high to be its top ...
         assert_eq!(
-            Rise::between(&before, &after, None, saw_past_nothing).fit(&placed),
+            Rise::measure(&before, &after, None, saw_past_nothing).fit(&placed),
             0.0
         );
         // ... against the window as the camera read it before, it is.
-        let rise = Rise::between(&before, &after, Some(&plan), saw_past_nothing);
+        let rise = Rise::measure(&before, &after, Some(&plan), saw_past_nothing);
         assert_eq!(rise.fit(&placed), 1.0);
         // Cells reading far from the plan (a wall's points) say nothing of the window's height.
         let walls = view([4, 8], 16, |x, _| if x < 8 { 3.0 } else { 0.6 });
@@ -507,7 +507,7 @@ mod tests {
         let hidden = (19 - 8) * 16 + (10 - 4);
         after.top[hidden] = None;
         after.height[hidden] = 4.0;
-        let rise = Rise::between(&before, &after, None, saw_past_nothing);
+        let rise = Rise::measure(&before, &after, None, saw_past_nothing);
         let placed = Brick::new(BrickKind::B1x8, Colour::Red, 10, 12, 1, Orientation::AlongY);
         let shorter = Brick::new(BrickKind::B1x6, Colour::Red, 10, 12, 1, Orientation::AlongY);
         assert_eq!(rise.fit(&placed), 1.0);
@@ -527,7 +527,7 @@ mod tests {
             before.top[behind] = None;
             after.top[behind] = None;
         }
-        let rise = Rise::between(&before, &after, None, |p| p.y < 12.0 * STUD_PITCH);
+        let rise = Rise::measure(&before, &after, None, |p| p.y < 12.0 * STUD_PITCH);
         let placed = Brick::new(BrickKind::B1x2, Colour::Red, 10, 12, 1, Orientation::AlongX);
         // A 2x2 over the placed 1x2 and the row behind: its top would show there.
         let wider = Brick::new(BrickKind::B2x2, Colour::Red, 10, 11, 1, Orientation::AlongX);
@@ -548,7 +548,7 @@ mod tests {
             let brick = Brick::new(kind, Colour::Red, 20, 22, z, Orientation::AlongX);
             tower.bricks.push(brick);
         }
-        let frame = vision::dataset::render_twin(&tower, &camera, &mut twin::Renderer::new());
+        let frame = vision::patch::render_twin(&tower, &camera, &mut twin::Renderer::new());
         let top_of = |x: f64, y: f64, layer: f64| {
             DVec3::new(x * STUD_PITCH, y * STUD_PITCH, layer * BRICK_HEIGHT)
         };

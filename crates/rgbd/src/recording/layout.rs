@@ -6,18 +6,15 @@ use glam::{DMat3, DVec3};
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 use crate::camera::{Camera, DEPTH_UNIT_M, Intrinsics, Pose};
-use crate::demo::FrameLabel;
-use crate::error::TwinError;
+use crate::error::RgbdError;
 
 /// File names inside a recording directory.
 pub(super) const COLOUR_DIR: &str = "color";
 pub(super) const DEPTH_DIR: &str = "depth";
 pub(super) const INTRINSIC_FILE: &str = "camera_intrinsic.json";
 pub(super) const RECORDING_FILE: &str = "recording.json";
-pub(super) const TRUTH_FILE: &str = "truth.json";
 
 /// The name of frame `index`'s image with extension `ext`.
 pub(super) fn frame_name(index: usize, ext: &str) -> String {
@@ -41,11 +38,11 @@ impl IntrinsicJson {
         }
     }
 
-    pub(super) fn intrinsics(&self, path: &Path) -> Result<Intrinsics, TwinError> {
+    pub(super) fn intrinsics(&self, path: &Path) -> Result<Intrinsics, RgbdError> {
         let m = self.intrinsic_matrix;
         let (fx, fy, cx, cy) = (m[0], m[4], m[6], m[7]);
         if self.width == 0 || self.height == 0 || !(fx > 0.0 && fy > 0.0) || m[8] != 1.0 {
-            return Err(TwinError::malformed(
+            return Err(RgbdError::malformed(
                 path,
                 "intrinsic_matrix must be [fx, 0, 0, 0, fy, 0, cx, cy, 1] with positive focal \
                  lengths, and width and height positive",
@@ -171,8 +168,8 @@ impl RecordingInfo {
         json: RecordingJson,
         intrinsics: Intrinsics,
         path: &Path,
-    ) -> Result<RecordingInfo, TwinError> {
-        let bad = |m: String| TwinError::malformed(path, m);
+    ) -> Result<RecordingInfo, RgbdError> {
+        let bad = |m: String| RgbdError::malformed(path, m);
         if !(json.fps > 0.0 && json.fps.is_finite()) {
             return Err(bad(format!("fps must be positive, got {}", json.fps)));
         }
@@ -200,7 +197,8 @@ impl RecordingInfo {
         })
     }
 
-    /// The metadata of a twin recording with this calibration.
+    /// The metadata of a recording with this calibration, depth in the L515's unit
+    /// ([`DEPTH_UNIT_M`]).
     pub fn new(camera: Camera, fps: f64, frames: usize, plate: Plate) -> RecordingInfo {
         RecordingInfo {
             fps,
@@ -210,19 +208,4 @@ impl RecordingInfo {
             plate,
         }
     }
-}
-
-/// `truth.json` of a synthetic recording.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Truth {
-    /// The seed the demonstration was made with.
-    pub seed: u64,
-    /// The plan as demonstrated, in the authors' task JSON form.
-    pub task: Value,
-    /// The camera that really recorded (the calibration plus its error).
-    pub true_camera: PoseJson,
-    /// The real camera's focal lengths `[fx, fy]`, pixels.
-    pub true_focal: [f64; 2],
-    /// Per-frame labels.
-    pub frames: Vec<FrameLabel>,
 }

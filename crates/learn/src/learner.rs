@@ -1,4 +1,4 @@
-//! The pipeline: frames in recording order → keyframes → one step per pair of consecutive
+//! The learner: frames in recording order → keyframes → one step per pair of consecutive
 //! keyframes that differ → the plan.
 //!
 //! Whether two keyframes differ is the step extractor's call: the baseline sees the colour
@@ -6,246 +6,20 @@
 //! colour barely changes the colour image), and SaLfD takes a change seen in the depth alone as
 //! a brick only when the twin confirms a candidate whose footprint rose (the depth is noisier
 //! than the colour: dropouts and flying pixels at edges move a few stud cells between still
-//! frames; see `candidates`).
+//! frames; see [`crate::step`]).
 
-use lego::{Brick, Occupancy, Plate, Structure};
-use twin::{Recording, RecordingInfo, RgbdFrame};
-use vision::sliding::SlidingFilter;
+use lego::{Occupancy, Plate, Structure};
+use rgbd::{Recording, RecordingInfo, RgbdFrame};
+use vision::Networks;
 
-use crate::baseline::brick_from_change;
-use crate::change::{Change, ChangeOptions, plate_pixels};
+use crate::baseline::BaselineSteps;
+use crate::change::{Change, plate_pixels};
 use crate::error::LearnError;
 use crate::keyframes::{ChangeScore, Keyframe, KeyframeStream, NetScore, OperatingScore};
-use crate::observe::Small;
-
-/// How a plan is learned.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// Keyframes, candidates and simulation verification (the paper's method).
-    Salfd,
-    /// Keyframes and the top-ranked candidate, without verification (the paper's ablation).
-    Lfd,
-    /// The authors' earlier rule-based method on colour images.
-    Baseline,
-}
-
-impl Method {
-    /// Every method, in the order of the paper's Table I.
-    pub const ALL: [Method; 3] = [Method::Baseline, Method::Lfd, Method::Salfd];
-
-    /// The method's name on the command line and in tables.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Method::Salfd => "salfd",
-            Method::Lfd => "lfd",
-            Method::Baseline => "baseline",
-        }
-    }
-
-    /// The method called `name`.
-    pub fn from_name(name: &str) -> Option<Method> {
-        Method::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// Whether the method runs the networks.
-    pub const fn uses_networks(self) -> bool {
-        !matches!(self, Method::Baseline)
-    }
-}
-
-/// The default verification threshold δ_s. Chosen on the temple demonstration (seed 0): at 0.5
-/// the first candidate above it was often a near miss ranked before the truth (a 1x6 one stud
-/// off for a 1x8), and 12 of 23 steps came out right; at 0.95, 15. A high δ_s makes the rule
-/// close to taking the best-scoring candidate.
-pub const DELTA_S: f32 = 0.95;
-
-/// Everything that tunes learning.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LearnOptions {
-    /// The method.
-    pub method: Method,
-    /// Verification accepts the first candidate whose similarity exceeds this.
-    pub delta_s: f32,
-    /// The sliding filter turning per-frame judgements into keyframes.
-    pub filter: SlidingFilter,
-    /// How changes between keyframes are found.
-    pub change: ChangeOptions,
-}
-
-impl LearnOptions {
-    /// The defaults for `method`: δ_s = [`DELTA_S`], the default sliding filter and change
-    /// detection.
-    pub fn new(method: Method) -> LearnOptions {
-        LearnOptions {
-            method,
-            delta_s: DELTA_S,
-            filter: SlidingFilter::default(),
-            change: ChangeOptions::default(),
-        }
-    }
-}
-
-/// A keyframe as remembered for the report.
-#[derive(Clone, Debug)]
-pub struct KeyframeRecord {
-    /// The frame chosen.
-    pub frame: usize,
-    /// The still stretch it represents.
-    pub stretch: std::ops::Range<usize>,
-    /// The judge's confidence that it is still.
-    pub confidence: f32,
-    /// A thumbnail (an eighth of the size).
-    pub thumbnail: Small,
-}
-
-/// One candidate as considered for a step.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CandidateRecord {
-    /// The candidate brick.
-    pub brick: Brick,
-    /// Its confidence before verification, which orders the candidates: the ranking's
-    /// (Gaussian times class confidences), or where the depth rose, the fit's weight times the
-    /// class confidences ([`crate::candidates`]).
-    pub confidence: f32,
-    /// How well it explains where the depth rose ([`crate::explain::Rise::fit`]), when the
-    /// depth rose.
-    pub fit: Option<f32>,
-    /// Its verification score, when it was verified.
-    pub score: Option<f32>,
-    /// Why it was skipped (collides, floats), if it was.
-    pub skipped: Option<&'static str>,
-}
-
-/// One learned step.
-#[derive(Clone, Debug)]
-pub struct StepRecord {
-    /// The brick placed.
-    pub brick: Brick,
-    /// The keyframes before and after (indices into [`Learned::keyframes`]).
-    pub keyframes: (usize, usize),
-    /// The candidates considered, best ranked first (empty for the baseline).
-    pub candidates: Vec<CandidateRecord>,
-    /// The verification score of the chosen candidate (SaLfD only).
-    pub score: Option<f32>,
-    /// No candidate exceeded δ_s: the best-scoring one was taken.
-    pub unsure: bool,
-    /// The observation after the step and the twin's render of the plan so far (thumbnails), for
-    /// the report.
-    pub views: Option<(Small, Small)>,
-}
-
-/// What learning produced.
-#[derive(Clone, Debug)]
-pub struct Learned {
-    /// The method used.
-    pub method: Method,
-    /// The plan learned.
-    pub structure: Structure,
-    /// Its steps with what led to them.
-    pub steps: Vec<StepRecord>,
-    /// Every keyframe.
-    pub keyframes: Vec<KeyframeRecord>,
-    /// Frames read.
-    pub frames: usize,
-    /// Operations seen but not learned, in words (keyframe pair and reason).
-    pub unlearned: Vec<String>,
-}
-
-impl Learned {
-    /// The plan, when every operation seen was learned.
-    pub fn plan(&self) -> Result<&Structure, LearnError> {
-        if self.unlearned.is_empty() {
-            Ok(&self.structure)
-        } else {
-            Err(LearnError::Unlearned(self.unlearned.clone()))
-        }
-    }
-}
-
-/// What a step extractor is told.
-pub struct StepContext<'a> {
-    /// The recording's calibration and plate.
-    pub info: &'a RecordingInfo,
-    /// The plan verified so far.
-    pub plan: &'a Structure,
-    /// Its occupancy.
-    pub occupancy: &'a Occupancy,
-    /// The change in the colour image between the keyframes, if it changed.
-    pub change: Option<&'a Change>,
-    /// The options.
-    pub options: &'a LearnOptions,
-}
-
-/// What a step extractor found.
-pub struct StepFinding {
-    /// The brick, or why none could be taken.
-    pub brick: Result<Brick, String>,
-    /// The candidates considered.
-    pub candidates: Vec<CandidateRecord>,
-    /// The chosen candidate's verification score.
-    pub score: Option<f32>,
-    /// Whether no candidate passed δ_s.
-    pub unsure: bool,
-    /// The twin's render of the plan with the brick, when one was made.
-    pub twin_view: Option<Small>,
-}
-
-impl StepFinding {
-    /// A finding of no brick, for `reason`.
-    pub fn none(reason: &str) -> StepFinding {
-        StepFinding {
-            brick: Err(reason.to_string()),
-            candidates: Vec::new(),
-            score: None,
-            unsure: true,
-            twin_view: None,
-        }
-    }
-}
-
-/// Something that reads the brick placed between two keyframes.
-pub trait StepExtractor {
-    /// Sees the recording's first keyframe, showing `plan` (before any step is read).
-    fn first_keyframe(&mut self, _keyframe: &Keyframe, _info: &RecordingInfo, _plan: &Structure) {}
-
-    /// The brick placed between `before` and `after`, or `None` when they show the same state
-    /// (nothing was placed: the hand passed over, or the person paused).
-    fn extract(
-        &mut self,
-        before: &Keyframe,
-        after: &Keyframe,
-        context: &StepContext,
-    ) -> Option<StepFinding>;
-}
-
-/// The baseline as a step extractor.
-pub struct BaselineSteps;
-
-impl StepExtractor for BaselineSteps {
-    /// The baseline sees colour only: keyframes differ when the colour image changed.
-    fn extract(
-        &mut self,
-        _: &Keyframe,
-        _: &Keyframe,
-        context: &StepContext,
-    ) -> Option<StepFinding> {
-        let brick = brick_from_change(context.change?, &context.info.camera, context.occupancy)
-            .and_then(|b| {
-                if context.occupancy.is_supported(&b) || b.z == 1 {
-                    Ok(b)
-                } else {
-                    Err(format!("{b} would float"))
-                }
-            });
-        Some(StepFinding {
-            brick,
-            candidates: Vec::new(),
-            score: None,
-            unsure: false,
-            twin_view: None,
-        })
-    }
-}
+use crate::learned::{KeyframeRecord, Learned, StepRecord};
+use crate::options::{LearnOptions, Method};
+use crate::step::{NetworkSteps, StepContext, StepExtractor};
+use crate::thumbnail::Thumbnail;
 
 /// Fills in the depth of frame `index` (see [`Learner::push_with`]).
 pub type DepthFill<'a> = &'a mut dyn FnMut(usize, &mut RgbdFrame) -> Result<(), LearnError>;
@@ -316,7 +90,7 @@ impl Learner {
     pub fn for_method(
         info: &RecordingInfo,
         options: LearnOptions,
-        nets: &crate::candidates::Networks,
+        nets: &Networks,
     ) -> Result<Learner, LearnError> {
         match options.method {
             Method::Baseline => Learner::baseline(info, options),
@@ -324,11 +98,7 @@ impl Learner {
                 info,
                 options,
                 Box::new(NetScore::new(nets.keyframe.clone())),
-                Box::new(crate::candidates::NetworkSteps::new(
-                    nets.clone(),
-                    info,
-                    options.method,
-                )),
+                Box::new(NetworkSteps::new(nets.clone(), info, options.method)),
             ),
         }
     }
@@ -376,7 +146,7 @@ impl Learner {
             frame: keyframe.frame,
             stretch: keyframe.stretch.clone(),
             confidence: keyframe.confidence,
-            thumbnail: Small::of(&keyframe.rgbd, THUMBNAIL_FACTOR),
+            thumbnail: Thumbnail::of(&keyframe.rgbd, THUMBNAIL_FACTOR),
         });
         if self.previous.is_none() {
             self.steps_from
@@ -386,7 +156,7 @@ impl Learner {
             return;
         };
         let after = self.previous.as_ref().expect("just set");
-        let change = Change::between(
+        let change = Change::detect(
             &before.rgbd,
             &after.rgbd,
             &self.options.change,
@@ -415,7 +185,7 @@ impl Learner {
                     unsure: finding.unsure,
                     views: finding
                         .twin_view
-                        .map(|twin| (Small::of(&after.rgbd, THUMBNAIL_FACTOR), twin)),
+                        .map(|twin| (Thumbnail::of(&after.rgbd, THUMBNAIL_FACTOR), twin)),
                 });
             }
             Err(reason) => self.unlearned.push(format!(
@@ -486,7 +256,7 @@ pub fn learn_recording(
     mut progress: impl FnMut(usize) + Send,
 ) -> Result<Learned, LearnError> {
     use rayon::prelude::*;
-    let read = |start: usize| -> Vec<Result<RgbdFrame, twin::TwinError>> {
+    let read = |start: usize| -> Vec<Result<RgbdFrame, rgbd::RgbdError>> {
         (start..(start + READ_AHEAD).min(recording.len()))
             .into_par_iter()
             .map(|i| recording.read_colour(i))

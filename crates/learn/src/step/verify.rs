@@ -1,29 +1,31 @@
 //! Stage 3: simulation verification. The twin renders the plan verified so far with a candidate
 //! added, from the recording's calibration, under nominal light and without sensor noise; the
 //! verifier network scores that render against the observed keyframe, patch against patch (the
-//! patches vision's networks are trained on: [`vision::patch`], [`vision::dataset::twin_patch`]),
-//! the observation rectified two ways ([`Observed`]).
+//! patches vision's networks are trained on: [`vision::patch`]), the observation rectified two
+//! ways ([`Observed`]). Candidates are verified in order, a batch at a time, until one passes
+//! δ_s ([`in_order`]).
 
-use burn::tensor::{Tensor, TensorData};
 use glam::DVec3;
 use lego::catalogue::STUD_PITCH;
 use lego::{Brick, Structure};
-use twin::{Camera, RecordingInfo, Renderer, RgbdFrame};
-use vision::patch::{PATCH_SIZE, PATCH_STUDS, PIXELS_PER_STUD, PlateView};
-use vision::verify::relative_heights;
-use vision::{Verifier, VerifierInput};
+use rgbd::{Camera, RecordingInfo, RgbdFrame};
+use twin::Renderer;
+use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView};
+use vision::{Comparison, Verifier};
 
-use crate::observe::Small;
+use super::context::StepContext;
+use super::propose::fit_weight;
+use crate::learned::CandidateRecord;
+use crate::thumbnail::Thumbnail;
 
 /// An observed keyframe's window as the verifier reads it, rectified through two registrations
 /// of the camera: the plate-wide one ([`vision::patch::register`], as the networks' training
 /// data were) and the one refined on the window ([`TwinVerifier::plan_patch_registered`]). A
-/// score is the mean of the network's over the two. Each alone loses trials the other learns:
-/// the plate-wide one leaves a window nine layers up a third of a stud off (a turn of the
-/// camera, its focal length), and the human's yellow hands there scored under 0.02 in every
-/// colour (seed-0 trial 1335302730827994718); the refined one, matched on colour, can take a
-/// tall tower's shaded side for its top, and a red 1x8 pressed onto a red tower, seen half a
-/// stud off, scored 0.29 to a 1x6's 0.97 (seed-0 trial 1557079817353284272).
+/// score is the mean of the network's over the two, because each alone fails where the other
+/// holds: the plate-wide one leaves a window nine layers up a third of a stud off (a turn of
+/// the camera, its focal length), and a brick there scores near 0 in every colour; the refined
+/// one, matched on colour, can take a tall tower's shaded side for its top, and a brick pressed
+/// onto a tower of its colour, seen half a stud off, scores below a shorter one inside it.
 pub struct Observed {
     /// Through the plate-wide registration.
     pub plate: PlateView,
@@ -84,36 +86,17 @@ impl TwinVerifier {
     fn similarities(&mut self, twins: Vec<(PlateView, u32)>, observed: &Observed) -> Vec<f32> {
         let n = twins.len();
         let views = [&observed.window, &observed.plate];
-        let (mut colour, mut height) = (Vec::new(), Vec::new());
-        let (mut observed_colour, mut observed_height) = (Vec::new(), Vec::new());
-        for view in views {
-            for (twin, layer) in &twins {
-                colour.extend_from_slice(&twin.colour);
-                height.extend(relative_heights(&twin.height, *layer));
-                observed_colour.extend_from_slice(&view.colour);
-                observed_height.extend(relative_heights(&view.height, *layer));
-            }
-        }
-        let batch = views.len() * n;
-        let device = vision::device();
-        let tensor = |values: Vec<f32>, channels: usize| {
-            Tensor::from_data(
-                TensorData::new(values, [batch, channels, PATCH_SIZE, PATCH_SIZE]),
-                &device,
-            )
-        };
-        let input = VerifierInput {
-            observed_colour: tensor(observed_colour, 3),
-            observed_depth: tensor(observed_height, 1),
-            twin_colour: tensor(colour, 3),
-            twin_depth: tensor(height, 1),
-        };
-        let s = self
-            .net
-            .similarity(input)
-            .into_data()
-            .try_into_vec::<f32>()
-            .expect("f32 output");
+        let comparisons: Vec<Comparison> = views
+            .iter()
+            .flat_map(|view| {
+                twins.iter().map(|(twin, layer)| Comparison {
+                    observed: view,
+                    twin,
+                    layer: *layer,
+                })
+            })
+            .collect();
+        let s = self.net.score(&comparisons);
         let per_view = views.len() as f32;
         (0..n)
             .map(|i| s.iter().skip(i).step_by(n).sum::<f32>() / per_view)
@@ -129,7 +112,7 @@ impl TwinVerifier {
 
     /// The twin's view of the window at `origin` of `plan`.
     pub fn plan_patch(&mut self, plan: &Structure, origin: [u32; 2]) -> PlateView {
-        vision::dataset::twin_patch(plan, &self.camera, origin, &mut self.renderer)
+        vision::patch::twin_patch(plan, &self.camera, origin, &mut self.renderer)
     }
 
     /// The twin's view of the window at `origin` of `plan` and the camera the `observed` frame
@@ -145,7 +128,7 @@ impl TwinVerifier {
         guess: &Camera,
     ) -> (PlateView, Camera) {
         let (frame, crop) =
-            vision::dataset::twin_crop(plan, &self.camera, origin, &mut self.renderer);
+            vision::patch::twin_crop(plan, &self.camera, origin, &mut self.renderer);
         let view = PlateView::of_crop(
             &frame,
             crop,
@@ -169,7 +152,7 @@ impl TwinVerifier {
     }
 
     /// A thumbnail of the whole view of `plan` with `brick` added (an eighth of the size).
-    pub fn view(&mut self, plan: &Structure, brick: &Brick) -> Small {
+    pub fn view(&mut self, plan: &Structure, brick: &Brick) -> Thumbnail {
         let mut structure = plan.clone();
         structure.bricks.push(brick.clone());
         let k = self.camera.intrinsics;
@@ -177,11 +160,106 @@ impl TwinVerifier {
             intrinsics: k.scaled(k.width / 8, k.height / 8),
             pose: self.camera.pose,
         };
-        Small::of(
-            &vision::dataset::render_twin(&structure, &small, &mut self.renderer),
+        Thumbnail::of(
+            &vision::patch::render_twin(&structure, &small, &mut self.renderer),
             1,
         )
     }
+}
+
+/// `brick`'s index among `candidates` (added, like candidate `like` otherwise) and its
+/// verification score (verified now if it was not).
+pub(crate) fn scored(
+    verifier: &mut TwinVerifier,
+    candidates: &mut Vec<CandidateRecord>,
+    brick: Brick,
+    like: usize,
+    context: &StepContext,
+    observed: &Observed,
+) -> Scored {
+    let index = match candidates.iter().position(|c| c.brick == brick) {
+        Some(i) => i,
+        None => {
+            candidates.push(CandidateRecord {
+                brick,
+                skipped: None,
+                score: None,
+                ..candidates[like].clone()
+            });
+            candidates.len() - 1
+        }
+    };
+    let candidate = &mut candidates[index];
+    candidate.skipped = None;
+    if candidate.score.is_none() {
+        candidate.score = Some(verifier.scores(context.plan, &[&candidate.brick], observed)[0]);
+    }
+    (index, candidate.score.expect("verified"))
+}
+
+/// Candidates verified together (the network runs on a batch; the paper's rule, the first above
+/// δ_s in ranking order, is kept by scanning each batch in order).
+pub(crate) const VERIFY_BATCH: usize = 6;
+/// A candidate above δ_s gives way to a later one above δ_s that explains where the depth rose
+/// by more than this much better ([`super::rise::Rise::fit`]): a brick covering part of the one placed (a
+/// 1x2 where a 2x2 went) can look like it to the verifier, and the heads may prefer it; and
+/// to one verified with it that explains it about as well (within this much) and scores higher.
+pub(crate) const FIT_MARGIN: f32 = 0.1;
+
+/// A candidate's index and its verification score.
+pub(crate) type Scored = (usize, f32);
+
+/// Whether a candidate above δ_s with fit and score `new` is taken over the one above δ_s so
+/// far, `old`: it explains the rise better by more than [`FIT_MARGIN`], or about as well and
+/// scores higher.
+fn preferred(new: (f32, f32), old: (f32, f32)) -> bool {
+    let ((new_fit, new_score), (old_fit, old_score)) = (new, old);
+    new_fit > old_fit + FIT_MARGIN || (new_fit >= old_fit - FIT_MARGIN && new_score > old_score)
+}
+
+/// Verifies the placeable `candidates` in order, a batch at a time, until one scores above δ_s,
+/// then only those that explain the rise better than it by [`FIT_MARGIN`]. Returns the one
+/// taken above δ_s, if any (of those above, the one that explains the rise best, then scores
+/// best: [`FIT_MARGIN`]), and the one taken otherwise: the best score weighted by how well the
+/// candidate explains the rise ([`fit_weight`]). The score alone lets a 1x2 scoring 0.89 beat
+/// the 2x2 placed at 0.87, which explains the rise twice as well; weighting by the whole
+/// confidence instead (the heads' class confidences too) decides colour worse: the verifier
+/// tells colours apart better than the heads do.
+pub(crate) fn in_order(
+    verifier: &mut TwinVerifier,
+    candidates: &mut [CandidateRecord],
+    context: &StepContext,
+    observed: &Observed,
+) -> (Option<Scored>, Option<Scored>) {
+    let fit = |c: &CandidateRecord| c.fit.unwrap_or(0.0);
+    let mut queue: Vec<usize> = (0..candidates.len())
+        .filter(|&i| candidates[i].skipped.is_none())
+        .collect();
+    let mut accepted: Option<Scored> = None;
+    let mut best: Option<(Scored, f32)> = None;
+    while !queue.is_empty() {
+        let chunk: Vec<usize> = queue.drain(..queue.len().min(VERIFY_BATCH)).collect();
+        let bricks: Vec<&Brick> = chunk.iter().map(|&i| &candidates[i].brick).collect();
+        let scores = verifier.scores(context.plan, &bricks, observed);
+        for (&i, s) in chunk.iter().zip(scores) {
+            candidates[i].score = Some(s);
+            let weighted = s * fit_weight(&candidates[i]);
+            if best.is_none_or(|(_, w)| weighted > w) {
+                best = Some(((i, s), weighted));
+            }
+            let over = |(a, score): Scored| {
+                preferred((fit(&candidates[i]), s), (fit(&candidates[a]), score))
+            };
+            if s > context.options.delta_s && accepted.is_none_or(over) {
+                accepted = Some((i, s));
+            }
+        }
+        if let Some((a, _)) = accepted {
+            let bar = fit(&candidates[a]) + FIT_MARGIN;
+            queue.retain(|&i| fit(&candidates[i]) > bar);
+        }
+    }
+    (accepted, best.map(|(scored, _)| scored))
 }
 
 #[cfg(test)]
@@ -194,7 +272,7 @@ mod tests {
         let plate = Plate::STANDARD;
         let camera = Camera::default_for(plate);
         let info = RecordingInfo::new(camera, 30.0, 1, plate);
-        let net = crate::candidates::Networks::initial(7).verifier;
+        let net = vision::Networks::initial(7).verifier;
         let mut verifier = TwinVerifier::new(net, &info);
         let plan = Structure::new(plate, Vec::new());
         let origin = [16, 16];
@@ -234,5 +312,16 @@ mod tests {
             },
         );
         assert!((alone[0] - mixed[1]).abs() < 1e-5);
+    }
+
+    #[test]
+    fn above_delta_s_the_brick_that_explains_the_rise_wins_then_the_better_score() {
+        // The pyramid's 2x4 (fit 0.875) after the 1x4 covering half of it (0.57, scored 0.98).
+        assert!(preferred((0.875, 0.96), (0.57, 0.98)));
+        assert!(!preferred((0.57, 0.98), (0.875, 0.96)));
+        // The human's 1x8 and the 1x6 inside it, explaining the rise as well: the score decides.
+        assert!(preferred((0.75, 0.968), (0.75, 0.961)));
+        assert!(!preferred((0.75, 0.961), (0.75, 0.968)));
+        assert!(preferred((0.70, 0.99), (0.75, 0.96)));
     }
 }

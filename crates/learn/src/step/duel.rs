@@ -45,7 +45,7 @@ pub struct Votes {
 /// What a duel compares: the window before and after the step (observed) and the twin's render
 /// of the plan so far, all of the same window (the renders may have fewer pixels to a stud than
 /// the observed views: each is read under the centre of the observed one's pixels), and
-/// whether the camera, in the frame after, saw past a plate-frame point (metres): [`crate::explain::saw_past`]; and where
+/// whether the camera, in the frame after, saw past a plate-frame point (metres): [`super::rise::saw_past`]; and where
 /// the camera is.
 pub struct Scene<'a> {
     /// The observed view before the step.
@@ -127,11 +127,7 @@ impl Votes {
     ///   bricks lose most of their returns), nor one where a render shows the plan's own top
     ///   that the other's brick hides: where a brick's shadow ends depends on where the camera
     ///   really is, which the calibration knows only to its error.
-    pub fn between(
-        scene: &Scene,
-        first: (&PlateView, &Brick),
-        second: (&PlateView, &Brick),
-    ) -> Votes {
+    pub fn cast(scene: &Scene, first: (&PlateView, &Brick), second: (&PlateView, &Brick)) -> Votes {
         let after = scene.after;
         let (n, k) = (after.size(), after.pixels_per_stud as f64);
         let (fa, fb) = (footprint(first.1, after), footprint(second.1, after));
@@ -263,7 +259,7 @@ impl Votes {
 /// See [`Votes::second_wins`].
 const WIN_RATIO: f32 = 1.5;
 /// See [`Votes::second_wins`]: a sixteenth of a stud cell at the eight pixels a stud a duel
-/// votes on ([`crate::rivals`]), a quarter at four.
+/// votes on ([`super::rivals`]), a quarter at four.
 const MIN_LEAD: usize = 4;
 
 #[cfg(test)]
@@ -356,10 +352,10 @@ mod tests {
         // Six pixels vote: the second row's third pixel row (the first is where the top read
         // high appears moved to, the second the margin beside it, the last the 2x2's edge), its
         // end pixels left out as the footprints' edges.
-        let votes = Votes::between(&scene, (&big, &two_by_two), (&small, &one_by_two));
+        let votes = Votes::cast(&scene, (&big, &two_by_two), (&small, &one_by_two));
         assert_eq!(votes, cast(0, 6));
         assert!(votes.second_wins());
-        let reversed = Votes::between(&scene, (&small, &one_by_two), (&big, &two_by_two));
+        let reversed = Votes::cast(&scene, (&small, &one_by_two), (&big, &two_by_two));
         assert_eq!(reversed, cast(6, 0));
         assert!(!reversed.second_wins());
     }
@@ -374,7 +370,7 @@ mod tests {
         let plan = view(|_, _| Some(0.0));
         let after = view(|x, y| Some(if on(&placed, x, y) { 1.4 } else { 0.0 }));
         let scene = scene_of(&plan, &after, &plan, IN_FRONT);
-        let votes = Votes::between(
+        let votes = Votes::cast(
             &scene,
             (&render(&placed), &placed),
             (&render(&front), &front),
@@ -400,7 +396,7 @@ mod tests {
             })
         });
         let scene = scene_of(&before, &after, &plan, OVERHEAD);
-        let votes = Votes::between(
+        let votes = Votes::cast(
             &scene,
             (&render(&placed), &placed),
             (&render(&longer), &longer),
@@ -445,7 +441,7 @@ mod tests {
         });
         let after = tops(&placed, Some(0.0));
         let scene = scene_of(&before, &after, &plan, OVERHEAD);
-        let votes = Votes::between(
+        let votes = Votes::cast(
             &scene,
             (&tops(&rival, None), &rival),
             (&tops(&placed, None), &placed),
@@ -495,7 +491,7 @@ mod tests {
             })
         });
         let scene = scene_of(&plan, &after, &plan, IN_FRONT);
-        let votes = Votes::between(
+        let votes = Votes::cast(
             &scene,
             (&tops(&second_stud), &second_stud),
             (&tops(&placed), &placed),
@@ -523,11 +519,11 @@ mod tests {
         let big = render(&deeper);
         let mut scene = scene_of(&plan, &after, &plan, OVERHEAD);
         scene.sees_past = &|_| true;
-        let votes = Votes::between(&scene, (&big, &deeper), (&small, &placed));
+        let votes = Votes::cast(&scene, (&big, &deeper), (&small, &placed));
         assert_eq!(votes, cast(0, 12));
         assert!(votes.second_wins());
         scene.sees_past = &saw_past_nothing;
-        let blind = Votes::between(&scene, (&big, &deeper), (&small, &placed));
+        let blind = Votes::cast(&scene, (&big, &deeper), (&small, &placed));
         assert_eq!(blind, cast(0, 0));
     }
 }

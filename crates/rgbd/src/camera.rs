@@ -302,6 +302,18 @@ impl Camera {
     pub fn unproject(&self, u: f64, v: f64, depth: f64) -> DVec3 {
         self.pose.translation + self.ray_direction(u, v) * depth
     }
+
+    /// Where the ray through pixel `(u, v)` meets the horizontal plane `z = height_m` (plate
+    /// frame, metres); `None` when the ray runs away from it.
+    pub fn on_plane(&self, u: f64, v: f64, height_m: f64) -> Option<DVec3> {
+        let origin = self.pose.translation;
+        let direction = self.ray_direction(u, v);
+        if direction.z.abs() < 1e-9 {
+            return None;
+        }
+        let t = (height_m - origin.z) / direction.z;
+        (t > 0.0).then(|| origin + direction * t)
+    }
 }
 
 /// The centre of a plate's top face in the plate frame.
@@ -316,6 +328,15 @@ pub fn plate_centre(plate: Plate) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_projected_plate_point_comes_back_where_it_was() {
+        let camera = Camera::default_for(Plate::STANDARD);
+        let point = DVec3::new(0.1, 0.25, 0.0096);
+        let (u, v, _) = camera.project(point).unwrap();
+        let back = camera.on_plane(u, v, 0.0096).unwrap();
+        assert!((back - point).length() < 1e-9, "{back:?}");
+    }
 
     #[test]
     fn projection_and_unprojection_are_inverse() {

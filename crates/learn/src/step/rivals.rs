@@ -1,4 +1,4 @@
-//! The rivals in shape a chosen candidate duels ([`crate::duel`]) and the rounds of duels that
+//! The rivals in shape a chosen candidate duels ([`super::duel`]) and the rounds of duels that
 //! may replace it: the placements that explain the rise about as well, those covering it (the
 //! rise misses cells of a brick pressed onto one of its colour), and, where the verifier
 //! accepted the one taken, only rivals it finds plausible too.
@@ -6,17 +6,15 @@
 use std::collections::HashSet;
 
 use lego::Brick;
-use twin::{Camera, RgbdFrame};
+use rgbd::{Camera, RgbdFrame};
 use vision::patch::{PATCH_STUDS, PlateView};
 
-use crate::candidates::{
-    EXPLAINS_LESS, FIT_MARGIN, RANKED_AFTER, Scored, VERIFY_BATCH, every_shape, placement_problem,
-    scored, shape_of,
-};
-use crate::duel::{Scene, Votes};
-use crate::explain::{Rise, saw_past};
-use crate::pipeline::{CandidateRecord, StepContext};
-use crate::verify::{Observed, TwinVerifier};
+use super::context::StepContext;
+use super::duel::{Scene, Votes};
+use super::propose::{every_shape, placement_problem, shape_of};
+use super::rise::{Rise, saw_past};
+use super::verify::{FIT_MARGIN, Observed, Scored, TwinVerifier, VERIFY_BATCH, scored};
+use crate::learned::{CandidateRecord, Skip};
 
 /// Pixels per stud of the observed views a duel votes on: the twin's views stay at
 /// [`vision::patch::PIXELS_PER_STUD`] (a top is flat over a stud), the camera's pixel (about a
@@ -25,7 +23,7 @@ use crate::verify::{Observed, TwinVerifier};
 const DUEL_PIXELS_PER_STUD: usize = 8;
 /// Rounds of duels a step holds at most ([`won`]).
 const DUEL_ROUNDS: usize = 3;
-/// Rivals in shape a chosen candidate duels ([`crate::duel`]), at most: the placeable
+/// Rivals in shape a chosen candidate duels ([`super::duel`]), at most: the placeable
 /// placements (type, orientation, position; colour aside) that explain the rise best ...
 const RIVALS: usize = 10;
 /// ... of those explaining it at least this fraction as well as the best one, or covering
@@ -158,7 +156,7 @@ fn duelled(
     let mut against_chosen = vec![None; entrants.len()];
     for a in 0..entrants.len() {
         for b in a + 1..entrants.len() {
-            let votes = Votes::between(scene, entrant(a), entrant(b));
+            let votes = Votes::cast(scene, entrant(a), entrant(b));
             let lead = votes.first as i64 - votes.second as i64;
             net[a] += lead;
             net[b] -= lead;
@@ -243,7 +241,7 @@ fn admitted(
     if let Some(i) = candidates.iter().position(|c| c.brick == brick) {
         if candidates[i]
             .skipped
-            .is_some_and(|why| why == RANKED_AFTER || why == EXPLAINS_LESS)
+            .is_some_and(|why| matches!(why, Skip::RankedAfter | Skip::ExplainsLess))
         {
             candidates[i].skipped = None;
         }
@@ -316,7 +314,7 @@ fn covered_by(candidate: &CandidateRecord, taken: &CandidateRecord) -> bool {
 /// Whether a candidate can still be taken: not skipped, or skipped only for ranking after the
 /// verified ones.
 fn in_play(candidate: &CandidateRecord) -> bool {
-    candidate.skipped.is_none() || candidate.skipped == Some(RANKED_AFTER)
+    candidate.skipped.is_none() || candidate.skipped == Some(Skip::RankedAfter)
 }
 
 /// A brick's placement, its colour aside: shape and position.

@@ -1,10 +1,11 @@
-//! Errors of the twin: every one names the file it concerns.
+//! Errors reading and writing files of the camera's world (recordings, and the twin's own files
+//! beside them): every one names the file it concerns.
 
 use std::path::{Path, PathBuf};
 
-/// What went wrong reading or writing twin files.
+/// What went wrong reading or writing a file.
 #[derive(Debug, thiserror::Error)]
-pub enum TwinError {
+pub enum RgbdError {
     /// A file or directory could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -23,18 +24,18 @@ pub enum TwinError {
     },
 }
 
-impl TwinError {
+impl RgbdError {
     /// An I/O error on `path`.
-    pub fn io(path: &Path, source: std::io::Error) -> TwinError {
-        TwinError::Io {
+    pub fn io(path: &Path, source: std::io::Error) -> RgbdError {
+        RgbdError::Io {
             path: path.to_path_buf(),
             source,
         }
     }
 
     /// A content error in `path`.
-    pub fn malformed(path: &Path, message: impl Into<String>) -> TwinError {
-        TwinError::Malformed {
+    pub fn malformed(path: &Path, message: impl Into<String>) -> RgbdError {
+        RgbdError::Malformed {
             path: path.to_path_buf(),
             message: message.into(),
         }

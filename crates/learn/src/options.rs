@@ -1,0 +1,71 @@
+//! How a plan is learned: the method and everything that tunes it.
+
+use vision::sliding::SlidingFilter;
+
+use crate::change::ChangeOptions;
+
+/// How a plan is learned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Keyframes, candidates and simulation verification (the paper's method).
+    Salfd,
+    /// Keyframes and the top-ranked candidate, without verification (the paper's ablation).
+    Lfd,
+    /// The authors' earlier rule-based method on colour images.
+    Baseline,
+}
+
+impl Method {
+    /// Every method, in the order of the paper's Table I.
+    pub const ALL: [Method; 3] = [Method::Baseline, Method::Lfd, Method::Salfd];
+
+    /// The method's name on the command line and in tables.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Method::Salfd => "salfd",
+            Method::Lfd => "lfd",
+            Method::Baseline => "baseline",
+        }
+    }
+
+    /// The method called `name`.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether the method runs the networks.
+    pub const fn uses_networks(self) -> bool {
+        !matches!(self, Method::Baseline)
+    }
+}
+
+/// The default verification threshold δ_s. High, so that the rule is close to taking the
+/// best-scoring candidate: at 0.5 the first candidate above it is often a near miss ranked before
+/// the truth (a 1x6 one stud off where a 1x8 went).
+pub const DELTA_S: f32 = 0.95;
+
+/// Everything that tunes learning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LearnOptions {
+    /// The method.
+    pub method: Method,
+    /// Verification accepts the first candidate whose similarity exceeds this.
+    pub delta_s: f32,
+    /// The sliding filter turning per-frame judgements into keyframes.
+    pub filter: SlidingFilter,
+    /// How changes between keyframes are found.
+    pub change: ChangeOptions,
+}
+
+impl LearnOptions {
+    /// The defaults for `method`: δ_s = [`DELTA_S`], the default sliding filter and change
+    /// detection.
+    pub fn new(method: Method) -> LearnOptions {
+        LearnOptions {
+            method,
+            delta_s: DELTA_S,
+            filter: SlidingFilter::default(),
+            change: ChangeOptions::default(),
+        }
+    }
+}

@@ -1,0 +1,301 @@
+//! How the networks' methods choose a step's brick: the stages in order, each a call — where
+//! the scene changed, what the camera and the heads read there, the proposals, and for SaLfD
+//! verification in the twin, the duels in shape and the colour from the top.
+
+use lego::Brick;
+use rgbd::{Camera, RecordingInfo};
+use twin::Renderer;
+use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView};
+use vision::ranking::{Candidate, RankingConfig};
+use vision::{HeadOutputs, Networks};
+
+use super::colour;
+use super::context::{StepContext, StepExtractor, StepFinding};
+use super::depth_only;
+use super::propose;
+use super::rise::{ROSE, Rise, saw_past};
+use super::rivals;
+use super::verify::{Observed, Scored, TwinVerifier, in_order};
+use crate::keyframes::Keyframe;
+use crate::learned::CandidateRecord;
+use crate::options::Method;
+
+/// Why a step found a change and took no brick: every candidate was skipped.
+const NONE_PLACEABLE: &str = "every candidate collides, floats or goes under a brick";
+
+/// Why a step whose colour image changed took no brick: no stud cell changed.
+const UNPLACED: &str =
+    "the colour image changed, but no stud cell on the plate changed by half a layer or a colour";
+
+/// Where a step's window lies, or why it has none.
+enum Window {
+    /// The window's minimum corner cell.
+    At([u32; 2]),
+    /// Nothing changed that the method trusts: no step.
+    Unchanged,
+    /// The colour image changed and no stud cell did: a step that is not learned.
+    Unplaced,
+}
+
+/// The networks' steps: extraction and ranking, then the top valid candidate (LfD) or the first
+/// verified one (SaLfD).
+///
+/// Observed keyframes are rectified through the calibration refined against the twin at the
+/// first keyframe ([`vision::patch::register`]: the plate is empty then, or as the plan so far
+/// has it), as the networks' training data is.
+pub struct NetworkSteps {
+    nets: Networks,
+    ranking: RankingConfig,
+    verifier: Option<TwinVerifier>,
+    observing: Camera,
+}
+
+/// What the camera and the extractor showed of one step, around where it changed.
+struct Seen {
+    /// The extractor's heads on the keyframes' patches.
+    heads: HeadOutputs,
+    /// The heads ranked into candidates.
+    ranked: Vec<Candidate>,
+    /// The twin's view of the plan so far there (SaLfD): what each cell's top is, without the
+    /// sensor's offsets (a rise is measured against it too, and the duels predict from it).
+    plan_view: Option<PlateView>,
+    /// The camera the depth is read through: the calibration registered against the twin on
+    /// this window (SaLfD), which the plate-wide registration leaves up to a third of a stud
+    /// off (a turn of the camera, its focal length).
+    observing: Camera,
+    /// The keyframe before, through `observing`.
+    before: PlateView,
+    /// The keyframe after, through both registrations.
+    observed: Observed,
+    /// Where the depth rose.
+    rise: Rise,
+}
+
+impl NetworkSteps {
+    /// Steps read by `nets` for a recording described by `info`, verified for SaLfD.
+    pub fn new(nets: Networks, info: &RecordingInfo, method: Method) -> NetworkSteps {
+        let verifier =
+            (method == Method::Salfd).then(|| TwinVerifier::new(nets.verifier.clone(), info));
+        NetworkSteps {
+            nets,
+            ranking: RankingConfig {
+                radius_z: 2,
+                top_k: usize::MAX,
+                ..RankingConfig::default()
+            },
+            verifier,
+            observing: info.camera,
+        }
+    }
+
+    /// Where the window around what changed between the keyframes lies, if anything changed
+    /// that the method trusts.
+    fn locate(&self, before: &Keyframe, after: &Keyframe, context: &StepContext) -> Window {
+        if self.verifier.is_none() && context.change.is_none() {
+            // Without verification only a change in colour is trusted to be a brick.
+            return Window::Unchanged;
+        }
+        let (frames, camera) = ((&before.rgbd, &after.rgbd), &self.observing);
+        let plate = context.info.plate;
+        let changed =
+            vision::patch::changed_cells(frames.0, frames.1, camera, plate).or_else(|| {
+                // The colour image changed and no cell by half a layer: a brick pressed onto one
+                // of its colour that reads low on one that read high rose by less.
+                context.change?;
+                vision::patch::risen_cells(frames.0, frames.1, camera, plate, ROSE)
+            });
+        match (changed, context.change) {
+            (Some(cells), _) => Window::At(cells.origin),
+            (None, Some(_)) => Window::Unplaced,
+            (None, None) => Window::Unchanged,
+        }
+    }
+
+    /// What the keyframes show in the window at `origin`: the networks read them as they were
+    /// trained to, through the plate-wide registration; the depth is read through the window's.
+    fn see(
+        &mut self,
+        origin: [u32; 2],
+        before: &Keyframe,
+        after: &Keyframe,
+        context: &StepContext,
+    ) -> Seen {
+        let view =
+            |frame, camera| PlateView::of(frame, camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let (patch_before, patch_after) = (
+            view(&before.rgbd, &self.observing),
+            view(&after.rgbd, &self.observing),
+        );
+        let heads = self.nets.extractor.read(&patch_before, &patch_after);
+        let ranked = self
+            .ranking
+            .rank(&heads, patch_after.origin, context.info.plate);
+        let (plan_view, observing) = match self.verifier.as_mut() {
+            Some(verifier) => {
+                let (view, camera) = verifier.plan_patch_registered(
+                    context.plan,
+                    origin,
+                    &before.rgbd,
+                    &self.observing,
+                );
+                (Some(view), camera)
+            }
+            None => (None, self.observing),
+        };
+        let (depth_before, depth_after) = (
+            view(&before.rgbd, &observing),
+            view(&after.rgbd, &observing),
+        );
+        let rise = Rise::measure(&depth_before, &depth_after, plan_view.as_ref(), |p| {
+            saw_past(&after.rgbd, &observing, p)
+        });
+        Seen {
+            heads,
+            ranked,
+            plan_view,
+            observing,
+            before: depth_before,
+            observed: Observed {
+                plate: patch_after,
+                window: depth_after,
+            },
+            rise,
+        }
+    }
+}
+
+impl StepExtractor for NetworkSteps {
+    fn first_keyframe(
+        &mut self,
+        keyframe: &Keyframe,
+        info: &RecordingInfo,
+        plan: &lego::Structure,
+    ) {
+        let twin = vision::patch::render_twin(plan, &info.camera, &mut Renderer::new());
+        self.observing = vision::patch::register(&keyframe.rgbd, &twin, &info.camera, info.plate)
+            .corrected(&info.camera);
+    }
+
+    fn extract(
+        &mut self,
+        before: &Keyframe,
+        after: &Keyframe,
+        context: &StepContext,
+    ) -> Option<StepFinding> {
+        let origin = match self.locate(before, after, context) {
+            Window::At(origin) => origin,
+            Window::Unchanged => return None,
+            Window::Unplaced => return Some(StepFinding::none(UNPLACED)),
+        };
+        let mut seen = self.see(origin, before, after, context);
+        let mut candidates =
+            propose::from_extractor(&seen.heads, std::mem::take(&mut seen.ranked), context);
+        if context.change.is_none() && seen.rise.is_empty() {
+            // Only the depth changed, and no cell the camera saw in both keyframes rose: depth
+            // noise beside a tall structure, not a brick.
+            return None;
+        }
+        propose::from_depth(&mut candidates, &seen.heads, &seen.rise, context);
+        match self.verifier.as_mut() {
+            None => Some(first_placeable(candidates)),
+            Some(verifier) => verified(verifier, candidates, &seen, (before, after), context),
+        }
+    }
+}
+
+/// LfD's choice: the first candidate that can be placed.
+fn first_placeable(candidates: Vec<CandidateRecord>) -> StepFinding {
+    let brick = candidates
+        .iter()
+        .find(|c| c.skipped.is_none())
+        .map(|c| c.brick.clone())
+        .ok_or_else(|| NONE_PLACEABLE.to_string());
+    StepFinding {
+        brick,
+        candidates,
+        score: None,
+        unsure: false,
+        twin_view: None,
+    }
+}
+
+/// SaLfD's choice: the candidates verified in order ([`in_order`]); a change in the depth alone
+/// taken only when the twin confirms it ([`depth_only`]); the one taken duels its rivals in
+/// shape on the observed depth ([`rivals::won`]: the verifier tells shapes that cover one
+/// another apart poorly, a 2x2 where a 1x2 went can score 0.97) and takes the colour its top
+/// shows ([`colour::recoloured`]). `None` when no brick was placed after all.
+fn verified(
+    verifier: &mut TwinVerifier,
+    mut candidates: Vec<CandidateRecord>,
+    seen: &Seen,
+    (before, after): (&Keyframe, &Keyframe),
+    context: &StepContext,
+) -> Option<StepFinding> {
+    let depth_only = context.change.is_none();
+    if depth_only {
+        depth_only::skip_unrisen(
+            &mut candidates,
+            (&seen.before, &seen.observed.window),
+            seen.plan_view.as_ref(),
+        );
+    }
+    let observed = &seen.observed;
+    let (accepted, best) = in_order(verifier, &mut candidates, context, observed);
+    let taken = accepted.or(best);
+    if depth_only && !depth_only::confirmed(verifier, taken, &candidates, context, observed) {
+        return None;
+    }
+    let Some(mut chosen) = taken else {
+        return Some(StepFinding {
+            brick: Err(NONE_PLACEABLE.into()),
+            candidates,
+            score: None,
+            unsure: true,
+            twin_view: None,
+        });
+    };
+    let mut unsure = accepted.is_none();
+    let unsure_of = |(_, score): Scored| score <= context.options.delta_s;
+    let duelled = seen
+        .plan_view
+        .as_ref()
+        .filter(|_| !seen.rise.is_empty())
+        .and_then(|plan_view| {
+            rivals::won(
+                verifier,
+                &mut candidates,
+                chosen.0,
+                (context, &seen.rise),
+                (observed, plan_view),
+                ((&before.rgbd, &after.rgbd), &seen.observing),
+            )
+        });
+    if let Some(won) = duelled {
+        (chosen, unsure) = (won, unsure_of(won));
+    }
+    if let Some(recoloured) =
+        colour::recoloured(verifier, &mut candidates, chosen.0, context, observed)
+    {
+        (chosen, unsure) = (recoloured, unsure_of(recoloured));
+    }
+    Some(taken_finding(verifier, candidates, chosen, unsure, context))
+}
+
+/// The finding of candidate `chosen` taken, with the twin's render of the plan with it.
+fn taken_finding(
+    verifier: &mut TwinVerifier,
+    candidates: Vec<CandidateRecord>,
+    (chosen, score): Scored,
+    unsure: bool,
+    context: &StepContext,
+) -> StepFinding {
+    let brick: Brick = candidates[chosen].brick.clone();
+    let twin_view = Some(verifier.view(context.plan, &brick));
+    StepFinding {
+        brick: Ok(brick),
+        candidates,
+        score: Some(score),
+        unsure,
+        twin_view,
+    }
+}
