@@ -6,7 +6,7 @@ use lego::Brick;
 use rgbd::{Camera, RecordingInfo};
 use twin::Renderer;
 use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView};
-use vision::ranking::{Candidate, RankingConfig};
+use vision::ranking::RankingConfig;
 use vision::{HeadOutputs, Networks};
 
 use super::colour;
@@ -54,8 +54,6 @@ pub struct NetworkSteps {
 struct Seen {
     /// The extractor's heads on the keyframes' patches.
     heads: HeadOutputs,
-    /// The heads ranked into candidates.
-    ranked: Vec<Candidate>,
     /// The twin's view of the plan so far there (SaLfD): what each cell's top is, without the
     /// sensor's offsets (a rise is measured against it too, and the duels predict from it).
     plan_view: Option<PlateView>,
@@ -127,9 +125,6 @@ impl NetworkSteps {
             view(&after.rgbd, &self.observing),
         );
         let heads = self.nets.extractor.read(&patch_before, &patch_after);
-        let ranked = self
-            .ranking
-            .rank(&heads, patch_after.origin, context.info.plate);
         let (plan_view, observing) = match self.verifier.as_mut() {
             Some(verifier) => {
                 let (view, camera) = verifier.plan_patch_registered(
@@ -151,7 +146,6 @@ impl NetworkSteps {
         });
         Seen {
             heads,
-            ranked,
             plan_view,
             observing,
             before: depth_before,
@@ -187,9 +181,9 @@ impl StepExtractor for NetworkSteps {
             Window::Unchanged => return None,
             Window::Unplaced => return Some(StepFinding::none(UNPLACED)),
         };
-        let mut seen = self.see(origin, before, after, context);
-        let mut candidates =
-            propose::from_extractor(&seen.heads, std::mem::take(&mut seen.ranked), context);
+        let seen = self.see(origin, before, after, context);
+        let ranked = self.ranking.rank(&seen.heads, origin, context.info.plate);
+        let mut candidates = propose::from_extractor(&seen.heads, ranked, context);
         if context.change.is_none() && seen.rise.is_empty() {
             // Only the depth changed, and no cell the camera saw in both keyframes rose: depth
             // noise beside a tall structure, not a brick.

@@ -128,9 +128,8 @@ pub struct Rise {
 /// How many layers `before` reads the window higher than the twin's render of the plan
 /// (`plan`, per stud cell): the median over the cells both saw, leaving out those more than
 /// [`AGREES`] apart (a wall's points, what lies past an edge); 0 when none. The calibration's
-/// error moves the plate's heights as a whole: the chair's fresh-seed trial 493451402765437473
-/// read the plate 0.5 to 0.7 layers high all around the chair, and its seat's second 2x6 at
-/// layer 4 at 4.84 to 5.02, past [`ABOVE_TOP`] over its top.
+/// error moves the plate's heights as a whole: a window can read the plate 0.5 to 0.7 layers
+/// high all around, and a 2x6 at layer 4 at 4.84 to 5.02, past [`ABOVE_TOP`] over its top.
 fn read_high(before: &[Option<[f32; 4]>], plan: &[Option<[f32; 4]>]) -> f32 {
     let mut offsets: Vec<f32> = before
         .iter()

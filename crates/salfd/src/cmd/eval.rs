@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use learn::LearnOptions;
 use learn::Method;
-use learn::eval::{EvalOptions, evaluate, markdown, read_tasks, summarise};
+use learn::eval::{EvalOptions, evaluate, markdown, page, read_tasks, summarise};
 use twin::SensorProfile;
 use vision::Networks;
 
@@ -43,7 +43,7 @@ pub struct Args {
     /// Write every trial and the tables as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
-    /// Write the tables as markdown here.
+    /// Write the results page (the command that made it, and the tables) as markdown here.
     #[arg(long)]
     markdown: Option<PathBuf>,
 }
@@ -107,7 +107,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
         write_atomically(path, &serde_json::to_string_pretty(&json)?)?;
     }
     if let Some(path) = &args.markdown {
-        write_atomically(path, &table)?;
+        let command: Vec<String> = std::iter::once("salfd".to_string())
+            .chain(std::env::args().skip(1))
+            .collect();
+        write_atomically(path, &page(&rows, &args.methods, &command.join(" ")))?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -37,8 +37,8 @@ const RISEN_WEIGHT: usize = 4;
 /// A cell hidden in both keyframes takes its neighbours' heights and colours, which move with
 /// the depth noise: behind the bridge's pier eight hidden cells changed between two keyframes
 /// as much as the eight of a red 2x4 pressed onto the black deck beside it, which rose by only
-/// 0.2 to 0.5 layer (each brick reads with its own depth offset) and, found first, took the
-/// patch (fresh-seed trial 7393642243933495438).
+/// 0.2 to 0.5 layer (each brick reads with its own depth offset), and would take the patch if
+/// they weighed as much.
 pub fn changed_cells(
     before: &RgbdFrame,
     after: &RgbdFrame,

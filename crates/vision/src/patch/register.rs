@@ -147,10 +147,9 @@ pub fn register_image(
     crop: Crop,
     guess: [f64; 2],
 ) -> Option<[f64; 2]> {
-    // Chromaticity, not luminance: matched on luminance, six of the 220 trials of the
-    // evaluation went wrong (a yellow tower's top taken a stud off), on chromaticity none of
-    // them. The room's light falls from another direction than the twin's, and a shadow
-    // darkens a surface but leaves its hue.
+    // Chromaticity, not luminance: the room's light falls from another direction than the
+    // twin's, and a shadow darkens a surface but leaves its hue; matched on luminance, a
+    // tower's shaded top is taken a stud off.
     let chroma = |frame: &RgbdFrame, x: u32, y: u32| {
         let [r, g, b] = frame.colour_at(x, y).map(f64::from);
         let sum = r + g + b + CHROMA_DARK;
