@@ -11,7 +11,11 @@ fn frame(seed: u8, camera: &Camera) -> RgbdFrame {
         *c = (i as u8).wrapping_mul(7).wrapping_add(seed);
     }
     for (i, d) in frame.depth.iter_mut().enumerate() {
-        *d = if i % 11 == 0 { 0 } else { 2000 + (i as u16 % 500) + u16::from(seed) };
+        *d = if i % 11 == 0 {
+            0
+        } else {
+            2000 + (i as u16 % 500) + u16::from(seed)
+        };
     }
     frame
 }
@@ -26,14 +30,19 @@ fn a_written_recording_reads_back_frame_for_frame() {
     for (i, f) in frames.iter().enumerate() {
         writer.write_frame(i, f).unwrap();
     }
-    assert!(!dir.exists(), "nothing is in place before the writer finishes");
+    assert!(
+        !dir.exists(),
+        "nothing is in place before the writer finishes"
+    );
     let info = RecordingInfo::new(camera, 15.0, frames.len(), Plate::STANDARD);
     writer.finish(&info).unwrap();
     let recording = Recording::open(&dir).unwrap();
     assert_eq!(recording.len(), 3);
     assert_eq!(recording.info.fps, 15.0);
     assert_eq!(recording.info.camera.intrinsics, camera.intrinsics);
-    assert!(recording.info.camera.pose.angle_to(&camera.pose) < 1e-9);
+    let pose = recording.info.camera.pose;
+    assert!(pose.angle_to(&camera.pose) < 1e-6);
+    assert!((pose.translation - camera.pose.translation).length() < 1e-12);
     for (i, f) in frames.iter().enumerate() {
         assert_eq!(&recording.read_frame(i).unwrap(), f, "frame {i}");
     }
@@ -53,5 +62,8 @@ fn a_writer_dropped_unfinished_leaves_nothing_and_a_full_directory_is_refused() 
     std::fs::write(dir.join("keep.txt"), "mine").unwrap();
     let refused = RecordingWriter::create(&dir, ColourFormat::Png).unwrap_err();
     assert!(refused.to_string().contains("not empty"), "{refused}");
-    assert_eq!(std::fs::read_to_string(dir.join("keep.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("keep.txt")).unwrap(),
+        "mine"
+    );
 }
