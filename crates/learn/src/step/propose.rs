@@ -35,9 +35,9 @@ const MAX_VERIFIED: usize = 72;
 /// depth barely shows the brick (a black brick loses most of its depth returns).
 const FIT_FLOOR: f32 = 0.1;
 /// The power of the fit in a candidate's weight ([`fit_weight`]): high enough that the heads'
-/// class confidences, which fall apart on the human's arms eight layers up (the 2x2 whose top
-/// was the only one to rise ranked 22nd), order mainly candidates that explain the rise
-/// about as well.
+/// class confidences, which fall apart on thin arms eight layers up (a 2x2 whose top is the
+/// only one to rise can rank twentieth by them), order mainly candidates that explain the
+/// rise about as well.
 const FIT_POWER: i32 = 4;
 /// Palette colours nearest to what the risen cells show that the added candidates also take.
 const SEEN_COLOURS: usize = 3;

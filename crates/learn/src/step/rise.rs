@@ -294,10 +294,10 @@ impl Rise {
 
     /// Whether the camera saw past `brick`'s top on a footprint cell it saw nothing on: where
     /// the brick would show its top in plain sight, the camera looked through to farther down.
-    /// A brick placed shows its top where the camera looks; a wider one taken for it need not
-    /// (the human's blue 2x4 taken over the gap between his legs for the 2x2 pressed onto one:
-    /// the far leg's face, read a little off by the calibration's error, lent the gap's first
-    /// row a blue top at the legs' height, and the verifier scored the 2x4 0.99).
+    /// A brick placed shows its top where the camera looks; a wider one taken for it need not:
+    /// a 2x4 over the gap between two legs, for the 2x2 pressed onto one, can score 0.99 where
+    /// the far leg's face, read a little off by the calibration's error, lends the gap's first
+    /// row a top at the legs' height.
     pub fn seen_through(&self, brick: &Brick) -> bool {
         brick
             .cells()

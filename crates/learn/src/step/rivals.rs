@@ -133,9 +133,8 @@ fn duelled(
             .then(b.confidence.total_cmp(&a.confidence))
     });
     // The first RIVALS distinct placements, and only theirs in the set: the bricks covering
-    // the chosen one duel whether or not they explain the rise among the best (the human's
-    // yellow 1x2, the eleventh placement by fit, was left out of the duels of the 1x1 it
-    // covers while the placements cut from the ten stayed in the set).
+    // the chosen one duel whether or not they explain the rise among the best (a 1x2 covering
+    // the 1x1 taken can be the eleventh placement by fit).
     let mut placements = HashSet::from([placement_of(&candidates[chosen].brick)]);
     rivals.retain(|&i| {
         placements.len() <= RIVALS && placements.insert(placement_of(&candidates[i].brick))
@@ -182,8 +181,8 @@ fn duelled(
 
 /// `taken`, or the verified candidate of its placement in another colour that scores higher: a
 /// duel decides the shape by the depth, the verifier the colour. The chosen one's colour came
-/// with the shape it lost (ri's yellow 1x2, 0.63, went as medium lime, 0.27: the lime 2x2 over
-/// it had been taken, the rise explaining the 2x2 twice as well).
+/// with the shape it lost: a 2x2 in the wrong colour taken over a 1x2 (the rise explaining the
+/// 2x2 twice as well) hands the 1x2 that wrong colour when the 1x2 wins its duel.
 fn best_coloured(candidates: &[CandidateRecord], taken: Scored) -> Scored {
     let placement = placement_of(&candidates[taken.0].brick);
     candidates
@@ -262,9 +261,9 @@ fn admitted(
 /// the first one above δ_s unless a later one explains the rise by more than [`FIT_MARGIN`]
 /// better) or, never verified, lie inside its footprint and explain the rise about as well
 /// (within [`FIT_MARGIN`]): a rival of a chosen one the verifier accepted is heard in its duels
-/// only if the verifier finds it plausible too (a 1x4 accepted at 0.996 where a 2x4 went that
-/// explained the rise better, never verified; ri's blue 2x2 accepted at 0.952 over the blue 1x2
-/// placed, which was never verified).
+/// only if the verifier finds it plausible too, and a 1x4 can be accepted at 0.996 where a 2x4
+/// went that explains the rise better, or a 2x2 at 0.95 over the 1x2 placed inside it, before
+/// either was verified).
 fn heard(
     verifier: &mut TwinVerifier,
     candidates: &mut Vec<CandidateRecord>,
