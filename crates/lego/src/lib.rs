@@ -1,5 +1,6 @@
 //! LEGO bricks, colours and structures on a baseplate: the catalogue, the occupancy index,
-//! buildability and stability checks, and the plan formats (task JSON, LDraw, BrickGPT text).
+//! buildability and stability checks, the [`Verdict`] of both on a plan ([`validate`]), and the
+//! plan formats (task JSON, LDraw, BrickGPT text).
 //!
 //! Conventions: plate frame in stud cells `(x, y)` with 1-based layers `z`, as in the authors'
 //! task JSON; metres elsewhere. A brick's short side `h` is at most its long side `w`; `ori = 0`
@@ -15,9 +16,11 @@ pub mod formats;
 mod occupancy;
 pub mod stability;
 mod structure;
+mod verdict;
 
 pub use brick::{Brick, Orientation, PressSide, StepMeta};
 pub use catalogue::BrickKind;
 pub use colour::Colour;
 pub use occupancy::Occupancy;
 pub use structure::{Plate, Structure};
+pub use verdict::{Fall, Verdict, validate};

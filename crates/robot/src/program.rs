@@ -62,17 +62,27 @@ pub struct Programs {
     pub disassembly: Program,
 }
 
-/// Refuses a plan any of whose states would fall. Taking the plan apart in reverse passes
-/// through the same states as building it, so the assembly states cover both.
-fn refuse_unstable(plan: &Structure) -> Result<(), RobotError> {
-    let sequence = lego::stability::analyse_sequence(plan).map_err(|e| RobotError::Unstable {
+/// Refuses a plan that cannot be built as written (the first finding) or any of whose states
+/// would fall ([`lego::validate`]).
+fn refuse_invalid(plan: &Structure) -> Result<(), RobotError> {
+    let verdict = lego::validate(plan);
+    if let Some(finding) = verdict.findings().first() {
+        return Err(RobotError::NotBuildable {
+            step: finding.step(),
+            reason: finding.to_string(),
+        });
+    }
+    verdict.stability().map_err(|e| RobotError::Unstable {
         step: 0,
         reason: format!("the stability analysis failed: {e}"),
     })?;
-    match sequence.first_assembly_fall() {
-        Some(step) => Err(RobotError::Unstable {
-            step,
-            reason: format!("step {step}: the structure would fall once this brick is placed"),
+    match verdict.first_fall() {
+        Some(fall) => Err(RobotError::Unstable {
+            step: fall.step,
+            reason: format!(
+                "step {}: the structure would fall once this brick is placed",
+                fall.step
+            ),
         }),
         None => Ok(()),
     }
@@ -90,14 +100,7 @@ pub fn build(
             reason: format!("speed scale {} is not in (0, 1]", options.speed_scale),
         });
     }
-    let report = lego::buildability::check(plan);
-    if let Some(finding) = report.findings.first() {
-        return Err(RobotError::NotBuildable {
-            step: finding.step(),
-            reason: finding.to_string(),
-        });
-    }
-    refuse_unstable(plan)?;
+    refuse_invalid(plan)?;
     let slots = allocate(plan, workcell)?;
     let mut plan = with_brick_seq(plan, workcell, &slots);
     let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);

@@ -3,6 +3,8 @@
 
 use serde::Serialize;
 
+use crate::Brick;
+
 /// How far above the capacity a utilisation may come out and still count as within it: the
 /// solver's accuracy, not a safety margin.
 pub(crate) const TOLERANCE: f64 = 1e-6;
@@ -97,6 +99,27 @@ impl Analysis {
             .rev()
             .max_by(|(_, a), (_, b)| rank(a).partial_cmp(&rank(b)).expect("scores are finite"))
             .map(|(i, _)| i)
+    }
+
+    /// The weakest brick in words, `step 7 (red 2x4 at (3, 4, 2) ori 0) score 0.820, breaks`, or
+    /// `no bricks` for an empty state. `bricks` are the state's bricks in plan order (the whole
+    /// plan's will do: the state holds its first ones).
+    pub fn weakest_words(&self, bricks: &[Brick]) -> String {
+        let Some(i) = self.weakest() else {
+            return "no bricks".to_string();
+        };
+        let brick = &self.bricks[i];
+        let status = match brick.status {
+            BrickStatus::Holds => "",
+            BrickStatus::Breaks => ", breaks",
+            BrickStatus::Floating => ", floating",
+        };
+        format!(
+            "step {} ({}) score {:.3}{status}",
+            i + 1,
+            bricks[i],
+            brick.score
+        )
     }
 }
 

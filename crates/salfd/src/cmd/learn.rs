@@ -94,6 +94,31 @@ fn progress_bar(frames: usize, method: Method) -> ProgressBar {
     bar
 }
 
+/// Whether the learned plan is buildable and stands in every state: says which, on stderr the
+/// reasons it is not.
+fn is_valid(plan: &Structure) -> Result<bool> {
+    let verdict = lego::validate(plan);
+    if !verdict.is_buildable() {
+        for finding in verdict.findings() {
+            eprintln!("not buildable: {finding}");
+        }
+        return Ok(false);
+    }
+    verdict
+        .stability()
+        .map_err(Clone::clone)
+        .context("cannot analyse the learned plan's stability")?;
+    if let Some(fall) = verdict.first_fall() {
+        eprintln!(
+            "unstable: the learned plan falls once step {} is placed (weakest: {})",
+            fall.step, fall.weakest
+        );
+        return Ok(false);
+    }
+    println!("the learned plan is buildable and stands in every state");
+    Ok(true)
+}
+
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
     let options = LearnOptions {
@@ -196,23 +221,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         );
         differs = !comparison.identical();
     }
-    let report = lego::buildability::check(plan);
-    if !report.is_buildable() {
-        for finding in &report.findings {
-            eprintln!("not buildable: {finding}");
-        }
+    if !is_valid(plan)? {
         return Ok(ExitCode::from(1));
     }
-    let sequence = lego::stability::analyse_sequence(plan)
-        .context("cannot analyse the learned plan's stability")?;
-    if let Some(step) = sequence.first_assembly_fall() {
-        eprintln!(
-            "unstable: the learned plan falls once step {step} is placed (weakest: {})",
-            super::stability::weakest_words(&plan.prefix(step), &sequence.states[step - 1])
-        );
-        return Ok(ExitCode::from(1));
-    }
-    println!("the learned plan is buildable and stands in every state");
     if let Some(dir) = &args.robot {
         let built = super::robot::run(super::robot::Args::simulate(&args.output, dir))?;
         if built != ExitCode::SUCCESS {

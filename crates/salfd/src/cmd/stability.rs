@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use lego::Structure;
-use lego::stability::{self, Analysis, BrickStatus, SequenceAnalysis};
+use lego::stability::{self, Analysis, SequenceAnalysis};
 use serde_json::{Map, Value, json};
 
 use super::plan_args::PlanArgs;
@@ -50,25 +50,6 @@ pub fn run(args: Args) -> Result<ExitCode> {
     })
 }
 
-/// The weakest brick of a state in words: `step 7 (2x4 red at (3, 4, 2)) score 0.82, breaks`.
-pub(super) fn weakest_words(structure: &Structure, state: &Analysis) -> String {
-    let Some(i) = state.weakest() else {
-        return "no bricks".to_string();
-    };
-    let brick = &state.bricks[i];
-    let status = match brick.status {
-        BrickStatus::Holds => "",
-        BrickStatus::Breaks => ", breaks",
-        BrickStatus::Floating => ", floating",
-    };
-    format!(
-        "step {} ({}) score {:.3}{status}",
-        i + 1,
-        structure.bricks[i],
-        brick.score
-    )
-}
-
 fn verdict_word(state: &Analysis) -> &'static str {
     if state.stands() { "stands" } else { "FALLS" }
 }
@@ -82,7 +63,7 @@ fn print_report(name: &str, structure: &Structure, sequence: &SequenceAnalysis) 
             k + 1,
             verdict_word(state),
             state.peak_utilisation,
-            weakest_words(structure, state)
+            state.weakest_words(&structure.bricks)
         );
     }
     let n = structure.len();

@@ -6,7 +6,6 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 
 use super::plan_args::PlanArgs;
-use super::stability::weakest_words;
 
 /// Arguments of `salfd validate`.
 #[derive(clap::Args)]
@@ -18,34 +17,19 @@ pub struct Args {
 /// Runs `salfd validate`.
 pub fn run(args: Args) -> Result<ExitCode> {
     let structure = args.plan.read()?;
-    let report = lego::buildability::check(&structure);
     let name = args.plan.plan.display();
-    for finding in &report.findings {
-        println!("{name}: {finding}");
+    let verdict = lego::validate(&structure);
+    for line in verdict.to_string().lines() {
+        println!("{name}: {line}");
     }
-    // Disassembly in reverse passes through the same states as assembly.
-    let sequence = lego::stability::analyse_sequence(&structure)
+    // The findings come first, even when the stability analysis failed.
+    verdict
+        .stability()
+        .map_err(Clone::clone)
         .with_context(|| format!("{name}: cannot analyse the plan's stability"))?;
-    let fall = sequence.first_assembly_fall();
-    if let Some(step) = fall {
-        let state = &sequence.states[step - 1];
-        println!(
-            "{name}: step {step}: unstable: the structure falls once this brick is placed (weakest: {})",
-            weakest_words(&structure.prefix(step), state)
-        );
-    }
-    if report.is_buildable() && fall.is_none() {
-        println!(
-            "{name}: buildable and stable in every state ({} bricks)",
-            structure.len()
-        );
-        Ok(ExitCode::SUCCESS)
+    Ok(if verdict.is_ok() {
+        ExitCode::SUCCESS
     } else {
-        println!(
-            "{name}: not buildable ({} findings{})",
-            report.findings.len(),
-            if fall.is_some() { ", unstable" } else { "" }
-        );
-        Ok(ExitCode::from(1))
-    }
+        ExitCode::from(1)
+    })
 }
