@@ -8,7 +8,7 @@ use crate::dh::ToolFrame;
 use crate::error::RobotError;
 use crate::kinematics::{forward, limit_violation};
 use crate::motion::{Stage, Waypoint};
-use crate::program::Program;
+use crate::timed::Program;
 use crate::tool::grab_offset;
 use crate::trajectory::Limits;
 use crate::workcell::{PlatePose, Workcell};
@@ -169,73 +169,4 @@ fn inside(to_local: &IsometryMatrix3<f64>, sx: f64, sy: f64, p: &Point3<f64>) ->
         && l.y.abs() < sy / 2.0 - t
         && l.z < -t
         && l.z > -lego::catalogue::BRICK_HEIGHT + t
-}
-
-#[cfg(test)]
-mod tests {
-    use lego::{BrickKind, Colour, Orientation, Plate};
-
-    use super::*;
-    use crate::program::{Options, build, timed};
-    use crate::storage::{paper_workcell, stored_bricks};
-
-    /// Checks the assembly after inserting a move to step 1's press pose `drop` metres lower into
-    /// step 2: before its pick (empty tool) or once it has crossed to the build plate (carrying).
-    fn check_with_detour(drop: f64, carrying: bool) -> Result<(), RobotError> {
-        let plan = Structure::new(
-            Plate::STANDARD,
-            vec![
-                Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongX),
-                Brick::new(BrickKind::B2x4, Colour::Red, 20, 30, 1, Orientation::AlongX),
-            ],
-        );
-        let workcell = paper_workcell();
-        let programs = build(&plan, &workcell, &Options::default()).unwrap();
-        let mut waypoints = programs.assembly.waypoints.clone();
-        let press = waypoints
-            .iter()
-            .rposition(|w| w.step == 1 && w.stage == Stage::Press)
-            .unwrap();
-        let mut pose = forward(&waypoints[press].q, ToolFrame::Tool);
-        pose.translation.vector.z -= drop;
-        let q = crate::ik::solve_nearest(&pose, ToolFrame::Tool, &waypoints[press].q).unwrap();
-        let (at, stage) = if carrying {
-            // After crossing to above step 2's target.
-            let cross = waypoints
-                .iter()
-                .rposition(|w| w.step == 2 && w.stage == Stage::Cross);
-            (cross.unwrap() + 1, Stage::Approach)
-        } else {
-            let first = waypoints.iter().position(|w| w.step == 2);
-            (first.unwrap(), Stage::Cross)
-        };
-        waypoints.insert(at, Waypoint { step: 2, stage, q });
-        let program = timed(waypoints, &Limits::scaled(0.5), 2);
-        let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
-        check(
-            &program,
-            &Limits::scaled(0.5),
-            &programs.plan,
-            &workcell,
-            &stored,
-            &programs.slots,
-        )
-    }
-
-    #[test]
-    fn a_move_through_a_built_brick_is_refused() {
-        // At step 1's press pose the tip only touches brick 1's top: fine with an empty tool, but a
-        // carried brick hangs into brick 1.
-        let err = check_with_detour(0.0, true).unwrap_err().to_string();
-        assert!(
-            err.contains("step 2") && err.contains("the carried brick enters the built"),
-            "{err}"
-        );
-        // 3 mm lower the tool itself enters brick 1.
-        let err = check_with_detour(0.003, false).unwrap_err().to_string();
-        assert!(
-            err.contains("the tool enters the built red 2x4 at (20, 20, 1)"),
-            "{err}"
-        );
-    }
 }

@@ -32,6 +32,7 @@ pub mod program;
 pub mod scene;
 pub mod simulate;
 pub mod storage;
+mod timed;
 pub mod timeline;
 pub mod tool;
 pub mod trajectory;

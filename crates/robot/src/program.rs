@@ -8,9 +8,12 @@ use crate::error::RobotError;
 use crate::kinematics::home;
 use crate::motion::{Site, Stage, Waypoint, transfer};
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
+use crate::timed::timed;
 use crate::tool::{PREFERENCE, obstruction};
-use crate::trajectory::{Limits, Sample, Segment, sample};
+use crate::trajectory::Limits;
 use crate::workcell::{PlatePose, Workcell};
+
+pub use crate::timed::Program;
 
 /// How far above the highest brick (built or stored) the tool tip crosses, metres.
 pub const CLEARANCE: f64 = 0.04;
@@ -25,27 +28,6 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options { speed_scale: 0.5 }
-    }
-}
-
-/// One timed program (assembly or disassembly).
-#[derive(Clone, Debug)]
-pub struct Program {
-    /// The joint targets, in order, starting and ending at home.
-    pub waypoints: Vec<Waypoint>,
-    /// The moves between consecutive waypoints.
-    pub segments: Vec<Segment>,
-    /// The 125 Hz stream.
-    pub samples: Vec<Sample>,
-    /// Seconds spent on each plan step, indexed by step − 1 (the opening and closing moves home
-    /// count to the first and last brick handled).
-    pub step_seconds: Vec<f64>,
-}
-
-impl Program {
-    /// Total duration, seconds.
-    pub fn duration(&self) -> f64 {
-        self.segments.iter().map(Segment::duration).sum()
     }
 }
 
@@ -253,27 +235,72 @@ fn clearance_height(workcell: &Workcell, plan: &Structure, stored: &[Brick]) -> 
         + CLEARANCE
 }
 
-/// Times the waypoints and splits the duration by step.
-pub(crate) fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
-    let segments: Vec<Segment> = waypoints
-        .windows(2)
-        .map(|w| Segment::new(w[0].q, w[1].q, limits))
-        .collect();
-    let mut step_seconds = vec![0.0; steps];
-    for (segment, target) in segments.iter().zip(&waypoints[1..]) {
-        if let Some(t) = target
-            .step
-            .checked_sub(1)
-            .and_then(|i| step_seconds.get_mut(i))
-        {
-            *t += segment.duration();
-        }
+#[cfg(test)]
+mod tests {
+    use lego::{BrickKind, Colour, Orientation, Plate};
+
+    use super::*;
+    use crate::dh::ToolFrame;
+    use crate::kinematics::forward;
+    use crate::storage::paper_workcell;
+
+    /// Checks the assembly after inserting a move to step 1's press pose `drop` metres lower into
+    /// step 2: before its pick (empty tool) or once it has crossed to the build plate (carrying).
+    fn check_with_detour(drop: f64, carrying: bool) -> Result<(), RobotError> {
+        let plan = Structure::new(
+            Plate::STANDARD,
+            vec![
+                Brick::new(BrickKind::B2x4, Colour::Red, 20, 20, 1, Orientation::AlongX),
+                Brick::new(BrickKind::B2x4, Colour::Red, 20, 30, 1, Orientation::AlongX),
+            ],
+        );
+        let workcell = paper_workcell();
+        let programs = build(&plan, &workcell, &Options::default()).unwrap();
+        let mut waypoints = programs.assembly.waypoints.clone();
+        let press = waypoints
+            .iter()
+            .rposition(|w| w.step == 1 && w.stage == Stage::Press)
+            .unwrap();
+        let mut pose = forward(&waypoints[press].q, ToolFrame::Tool);
+        pose.translation.vector.z -= drop;
+        let q = crate::ik::solve_nearest(&pose, ToolFrame::Tool, &waypoints[press].q).unwrap();
+        let (at, stage) = if carrying {
+            // After crossing to above step 2's target.
+            let cross = waypoints
+                .iter()
+                .rposition(|w| w.step == 2 && w.stage == Stage::Cross);
+            (cross.unwrap() + 1, Stage::Approach)
+        } else {
+            let first = waypoints.iter().position(|w| w.step == 2);
+            (first.unwrap(), Stage::Cross)
+        };
+        waypoints.insert(at, Waypoint { step: 2, stage, q });
+        let program = timed(waypoints, &Limits::scaled(0.5), 2);
+        let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
+        check(
+            &program,
+            &Limits::scaled(0.5),
+            &programs.plan,
+            &workcell,
+            &stored,
+            &programs.slots,
+        )
     }
-    let samples = sample(&segments);
-    Program {
-        waypoints,
-        segments,
-        samples,
-        step_seconds,
+
+    #[test]
+    fn a_move_through_a_built_brick_is_refused() {
+        // At step 1's press pose the tip only touches brick 1's top: fine with an empty tool, but a
+        // carried brick hangs into brick 1.
+        let err = check_with_detour(0.0, true).unwrap_err().to_string();
+        assert!(
+            err.contains("step 2") && err.contains("the carried brick enters the built"),
+            "{err}"
+        );
+        // 3 mm lower the tool itself enters brick 1.
+        let err = check_with_detour(0.003, false).unwrap_err().to_string();
+        assert!(
+            err.contains("the tool enters the built red 2x4 at (20, 20, 1)"),
+            "{err}"
+        );
     }
 }

@@ -8,9 +8,9 @@
 
 use crate::error::RobotError;
 use crate::motion::Stage;
-use crate::program::Program;
 use crate::scene::Arm;
 use crate::simulate::{Event, World, run};
+use crate::timed::Program;
 use crate::workcell::Workcell;
 
 /// The workcell at one moment.
