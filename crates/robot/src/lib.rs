@@ -7,9 +7,9 @@
 //! waypoints, [`trajectory`] times them under velocity, acceleration and jerk limits,
 //! [`program`] builds the whole assembly and disassembly, [`check`] checks every sample,
 //! [`export`] writes it for a controller and [`simulate`] runs the written programs in a
-//! simulated world. [`timeline`] replays a program in time, [`scene`] draws the workcell as a
-//! twin scene (the arm as simple links) and [`picture`] renders the stocked storage and frames of
-//! the arm at work.
+//! simulated world; [`build_and_simulate`] does all of that for one plan in memory. [`timeline`]
+//! replays a program in time, [`scene`] draws the workcell as a twin scene (the arm as simple
+//! links) and [`picture`] renders the stocked storage and frames of the arm at work.
 //!
 //! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]
 //! [--frames DIR]` drives it; `salfd bench ik` times the IK.
@@ -20,6 +20,7 @@
 //! 4.5–5.4 s at 1.0 (the paper: within 5 s).
 
 pub mod bench;
+mod built;
 pub mod check;
 pub mod dh;
 pub mod error;
@@ -38,4 +39,5 @@ pub mod tool;
 pub mod trajectory;
 pub mod workcell;
 
+pub use built::{Built, build_and_simulate};
 pub use error::RobotError;

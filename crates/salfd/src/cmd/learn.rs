@@ -119,6 +119,12 @@ fn is_valid(plan: &Structure) -> Result<bool> {
     Ok(true)
 }
 
+/// The plan as the file it was written to holds it ([`Format::kept`]): what the robot builds, as
+/// `salfd robot` would from that file.
+fn as_written(plan: &Structure, output: &Path) -> Structure {
+    Format::from_path(output).map_or_else(|| plan.clone(), |format| format.kept(plan))
+}
+
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
     let options = LearnOptions {
@@ -225,7 +231,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         return Ok(ExitCode::from(1));
     }
     if let Some(dir) = &args.robot {
-        let built = super::robot::run(super::robot::Args::simulate(&args.output, dir))?;
+        let name = args.output.display().to_string();
+        let built = super::robot::build_into(&name, &as_written(plan, &args.output), dir)?;
         if built != ExitCode::SUCCESS {
             return Ok(built);
         }

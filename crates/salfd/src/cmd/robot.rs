@@ -16,15 +16,15 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use robot::RobotError;
-use robot::export::{FILE_NAMES, fanuc_ls, files, write_all};
+use lego::Structure;
+use robot::export::{FILE_NAMES, write_all};
 use robot::picture::{evenly, moment_picture, png_bytes, storage_picture, story, workcell_camera};
-use robot::program::{Options, build};
+use robot::program::Options;
 use robot::simulate::World;
-use robot::simulate::verify;
-use robot::storage::{paper_workcell, stock, stored_bricks};
+use robot::storage::{paper_workcell, stock};
 use robot::timeline::{Moment, Timeline};
 use robot::workcell::Workcell;
+use robot::{Built, RobotError, build_and_simulate};
 
 use super::plan_args::PlanArgs;
 use super::render::parse_size;
@@ -68,26 +68,6 @@ pub struct Args {
     speed_scale: f64,
 }
 
-impl Args {
-    /// The arguments of `salfd robot PLAN -o OUTPUT --simulate` with every other option at its
-    /// default.
-    pub fn simulate(plan: &Path, output: &Path) -> Args {
-        #[derive(clap::Parser)]
-        struct Command {
-            #[command(flatten)]
-            args: Args,
-        }
-        let args = [
-            "robot".as_ref(),
-            plan.as_os_str(),
-            "-o".as_ref(),
-            output.as_os_str(),
-            "--simulate".as_ref(),
-        ];
-        <Command as clap::Parser>::parse_from(args).args
-    }
-}
-
 /// Parses `--speed-scale`.
 fn parse_speed_scale(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -98,116 +78,145 @@ fn parse_speed_scale(text: &str) -> Result<f64, String> {
 
 /// Runs `salfd robot`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let mut plan = args.plan.read()?;
     let name = args.plan.plan.display().to_string();
-    let mut workcell = match &args.workcell {
-        Some(path) => Workcell::read_path(path).context("cannot read the workcell")?,
-        None => paper_workcell(),
+    let Some((plan, workcell)) = plan_and_workcell(&args, &name)? else {
+        return Ok(ExitCode::from(1));
     };
-    if args.stock.is_some() {
-        match stock(&plan, &workcell) {
-            Some(stocked) => {
-                workcell = stocked;
-                plan.bricks.iter_mut().for_each(|b| b.meta.brick_seq = None);
-            }
-            None => {
-                eprintln!("{name}: refused: the plan's bricks do not fit the reachable storage");
-                return Ok(ExitCode::from(1));
-            }
-        }
-    }
     let options = Options {
         speed_scale: args.speed_scale,
     };
-    let programs = match build(&plan, &workcell, &options) {
-        Ok(p) => p,
-        Err(e @ RobotError::Io { .. }) => return Err(e.into()),
-        Err(e) => {
-            eprintln!("{name}: refused: {e}; nothing written");
-            return Ok(ExitCode::from(1));
-        }
+    let Some(built) = unless_refused(&name, build_and_simulate(&plan, &workcell, &options))? else {
+        return Ok(ExitCode::from(1));
     };
-    let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
     // The frames' moments are chosen before anything is written: a bad --frame-step writes nothing.
     let moments = match &args.frames {
         Some(_) => {
             let start = World {
                 built: Vec::new(),
-                stored: stored.clone(),
+                stored: built.stored.clone(),
             };
-            let timeline = Timeline::new(&programs.assembly, &workcell, start)?;
-            Some(frame_moments(&args, &timeline, programs.plan.len())?)
+            let timeline = Timeline::new(&built.programs.assembly, &workcell, start)?;
+            Some(frame_moments(&args, &timeline, built.programs.plan.len())?)
         }
         None => None,
     };
-    let stock_picture = args.stock.as_ref().map(|path| {
-        args.stock_picture
-            .clone()
-            .unwrap_or_else(|| path.with_extension("png"))
-    });
-    if let (Some(path), Some(picture)) = (&args.stock, &stock_picture) {
-        anyhow::ensure!(
-            path != picture,
-            "the stock picture would overwrite the workcell file {}",
-            path.display()
-        );
-        let (w, h) = args.picture_size;
-        let png = png_bytes(&storage_picture(&workcell, w, h)?)?;
-        lego::atomic::write(path, workcell.to_json().as_bytes())
-            .with_context(|| format!("cannot write the workcell {}", path.display()))?;
-        lego::atomic::write(picture, &png)
-            .with_context(|| format!("cannot write {}", picture.display()))?;
-        println!(
-            "{name}: storage for {} bricks written to {}, its picture to {}",
-            workcell.slots.len(),
-            path.display(),
-            picture.display()
-        );
+    if let Some(path) = &args.stock {
+        write_stock(&args, &name, path, &workcell)?;
     }
-    write_all(&args.output, &files(&programs, options.speed_scale))?;
+    write_all(&args.output, &built.files)?;
     if let (Some(dir), Some(moments)) = (&args.frames, &moments) {
         write_frames(&args, dir, moments, &workcell)?;
     }
-    let n = plan.len().max(1) as f64;
+    print_written(&name, &built, options.speed_scale, &args.output);
+    Ok(if args.simulate {
+        simulation_verdict(&name, &built)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// The plan and the workcell, its storage stocked for the plan with `--stock`; `None` once a
+/// refusal is said.
+fn plan_and_workcell(args: &Args, name: &str) -> Result<Option<(Structure, Workcell)>> {
+    let mut plan = args.plan.read()?;
+    let workcell = match &args.workcell {
+        Some(path) => Workcell::read_path(path).context("cannot read the workcell")?,
+        None => paper_workcell(),
+    };
+    if args.stock.is_none() {
+        return Ok(Some((plan, workcell)));
+    }
+    match stock(&plan, &workcell) {
+        Some(stocked) => {
+            plan.bricks.iter_mut().for_each(|b| b.meta.brick_seq = None);
+            Ok(Some((plan, stocked)))
+        }
+        None => {
+            eprintln!("{name}: refused: the plan's bricks do not fit the reachable storage");
+            Ok(None)
+        }
+    }
+}
+
+/// Builds `plan` with the robot in memory and writes its programs into `dir`, saying so: the
+/// exit code as `salfd robot PLAN -o DIR --simulate` gives it (`name` names the plan).
+pub(super) fn build_into(name: &str, plan: &Structure, dir: &Path) -> Result<ExitCode> {
+    let options = Options::default();
+    let Some(built) = unless_refused(name, build_and_simulate(plan, &paper_workcell(), &options))?
+    else {
+        return Ok(ExitCode::from(1));
+    };
+    write_all(dir, &built.files)?;
+    print_written(name, &built, options.speed_scale, dir);
+    Ok(simulation_verdict(name, &built))
+}
+
+/// The built plan, or `None` once a refusal is said (nothing is written then); an unreadable
+/// input is an error.
+fn unless_refused(name: &str, built: Result<Built, RobotError>) -> Result<Option<Built>> {
+    match built {
+        Ok(built) => Ok(Some(built)),
+        Err(e @ RobotError::Io { .. }) => Err(e.into()),
+        Err(e) => {
+            eprintln!("{name}: refused: {e}; nothing written");
+            Ok(None)
+        }
+    }
+}
+
+/// Writes the stocked workcell to `path` and its storage plate's picture beside it.
+fn write_stock(args: &Args, name: &str, path: &Path, workcell: &Workcell) -> Result<()> {
+    let picture = args
+        .stock_picture
+        .clone()
+        .unwrap_or_else(|| path.with_extension("png"));
+    anyhow::ensure!(
+        path != picture,
+        "the stock picture would overwrite the workcell file {}",
+        path.display()
+    );
+    let (w, h) = args.picture_size;
+    let png = png_bytes(&storage_picture(workcell, w, h)?)?;
+    lego::atomic::write(path, workcell.to_json().as_bytes())
+        .with_context(|| format!("cannot write the workcell {}", path.display()))?;
+    lego::atomic::write(&picture, &png)
+        .with_context(|| format!("cannot write {}", picture.display()))?;
     println!(
-        "{name}: {} bricks; assembly {:.1} s ({:.2} s a brick, slowest {:.2} s), disassembly {:.1} s ({:.2} s a brick) at speed scale {}",
-        plan.len(),
-        programs.assembly.duration(),
-        programs.assembly.duration() / n,
-        programs
-            .assembly
-            .step_seconds
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max),
-        programs.disassembly.duration(),
-        programs.disassembly.duration() / n,
-        options.speed_scale
+        "{name}: storage for {} bricks written to {}, its picture to {}",
+        workcell.slots.len(),
+        path.display(),
+        picture.display()
+    );
+    Ok(())
+}
+
+/// Says how long the programs take and where they were written.
+fn print_written(name: &str, built: &Built, speed_scale: f64, dir: &Path) {
+    let (assembly, disassembly) = (&built.programs.assembly, &built.programs.disassembly);
+    let bricks = built.programs.plan.len();
+    let n = bricks.max(1) as f64;
+    println!(
+        "{name}: {bricks} bricks; assembly {:.1} s ({:.2} s a brick, slowest {:.2} s), disassembly {:.1} s ({:.2} s a brick) at speed scale {speed_scale}",
+        assembly.duration(),
+        assembly.duration() / n,
+        assembly.step_seconds.iter().cloned().fold(0.0, f64::max),
+        disassembly.duration(),
+        disassembly.duration() / n,
     );
     println!(
         "{name}: wrote {} to {}",
         FILE_NAMES.join(", "),
-        args.output.display()
+        dir.display()
     );
-    if !args.simulate {
-        return Ok(ExitCode::SUCCESS);
-    }
-    let read = |file: &str| -> Result<_> {
-        let path = args.output.join(file);
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        Ok(fanuc_ls::parse(&text, &path.display().to_string())?)
-    };
-    match verify(
-        &read("ASSEMBLY.LS")?,
-        &read("DISASSEMBLY.LS")?,
-        &plan,
-        &workcell,
-        &stored,
-    ) {
-        Ok(report) if report.built_matches_plan && report.storage_restored => {
+}
+
+/// Says what the simulated run found: exit 0 when the build equals the plan and the storage is
+/// restored, 1 otherwise.
+fn simulation_verdict(name: &str, built: &Built) -> ExitCode {
+    match &built.simulation {
+        Ok(_) if built.simulated_right() => {
             println!("{name}: simulated: the build equals the plan and the storage is restored");
-            Ok(ExitCode::SUCCESS)
+            ExitCode::SUCCESS
         }
         Ok(report) => {
             if !report.built_matches_plan {
@@ -216,11 +225,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
             if !report.storage_restored {
                 eprintln!("{name}: simulated: the storage is not as it was");
             }
-            Ok(ExitCode::from(1))
+            ExitCode::from(1)
         }
         Err(e) => {
             eprintln!("{name}: {e}");
-            Ok(ExitCode::from(1))
+            ExitCode::from(1)
         }
     }
 }
