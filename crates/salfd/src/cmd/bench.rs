@@ -1,13 +1,13 @@
 //! `salfd bench TOPIC`: release-build benchmarks of the hot paths, printed as figures.
 
-use std::hint::black_box;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
 
 use anyhow::Result;
 use clap::Subcommand;
 use lego::formats::{self, Format, ReadOptions, WriteOptions};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+
+use super::timing::median_time;
 
 /// Arguments of `salfd bench`.
 #[derive(clap::Args)]
@@ -80,24 +80,6 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Topic::Learn(args) => super::bench_learn::run(args)?,
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// Times `f` over enough repetitions to fill about a second; returns the median duration.
-pub fn median_time<T>(mut f: impl FnMut() -> T) -> Duration {
-    let start = Instant::now();
-    black_box(f());
-    let once = start.elapsed().max(Duration::from_micros(1));
-    let reps =
-        (Duration::from_secs(1).as_secs_f64() / once.as_secs_f64()).clamp(3.0, 1000.0) as usize;
-    let mut times: Vec<Duration> = (0..reps)
-        .map(|_| {
-            let t = Instant::now();
-            black_box(f());
-            t.elapsed()
-        })
-        .collect();
-    times.sort();
-    times[times.len() / 2]
 }
 
 /// A running-bond wall of 2x4 bricks, 20 x 20 bricks a layer, alternate layers shifted by two

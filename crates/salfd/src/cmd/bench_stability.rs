@@ -19,7 +19,7 @@ use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure, stability};
 
-use super::bench::median_time;
+use super::timing::median_time;
 
 /// What one case times.
 #[derive(Clone, Copy)]

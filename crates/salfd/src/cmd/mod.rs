@@ -16,6 +16,7 @@ mod plan_args;
 pub mod render;
 pub mod robot;
 pub mod stability;
+mod timing;
 pub mod train;
 pub mod validate;
 mod wxh;
