@@ -11,7 +11,8 @@
 
 use std::fmt::Write;
 
-use super::{FormatError, Location, MAX_INDEX, ReadOptions, WriteOptions};
+use super::error::{FormatError, Location};
+use super::format::{MAX_INDEX, ReadOptions, WriteOptions};
 use crate::{Brick, BrickKind, Colour, Orientation, Structure};
 
 /// Reads BrickGPT text; `file` names it in errors.

@@ -9,7 +9,8 @@
 
 use serde_json::{Map, Value};
 
-use super::{FormatError, Location, MAX_INDEX, ReadOptions, WriteOptions};
+use super::error::{FormatError, Location};
+use super::format::{MAX_INDEX, ReadOptions, WriteOptions};
 use crate::{Brick, BrickKind, Colour, Orientation, PressSide, StepMeta, Structure};
 
 /// Keys the reader interprets; all others go to [`StepMeta::extra`].

@@ -66,23 +66,19 @@
 
 mod colour;
 mod model;
+mod physics;
 mod report;
 mod solve;
 
 use std::collections::HashMap;
 
 pub use colour::score_colour;
+pub use physics::{KNOB_CAPACITY_N, STANDARD_GRAVITY};
 pub use report::{Analysis, BrickStability, BrickStatus, SequenceAnalysis, Verdict};
 
 use crate::{Brick, Occupancy, Structure};
 use model::Contacts;
 use solve::{ComponentSolution, SolveFailure};
-
-/// Gravity, m/s² (StableLego's value).
-pub const STANDARD_GRAVITY: f64 = 9.8;
-
-/// The most a stud joint's contact point can pull, newtons (StableLego's T: 100 g-force).
-pub const KNOB_CAPACITY_N: f64 = 0.98;
 
 /// The solver found no answer for a group of bricks (it neither solved the programme nor proved
 /// it infeasible). Not expected for any valid structure; reported rather than guessed.

@@ -31,7 +31,7 @@ use clarabel::solver::{
 use super::model::{
     Axis, BRICK_HEIGHT_PITCHES, Contacts, Support, convex_hull, footprint_centre, joint_points,
 };
-use super::{KNOB_CAPACITY_N, STANDARD_GRAVITY};
+use super::physics::{KNOB_CAPACITY_N, STANDARD_GRAVITY};
 use crate::Brick;
 
 /// Weight of the mean utilisation against the peak in the least-peak objective.

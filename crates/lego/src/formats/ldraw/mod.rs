@@ -39,21 +39,16 @@
 //! keys) has no place in LDraw and is not written; what LDraw keeps is kind, colour, position,
 //! layer and orientation.
 
+mod conventions;
 mod read;
 
 use std::fmt::Write;
 
+pub use conventions::{INHERIT_COLOUR, LDU_PER_LAYER, LDU_PER_STUD};
 pub use read::read;
 
-use super::WriteOptions;
+use super::format::WriteOptions;
 use crate::{Orientation, Structure};
-
-/// LDraw units per stud, along X and Z.
-pub const LDU_PER_STUD: f64 = 20.0;
-/// LDraw units per brick layer, along −Y.
-pub const LDU_PER_LAYER: f64 = 24.0;
-/// LDraw's colour code "inherit the parent's colour", read as [`crate::Colour::default`].
-pub const INHERIT_COLOUR: u32 = 16;
 
 /// The model name written into `0 Name:` and an MPD's `0 FILE` line.
 const MODEL_NAME: &str = "plan.ldr";
@@ -100,7 +95,8 @@ pub fn write_mpd(structure: &Structure, options: &WriteOptions) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formats::{FormatError, Location, ReadOptions};
+    use crate::formats::error::{FormatError, Location};
+    use crate::formats::format::ReadOptions;
     use crate::{Brick, BrickKind, Colour};
 
     fn read_text(text: &str) -> Result<Structure, FormatError> {

@@ -1,8 +1,9 @@
 //! The LDraw reader: splits an MPD into its models, walks the first one (placing the bricks of
 //! any submodel it references), and turns each brick reference into a placed [`Brick`].
 
-use super::{INHERIT_COLOUR, LDU_PER_LAYER, LDU_PER_STUD};
-use crate::formats::{FormatError, Location, MAX_INDEX, ReadOptions};
+use super::conventions::{INHERIT_COLOUR, LDU_PER_LAYER, LDU_PER_STUD};
+use crate::formats::error::{FormatError, Location};
+use crate::formats::format::{MAX_INDEX, ReadOptions};
 use crate::{Brick, BrickKind, Colour, Orientation, Structure};
 
 /// How far (in studs or layers, and in matrix entries) a value may lie from the grid.
