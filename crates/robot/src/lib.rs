@@ -12,13 +12,15 @@
 //! links) and [`picture`] renders the stocked storage and frames of the arm at work.
 //!
 //! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]
-//! [--frames DIR]` drives it; `salfd bench ik` times the IK.
+//! [--frames DIR]` drives it; `salfd bench ik` times the IK (module `bench`, with the `bench`
+//! feature).
 //!
 //! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
 //! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
 //! builds and simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
 //! 4.5–5.4 s at 1.0 (the paper: within 5 s).
 
+#[cfg(feature = "bench")]
 pub mod bench;
 mod built;
 pub mod check;
