@@ -1,5 +1,5 @@
-//! The robot workcell (see issue 7): the FANUC LR Mate 200iD/7L that assembles a plan from a
-//! storage plate and takes it apart again.
+//! The robot workcell: the FANUC LR Mate 200iD/7L that assembles a plan from a storage plate and
+//! takes it apart again.
 //!
 //! [`workcell`] reads the plates and storage slots, [`storage`] decides which stored brick each
 //! step uses (and lays out storage), [`dh`], [`kinematics`] and [`ik`] map joints to tool poses
@@ -15,10 +15,10 @@
 //! [--frames DIR]` drives it; `salfd bench ik` times the IK (module `bench`, with the `bench`
 //! feature).
 //!
-//! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
-//! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
-//! builds and simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
-//! 4.5–5.4 s at 1.0 (the paper: within 5 s).
+//! In a release build an IK solve (all branches, nearest chosen) takes a few microseconds and
+//! FK∘IK agrees within 5e-12 m. On the default workcell every example builds and simulates back;
+//! a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and 4.5–5.4 s at 1.0 (the
+//! paper: within 5 s).
 
 #[cfg(feature = "bench")]
 pub mod bench;

@@ -14,8 +14,8 @@ use lego::formats::{Format, ReadOptions, WriteOptions, write_path};
 use twin::{DemoOptions, Demonstration, Recording};
 use vision::weights::WeightsSource;
 
-/// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), which the
-/// shipped networks learn in every trial of `salfd eval`; the paper's temple they do not yet.
+/// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), small enough
+/// that the whole job — demonstration, learning, checks and the robot — takes seconds.
 const DEFAULT_DEMO: &str = include_str!("../../../../examples/spiral.json");
 
 /// Arguments of `salfd learn`.
