@@ -77,3 +77,47 @@ fn simulate_written(
         stored,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use lego::{BrickKind, Colour, Orientation, Plate};
+
+    use super::*;
+    use crate::export::FILE_NAMES;
+    use crate::storage::paper_workcell;
+
+    fn plan(bricks: &[(u32, u32, u32)]) -> Structure {
+        let brick = |&(x, y, z): &(u32, u32, u32)| {
+            Brick::new(BrickKind::B2x4, Colour::Red, x, y, z, Orientation::AlongX)
+        };
+        Structure::new(Plate::STANDARD, bricks.iter().map(brick).collect())
+    }
+
+    #[test]
+    fn a_stack_is_built_written_and_simulated_back() {
+        let built = build_and_simulate(
+            &plan(&[(20, 20, 1), (20, 21, 2)]),
+            &paper_workcell(),
+            &Options::default(),
+        )
+        .unwrap();
+        let names: Vec<&str> = built.files.iter().map(|(name, _)| name.as_str()).collect();
+        assert_eq!(names, FILE_NAMES);
+        assert!(built.simulated_right(), "{:?}", built.simulation);
+        assert_eq!(built.simulation.unwrap().built.len(), 2);
+    }
+
+    #[test]
+    fn a_plan_that_cannot_be_built_is_refused() {
+        let err = build_and_simulate(
+            &plan(&[(20, 20, 2)]),
+            &paper_workcell(),
+            &Options::default(),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, RobotError::NotBuildable { step: 1, .. }),
+            "{err}"
+        );
+    }
+}
