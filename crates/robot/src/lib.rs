@@ -1,5 +1,5 @@
-//! The robot workcell (see issue 7): the FANUC LR Mate 200iD/7L that assembles a plan from a
-//! storage plate and takes it apart again.
+//! The robot workcell: the FANUC LR Mate 200iD/7L that assembles a plan from a storage plate and
+//! takes it apart again.
 //!
 //! [`workcell`] reads the plates and storage slots, [`storage`] decides which stored brick each
 //! step uses (and lays out storage), [`dh`], [`kinematics`] and [`ik`] map joints to tool poses
@@ -7,19 +7,22 @@
 //! waypoints, [`trajectory`] times them under velocity, acceleration and jerk limits,
 //! [`program`] builds the whole assembly and disassembly, [`check`] checks every sample,
 //! [`export`] writes it for a controller and [`simulate`] runs the written programs in a
-//! simulated world. [`timeline`] replays a program in time, [`scene`] draws the workcell as a
-//! twin scene (the arm as simple links) and [`picture`] renders the stocked storage and frames of
-//! the arm at work.
+//! simulated world; [`build_and_simulate`] does all of that for one plan in memory. [`timeline`]
+//! replays a program in time, [`scene`] draws the workcell as a twin scene (the arm as simple
+//! links) and [`picture`] renders the stocked storage and frames of the arm at work.
 //!
 //! `salfd robot PLAN -o DIR [--workcell FILE] [--stock FILE] [--simulate] [--speed-scale X]
-//! [--frames DIR]` drives it; `salfd bench ik` times the IK.
+//! [--frames DIR]` drives it; `salfd bench ik` times the IK (module `bench`, with the `bench`
+//! feature).
 //!
-//! Measured (release build, 2 shared cores at load 6–9): an IK solve (all branches, nearest
-//! chosen) takes 1.4–4.4 µs; FK∘IK agrees within 5e-12 m. On the default workcell every example
-//! builds and simulates back; a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and
-//! 4.5–5.4 s at 1.0 (the paper: within 5 s).
+//! In a release build an IK solve (all branches, nearest chosen) takes a few microseconds and
+//! FK∘IK agrees within 5e-12 m. On the default workcell every example builds and simulates back;
+//! a brick takes 5.6–6.8 s on average to assemble at speed scale 0.5 and 4.5–5.4 s at 1.0 (the
+//! paper: within 5 s).
 
+#[cfg(feature = "bench")]
 pub mod bench;
+mod built;
 pub mod check;
 pub mod dh;
 pub mod error;
@@ -32,9 +35,11 @@ pub mod program;
 pub mod scene;
 pub mod simulate;
 pub mod storage;
+mod timed;
 pub mod timeline;
 pub mod tool;
 pub mod trajectory;
 pub mod workcell;
 
+pub use built::{Built, build_and_simulate};
 pub use error::RobotError;

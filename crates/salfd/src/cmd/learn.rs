@@ -15,8 +15,8 @@ use twin::{DemoOptions, Demonstration};
 use vision::Networks;
 use vision::weights::WeightsSource;
 
-/// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), which the
-/// shipped networks learn in every trial of `salfd eval`; the paper's temple they do not yet.
+/// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), small enough
+/// that the whole job — demonstration, learning, checks and the robot — takes seconds.
 const DEFAULT_DEMO: &str = include_str!("../../../../examples/spiral.json");
 
 /// Arguments of `salfd learn`.
@@ -93,6 +93,37 @@ fn progress_bar(frames: usize, method: Method) -> ProgressBar {
     );
     bar.set_message(format!("learning ({})", method.name()));
     bar
+}
+
+/// Whether the learned plan is buildable and stands in every state: says which, on stderr the
+/// reasons it is not.
+fn is_valid(plan: &Structure) -> Result<bool> {
+    let verdict = lego::validate(plan);
+    if !verdict.is_buildable() {
+        for finding in verdict.findings() {
+            eprintln!("not buildable: {finding}");
+        }
+        return Ok(false);
+    }
+    verdict
+        .stability()
+        .map_err(Clone::clone)
+        .context("cannot analyse the learned plan's stability")?;
+    if let Some(fall) = verdict.first_fall() {
+        eprintln!(
+            "unstable: the learned plan falls once step {} is placed (weakest: {})",
+            fall.step, fall.weakest
+        );
+        return Ok(false);
+    }
+    println!("the learned plan is buildable and stands in every state");
+    Ok(true)
+}
+
+/// The plan as the file it was written to holds it ([`Format::kept`]): what the robot builds, as
+/// `salfd robot` would from that file.
+fn as_written(plan: &Structure, output: &Path) -> Structure {
+    Format::from_path(output).map_or_else(|| plan.clone(), |format| format.kept(plan))
 }
 
 /// Runs `salfd learn`.
@@ -197,25 +228,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
         );
         differs = !comparison.identical();
     }
-    let report = lego::buildability::check(plan);
-    if !report.is_buildable() {
-        for finding in &report.findings {
-            eprintln!("not buildable: {finding}");
-        }
+    if !is_valid(plan)? {
         return Ok(ExitCode::from(1));
     }
-    let sequence = lego::stability::analyse_sequence(plan)
-        .context("cannot analyse the learned plan's stability")?;
-    if let Some(step) = sequence.first_assembly_fall() {
-        eprintln!(
-            "unstable: the learned plan falls once step {step} is placed (weakest: {})",
-            super::stability::weakest_words(&plan.prefix(step), &sequence.states[step - 1])
-        );
-        return Ok(ExitCode::from(1));
-    }
-    println!("the learned plan is buildable and stands in every state");
     if let Some(dir) = &args.robot {
-        let built = super::robot::run(super::robot::Args::simulate(&args.output, dir))?;
+        let name = args.output.display().to_string();
+        let built = super::robot::build_into(&name, &as_written(plan, &args.output), dir)?;
         if built != ExitCode::SUCCESS {
             return Ok(built);
         }
