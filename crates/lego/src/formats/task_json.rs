@@ -5,7 +5,11 @@
 //! StableLego's 0-based layers: [`ReadOptions::z_base`]), `brick_id` (or `id`, as their
 //! learning-from-demonstration code writes), `ori` (0 or 1) and optionally `color`, either an LDraw
 //! code or `[r, g, b]` mapped to the nearest palette colour. `brick_seq` and `press_side` are read
-//! into [`StepMeta`]; every other key is kept as it was and written back.
+//! into [`StepMeta`]; every other key is kept as it was and written back. A step number given
+//! twice (`"01"` beside `"1"` too), a key given twice in one step, or `id` beside `brick_id` is
+//! refused, as JSON readers differ on which of the two they keep.
+
+mod keys;
 
 use serde_json::{Map, Value};
 
@@ -29,12 +33,15 @@ const KNOWN_KEYS: [&str; 9] = [
 /// Reads a task JSON text; `file` names it in errors.
 pub fn read(text: &str, file: &str, options: &ReadOptions) -> Result<Structure, FormatError> {
     let whole = |msg: String| FormatError::new(file, Location::File, msg);
-    let value: Value = serde_json::from_str(text).map_err(|e| {
-        FormatError::new(
+    let value = keys::parse(text).map_err(|e| match e {
+        keys::ParseError::Duplicate { line, message } => {
+            FormatError::new(file, Location::Line(line), message)
+        }
+        keys::ParseError::Malformed(e) => FormatError::new(
             file,
             Location::Line(e.line()),
             format!("malformed JSON: {e}"),
-        )
+        ),
     })?;
     let Value::Object(steps) = value else {
         return Err(whole(
@@ -299,5 +306,37 @@ mod tests {
         let err = read_default(r#"{"one": {}}"#).unwrap_err();
         assert!(err.to_string().contains("not a step number"), "{err}");
         assert!(read_default("[1, 2]").is_err());
+    }
+
+    #[test]
+    fn keys_given_twice_are_refused_with_their_line() {
+        let step = r#"{"x": 0, "y": 0, "z": 1, "brick_id": 9, "ori": 0}"#;
+        let cases = [
+            (
+                format!("{{\"1\": {step},\n \"1\": {step}}}"),
+                "t.json:2: step \"1\" is given twice",
+            ),
+            (
+                format!("{{\"1\": {step},\n\n \"01\": {step}}}"),
+                "t.json:3: step \"01\" is given twice (also as \"1\")",
+            ),
+            (
+                "{\"1\": {\"x\": 0, \"y\": 0, \"z\": 1, \"brick_id\": 9, \"ori\": 0,\n \"x\": 3}}"
+                    .to_owned(),
+                "t.json:2: step \"1\": key \"x\" is given twice",
+            ),
+            (
+                r#"{"7": {"x": 0, "y": 0, "z": 1, "brick_id": 9, "id": 2, "ori": 0}}"#.to_owned(),
+                "t.json:1: step \"7\" has both \"brick_id\" and \"id\"; give one",
+            ),
+        ];
+        for (text, expected) in cases {
+            let err = read_default(&text).unwrap_err();
+            assert_eq!(err.to_string(), expected, "{text}");
+        }
+        // Keys deeper than a step's are the step's own business, kept as they are.
+        let nested =
+            r#"{"1": {"x": 0, "y": 0, "z": 1, "brick_id": 9, "ori": 0, "note": {"a": 1}}}"#;
+        assert!(read_default(nested).is_ok());
     }
 }
