@@ -57,9 +57,6 @@ pub fn read_tasks(paths: &[PathBuf]) -> Result<Vec<Task>, String> {
         .iter()
         .map(|file| {
             let structure = read_path(file, &ReadOptions::default()).map_err(|e| e.to_string())?;
-            if structure.is_empty() {
-                return Err(format!("{}: the plan has no bricks", file.display()));
-            }
             Ok(Task {
                 name: task_name(file),
                 structure,

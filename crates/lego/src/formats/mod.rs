@@ -18,6 +18,7 @@ mod format;
 pub mod ldraw;
 pub mod task_json;
 
+use std::io::Read;
 use std::path::Path;
 
 pub use error::{FormatError, Location};
@@ -49,15 +50,37 @@ pub fn write_string(structure: &Structure, format: Format, options: &WriteOption
     }
 }
 
-/// Reads a plan file, its format given by `options` or its extension.
+/// The largest plan file [`read_path`] reads, in bytes: 64 MiB, six times a task JSON plan of
+/// 100,000 bricks (about 10 MiB), so that no real plan comes near it and a file that never ends
+/// (`/dev/zero`) is refused instead of filling the memory.
+pub const MAX_PLAN_BYTES: u64 = 64 << 20;
+
+/// About how many MiB a pretty-printed task JSON plan of 100,000 bricks takes, for the words of
+/// the size limit.
+const MIB_PER_100K_BRICKS: u64 = 10;
+
+/// Reads a plan file, its format given by `options` or its extension. A file larger than
+/// [`MAX_PLAN_BYTES`] is refused, and so is a plan with no bricks, in every format.
 pub fn read_path(path: &Path, options: &ReadOptions) -> Result<Structure, FormatError> {
     let format = Format::resolve(options.format, path)?;
     let name = path.display().to_string();
-    let bytes = std::fs::read(path)
-        .map_err(|e| FormatError::new(&name, Location::File, format!("cannot read: {e}")))?;
-    let text = String::from_utf8(bytes)
-        .map_err(|e| FormatError::new(&name, Location::File, format!("not UTF-8 text: {e}")))?;
-    read_str(&text, format, &name, options)
+    let whole = |message: String| FormatError::new(&name, Location::File, message);
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|file| file.take(MAX_PLAN_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| whole(format!("cannot read: {e}")))?;
+    if bytes.len() as u64 > MAX_PLAN_BYTES {
+        return Err(whole(format!(
+            "larger than {} MiB; a plan of 100,000 bricks takes about {MIB_PER_100K_BRICKS} MiB",
+            MAX_PLAN_BYTES >> 20
+        )));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| whole(format!("not UTF-8 text: {e}")))?;
+    let structure = read_str(&text, format, &name, options)?;
+    if structure.is_empty() {
+        return Err(whole("the plan has no bricks".into()));
+    }
+    Ok(structure)
 }
 
 /// Writes a plan file atomically (a temporary file beside it, then a rename), its format given
@@ -76,4 +99,30 @@ pub fn write_path(
             format!("cannot write: {e}"),
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Brick, BrickKind, Colour, Orientation, Plate};
+
+    #[test]
+    fn the_size_limit_says_what_a_large_plan_takes() {
+        let brick = Brick::new(
+            BrickKind::B2x4,
+            Colour::default(),
+            10,
+            20,
+            3,
+            Orientation::AlongY,
+        );
+        let plan = Structure::new(Plate::STANDARD, vec![brick; 100_000]);
+        let text = write_string(&plan, Format::TaskJson, &WriteOptions::default());
+        let mib = text.len() as f64 / f64::from(1 << 20);
+        assert!(
+            (mib - MIB_PER_100K_BRICKS as f64).abs() < 2.0,
+            "{mib:.1} MiB"
+        );
+        assert!(MAX_PLAN_BYTES >> 20 > 4 * MIB_PER_100K_BRICKS);
+    }
 }
