@@ -9,6 +9,8 @@ use anyhow::{Context, Result};
 use indicatif::ProgressBar;
 use vision::training::heldout::{self, HeldOut, HeldOutConfig};
 
+use super::ranges::{parse_count, parse_delta_s};
+
 /// Arguments of `salfd card`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -16,13 +18,13 @@ pub struct Args {
     #[arg(long)]
     weights: Option<PathBuf>,
     /// Whole demonstrations for the keyframe figures.
-    #[arg(long, default_value_t = HeldOutConfig::card().demos)]
+    #[arg(long, default_value_t = HeldOutConfig::card().demos, value_parser = parse_count)]
     demos: usize,
     /// Steps for the extraction and verification figures.
-    #[arg(long, default_value_t = HeldOutConfig::card().steps)]
+    #[arg(long, default_value_t = HeldOutConfig::card().steps, value_parser = parse_count)]
     steps: usize,
     /// The verifier's threshold δ_s the accuracy is measured at.
-    #[arg(long, default_value_t = HeldOutConfig::card().delta_s)]
+    #[arg(long, default_value_t = HeldOutConfig::card().delta_s, value_parser = parse_delta_s)]
     delta_s: f32,
     /// Also write the figures as JSON here.
     #[arg(long)]

@@ -9,6 +9,7 @@ use anyhow::{Context, Result};
 use lego::formats::{self, Format, WriteOptions};
 
 use super::plan_args::{PlanArgs, parse_format};
+use super::ranges::parse_z_base;
 
 /// Arguments of `salfd convert`.
 #[derive(clap::Args)]
@@ -21,7 +22,7 @@ pub struct Args {
     #[arg(long, value_parser = parse_format)]
     to: Option<Format>,
     /// The layer number written for bricks resting on the plate (task JSON).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = parse_z_base)]
     out_z_base: u32,
 }
 

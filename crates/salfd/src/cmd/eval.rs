@@ -12,6 +12,7 @@ use twin::SensorProfile;
 use vision::Networks;
 
 use super::learn::{load_networks, parse_method};
+use super::ranges::parse_delta_s;
 
 /// Arguments of `salfd eval`.
 #[derive(clap::Args)]
@@ -32,7 +33,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Verification threshold.
-    #[arg(long, default_value_t = learn::DELTA_S)]
+    #[arg(long, default_value_t = learn::DELTA_S, value_parser = parse_delta_s)]
     delta_s: f32,
     /// Network weights directory instead of the embedded weights.
     #[arg(long)]

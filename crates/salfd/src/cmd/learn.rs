@@ -15,6 +15,8 @@ use twin::{DemoOptions, Demonstration};
 use vision::Networks;
 use vision::weights::WeightsSource;
 
+use super::ranges::parse_delta_s;
+
 /// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), small enough
 /// that the whole job — demonstration, learning, checks and the robot — takes seconds.
 const DEFAULT_DEMO: &str = include_str!("../../../../examples/spiral.json");
@@ -39,7 +41,7 @@ pub struct Args {
     #[arg(long, default_value = "salfd", value_parser = parse_method)]
     method: Method,
     /// Verification accepts the first candidate whose similarity exceeds this.
-    #[arg(long, default_value_t = learn::DELTA_S)]
+    #[arg(long, default_value_t = learn::DELTA_S, value_parser = parse_delta_s)]
     delta_s: f32,
     /// A directory of network weights (keyframe, extractor and verifier .safetensors) instead
     /// of the embedded ones.

@@ -7,6 +7,7 @@ use clap::Args;
 use lego::Plate;
 use lego::formats::{self, Format, ReadOptions};
 
+use super::ranges::parse_z_base;
 use super::wxh::{WxhError, parse_wxh};
 
 /// Which plan to read and how.
@@ -19,7 +20,7 @@ pub struct PlanArgs {
     pub format: Option<Format>,
     /// The layer number of bricks resting on the plate in the file: 1 (the authors') or 0
     /// (StableLego's).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = parse_z_base)]
     pub z_base: u32,
     /// The plate size in studs, WxD.
     #[arg(long, default_value = "48x48", value_parser = parse_plate)]
