@@ -12,6 +12,8 @@ use vision::training::dataset::{self, DataConfig};
 use vision::training::train::{self, EpochReport, Objective, Progress, TrainConfig};
 use vision::weights::{self, Network};
 
+use super::ranges::{parse_count, parse_learning_rate};
+
 /// Which network to train.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Which {
@@ -37,17 +39,17 @@ pub struct Args {
     /// Training samples per network (a fifth as many more are made for validation); by default
     /// 4000 frames for the keyframe network and 6000 steps for the extractor and the verifier
     /// (the verifier sees each step's truth and four hard negatives).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_count)]
     samples: Option<usize>,
     /// Passes over the training set; by default 6 for the keyframe network, 14 for the
     /// extractor and 4 for the verifier.
-    #[arg(long)]
+    #[arg(long, value_parser = parse_count)]
     epochs: Option<usize>,
-    /// Adam's learning rate.
-    #[arg(long, default_value_t = 2e-3)]
+    /// Adam's learning rate, in (0, 1].
+    #[arg(long, default_value_t = 2e-3, value_parser = parse_learning_rate)]
     learning_rate: f64,
     /// Samples per optimiser step.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = 32, value_parser = parse_count)]
     batch_size: usize,
     /// Directory for the weights and the metrics.
     #[arg(short = 'o', long)]
@@ -169,24 +171,26 @@ fn fit<O: Objective>(
             .to_string(),
     );
     let start = Instant::now();
-    let (model, reports) =
-        train::train(
-            objective,
-            train_set,
-            valid_set,
-            config,
-            |progress| match progress {
-                Progress::Batch { done, total } => {
-                    bar.set_length(total as u64);
-                    bar.set_position(done as u64);
-                }
-                Progress::Epoch(report) => {
-                    bar.set_prefix(format!("{}", report.epoch + 1));
-                    bar.suspend(|| println!("{}", describe(&report)));
-                }
-            },
-        );
+    let trained = train::train(
+        objective,
+        train_set,
+        valid_set,
+        config,
+        |progress| match progress {
+            Progress::Batch { done, total } => {
+                bar.set_length(total as u64);
+                bar.set_position(done as u64);
+            }
+            Progress::Epoch(report) => {
+                bar.set_prefix(format!("{}", report.epoch + 1));
+                bar.suspend(|| println!("{}", describe(&report)));
+            }
+        },
+    );
     bar.finish_and_clear();
+    let (model, reports) = trained.with_context(|| {
+        format!("training the {network:?} network stopped; its weights are not written")
+    })?;
     let path = weights::save(&model, network, output)
         .with_context(|| format!("saving the {network:?} weights"))?;
     let metrics_path = output.join(network.file_name().replace(".safetensors", ".metrics.json"));

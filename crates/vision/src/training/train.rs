@@ -95,16 +95,32 @@ pub enum Progress {
     Epoch(EpochReport),
 }
 
+/// Why [`train`] gave no network: a loss stopped being a finite number, so every weight after it
+/// would be meaningless.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the {which} loss is {loss} in epoch {epoch}: training diverged (a lower learning rate may help)"
+)]
+pub struct Diverged {
+    /// The 1-based epoch it happened in.
+    pub epoch: usize,
+    /// `"training"` or `"validation"`.
+    pub which: &'static str,
+    /// The loss.
+    pub loss: f32,
+}
+
 /// Trains a fresh network for `objective` on `train_set`, validating on `valid_set` after each
 /// epoch; returns the network after the epoch of lowest validation loss (for inference, without
-/// autodiff) and the epoch reports.
+/// autodiff) and the epoch reports. Stops at the first batch or validation whose loss is not
+/// finite, with no network.
 pub fn train<O: Objective>(
     objective: &O,
     train_set: &[O::Sample],
     valid_set: &[O::Sample],
     config: TrainConfig,
     mut progress: impl FnMut(Progress),
-) -> (O::Model, Vec<EpochReport>) {
+) -> Result<(O::Model, Vec<EpochReport>), Diverged> {
     let plain = crate::device();
     let device = plain.clone().autodiff();
     let mut model = crate::seeded(config.seed, &device, |device| objective.init(device));
@@ -124,7 +140,9 @@ pub fn train<O: Objective>(
         for (done, indices) in order.chunks(batch_size).enumerate() {
             let batch: Vec<&O::Sample> = indices.iter().map(|&i| &train_set[i]).collect();
             let loss = objective.loss(&model, &batch, &device);
-            loss_sum += loss.clone().into_scalar::<f32>();
+            let value = loss.clone().into_scalar::<f32>();
+            finite(value, epoch, "training")?;
+            loss_sum += value;
             let grads = GradientsParams::from_grads(loss.backward(), &model);
             model = optimiser.step(learning_rate, model, grads);
             progress(Progress::Batch {
@@ -139,6 +157,7 @@ pub fn train<O: Objective>(
             valid_loss: mean_loss(objective, &valid, valid_set, batch_size, &plain),
             metrics: objective.metrics(&valid, valid_set, &plain),
         };
+        finite(report.valid_loss, epoch, "validation")?;
         progress(Progress::Epoch(report.clone()));
         if best
             .as_ref()
@@ -149,7 +168,16 @@ pub fn train<O: Objective>(
         reports.push(report);
     }
     let model = best.map_or_else(|| model.valid(), |(_, model)| model);
-    (model, reports)
+    Ok((model, reports))
+}
+
+/// `Ok` when `loss` is a finite number, else the [`Diverged`] of `epoch`.
+fn finite(loss: f32, epoch: usize, which: &'static str) -> Result<(), Diverged> {
+    if loss.is_finite() {
+        Ok(())
+    } else {
+        Err(Diverged { epoch, which, loss })
+    }
 }
 
 /// The mean loss of `model` over `samples` in batches (0 for no samples).
@@ -423,7 +451,62 @@ mod tests {
             config,
             |_| {},
         )
+        .unwrap()
         .1
+    }
+
+    /// The keyframe objective with its loss multiplied past any finite number.
+    struct Exploding(KeyframeObjective);
+
+    impl Objective for Exploding {
+        type Model = KeyframeNet;
+        type Sample = KeyframeSample;
+
+        fn init(&self, device: &Device) -> KeyframeNet {
+            self.0.init(device)
+        }
+
+        fn loss(
+            &self,
+            model: &KeyframeNet,
+            batch: &[&KeyframeSample],
+            device: &Device,
+        ) -> Tensor<1> {
+            self.0.loss(model, batch, device).mul_scalar(f32::INFINITY)
+        }
+
+        fn metrics(
+            &self,
+            model: &KeyframeNet,
+            samples: &[KeyframeSample],
+            device: &Device,
+        ) -> Vec<(&'static str, f32)> {
+            self.0.metrics(model, samples, device)
+        }
+    }
+
+    #[test]
+    fn a_loss_that_is_not_finite_stops_training_without_a_network() {
+        let config = TrainConfig {
+            epochs: 3,
+            batch_size: 8,
+            ..TrainConfig::default()
+        };
+        let mut epochs_reported = 0;
+        let result = train(
+            &Exploding(KeyframeObjective::default()),
+            &toy_frames(16, 1),
+            &toy_frames(8, 2),
+            config,
+            |progress| epochs_reported += usize::from(matches!(progress, Progress::Epoch(_))),
+        );
+        let err = result.err().expect("training diverged");
+        assert_eq!((err.epoch, err.which), (1, "training"));
+        assert_eq!(epochs_reported, 0);
+        assert!(
+            err.to_string().contains("in epoch 1: training diverged"),
+            "{err}"
+        );
     }
 
     #[test]
