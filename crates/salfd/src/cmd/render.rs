@@ -1,10 +1,10 @@
-//! `salfd render PLAN -o FILE.png`: a picture of a structure for people — an oblique,
+//! `salfd render PLAN -o FILE.png|FILE.jpg`: a picture of a structure for people — an oblique,
 //! supersampled view without sensor noise — or the recording camera's clean view.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
@@ -38,7 +38,7 @@ pub enum Show {
 pub struct Args {
     #[command(flatten)]
     plan: PlanArgs,
-    /// The PNG to write.
+    /// The picture to write: PNG (.png) or JPEG (.jpg, .jpeg), by its extension.
     #[arg(short, long)]
     output: PathBuf,
     /// Which camera draws the picture.
@@ -72,6 +72,7 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 /// Runs `salfd render`.
 pub fn run(args: Args) -> Result<ExitCode> {
+    let picture_format = picture_format(&args.output)?;
     let structure = args.plan.read()?;
     let structure = match args.steps {
         Some(n) => structure.prefix(n),
@@ -128,7 +129,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             frame.depth_preview(near, far)
         }
     };
-    lego::atomic::write(&args.output, &png_bytes(&image)?)
+    lego::atomic::write(&args.output, &encoded(&image, picture_format)?)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     println!(
         "wrote {} ({w}x{h}, {} bricks)",
@@ -138,11 +139,25 @@ pub fn run(args: Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn png_bytes(image: &image::RgbImage) -> Result<Vec<u8>> {
+/// The picture format the output's extension names: PNG or JPEG.
+fn picture_format(path: &Path) -> Result<image::ImageFormat> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("png") => Ok(image::ImageFormat::Png),
+        Some("jpg" | "jpeg") => Ok(image::ImageFormat::Jpeg),
+        _ => bail!(
+            "{}: a picture is written as PNG (.png) or JPEG (.jpg, .jpeg); give one of those extensions",
+            path.display()
+        ),
+    }
+}
+
+/// `image` encoded in `format`.
+fn encoded(image: &image::RgbImage, format: image::ImageFormat) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    image.write_to(
-        &mut std::io::Cursor::new(&mut bytes),
-        image::ImageFormat::Png,
-    )?;
+    image.write_to(&mut std::io::Cursor::new(&mut bytes), format)?;
     Ok(bytes)
 }
