@@ -1,11 +1,15 @@
 //! `salfd compare PLAN TRUTH`: exit 0 when the plans agree step by step, else 1 and the differing
-//! steps with the plan loss split into its terms.
+//! steps with the plan loss split into its terms. TRUTH is a plan file, or the `truth.json` of a
+//! recording `salfd demo` wrote (or that recording's directory), whose `task` is the plan.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
+use lego::Structure;
 use lego::compare::compare;
+use lego::formats::{self, Format, ReadOptions};
+use twin::recording::{TRUTH_FILE, Truth};
 
 use super::plan_args::PlanArgs;
 
@@ -14,19 +18,15 @@ use super::plan_args::PlanArgs;
 pub struct Args {
     #[command(flatten)]
     plan: PlanArgs,
-    /// The true plan (read with the same options; its format from its extension).
+    /// The true plan (read with the same options; its format from its extension), or a
+    /// recording's truth.json, or the recording directory.
     truth: PathBuf,
 }
 
 /// Runs `salfd compare`.
 pub fn run(args: Args) -> Result<ExitCode> {
     let learned = args.plan.read()?;
-    let truth = PlanArgs {
-        plan: args.truth,
-        format: None,
-        ..args.plan
-    }
-    .read()?;
+    let truth = read_truth(&args.truth, &args.plan)?;
     let comparison = compare(&learned, &truth);
     let show = |b: &Option<lego::Brick>| b.as_ref().map_or("(none)".to_owned(), |b| b.to_string());
     for d in &comparison.differences {
@@ -57,4 +57,33 @@ pub fn run(args: Args) -> Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The true plan `path` names: a recording's truth (a directory holding [`TRUTH_FILE`], or that
+/// file itself), else a plan file read with `plan`'s options but its own extension.
+fn read_truth(path: &Path, plan: &PlanArgs) -> Result<Structure> {
+    let truth_file = if path.is_dir() {
+        path.join(TRUTH_FILE)
+    } else if path.file_name().is_some_and(|name| name == TRUTH_FILE) {
+        path.to_path_buf()
+    } else {
+        return PlanArgs {
+            plan: path.to_path_buf(),
+            format: None,
+            ..plan.clone()
+        }
+        .read();
+    };
+    let truth: Truth =
+        rgbd::recording::read_json(&truth_file).context("cannot read the recording's truth")?;
+    // `salfd demo` writes the task with the authors' 1-based layers.
+    let options = ReadOptions {
+        format: Some(Format::TaskJson),
+        z_base: 1,
+        plate: plan.plate,
+    };
+    let name = format!("{} (its \"task\")", truth_file.display());
+    let task = serde_json::to_string_pretty(&truth.task).context("the truth's task")?;
+    formats::read_str(&task, Format::TaskJson, &name, &options)
+        .context("cannot read the recording's truth")
 }
