@@ -1,13 +1,15 @@
-//! `salfd disassemble PLAN -o OUT`: the plan's steps in reverse, checked feasible, written out.
+//! `salfd disassemble PLAN -o OUT`: the plan's steps in reverse, written out when the plan can be
+//! built and stands in every state (the states of taking it apart in reverse are the same);
+//! else its verdict on stderr, exit 1 and nothing written.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use lego::buildability;
 use lego::formats::{self, Format, WriteOptions};
 
 use super::plan_args::{PlanArgs, parse_format};
+use super::verdict::objections;
 
 /// Arguments of `salfd disassemble`.
 #[derive(clap::Args)]
@@ -25,13 +27,11 @@ pub struct Args {
 /// Runs `salfd disassemble`.
 pub fn run(args: Args) -> Result<ExitCode> {
     let structure = args.plan.read()?;
-    let order: Vec<usize> = (0..structure.len()).rev().collect();
-    let findings = buildability::disassembly_order(&structure, &order);
-    if !findings.is_empty() {
-        for finding in &findings {
-            eprintln!("{}: {finding}", args.plan.plan.display());
+    if let Some(lines) = objections(&structure, &args.plan.plan.display().to_string())? {
+        for line in lines {
+            eprintln!("{line}");
         }
-        eprintln!("refused: the reverse of this plan cannot be taken apart; nothing written");
+        eprintln!("refused: this plan cannot be built and taken apart as written; nothing written");
         return Ok(ExitCode::from(1));
     }
     let options = WriteOptions {
