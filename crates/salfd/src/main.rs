@@ -26,17 +26,19 @@ enum Command {
     Info(cmd::info::Args),
     /// Convert a plan between formats (task JSON, LDraw, BrickGPT text).
     Convert(cmd::convert::Args),
-    /// Compare a plan with the truth step by step (exit 0 identical, 1 different).
+    /// Compare a plan with the truth (a plan, or a recording's truth.json) step by step (exit 0
+    /// identical, 1 different).
     Compare(cmd::compare::Args),
-    /// Write the disassembly sequence of a plan, checked feasible.
+    /// Write the disassembly sequence of a plan that can be built and stands (exit 1 when not).
     Disassemble(cmd::disassemble::Args),
     /// Check that every state of building the plan, and of taking it apart, stands.
     Stability(cmd::stability::Args),
     /// Write the robot's assembly and disassembly programs for a plan, checked and simulated.
     Robot(cmd::robot::Args),
-    /// Record a synthetic demonstration of a person building the plan (RGB-D, L515 model).
+    /// Record a synthetic demonstration of a person building the plan (RGB-D, L515 model); a
+    /// plan that cannot be built is refused (exit 1) unless --allow-unbuildable.
     Demo(cmd::demo::Args),
-    /// Draw a structure as a PNG picture.
+    /// Draw a structure as a PNG or JPEG picture.
     Render(cmd::render::Args),
     /// Learn the construction plan from a recording directory.
     Learn(cmd::learn::Args),

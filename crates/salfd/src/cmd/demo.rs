@@ -12,7 +12,9 @@ use twin::recording::write_demonstration;
 use twin::{DemoOptions, Demonstration, SensorProfile};
 
 use super::plan_args::PlanArgs;
+use super::ranges::parse_seconds_per_brick;
 use super::render::parse_size;
+use super::verdict::objections;
 
 /// Arguments of `salfd demo`. The plan may be left out with `--print-profile`.
 #[derive(clap::Args)]
@@ -35,12 +37,15 @@ pub struct Args {
     /// Image size, WxH (the L515's field of view at any size).
     #[arg(long, default_value = "640x480", value_parser = parse_size)]
     size: (u32, u32),
-    /// Mean time the person takes per brick, seconds.
-    #[arg(long, default_value_t = 5.0)]
+    /// Mean time the person takes per brick, seconds (1 to 60).
+    #[arg(long, default_value_t = 5.0, value_parser = parse_seconds_per_brick)]
     seconds_per_brick: f64,
     /// Probability of a hand passing over the plate without placing, before each step.
     #[arg(long, default_value_t = 0.1)]
     pass_over: f64,
+    /// Record a plan that cannot be built or falls (with a warning) instead of refusing it.
+    #[arg(long)]
+    allow_unbuildable: bool,
     /// Store colour as JPEG (quality 95) instead of PNG.
     #[arg(long)]
     jpeg: bool,
@@ -70,15 +75,27 @@ pub fn run(args: Args) -> Result<ExitCode> {
         "--pass-over is a probability, got {}",
         args.pass_over
     );
-    anyhow::ensure!(
-        args.seconds_per_brick >= 1.0,
-        "--seconds-per-brick must be at least 1, got {}",
-        args.seconds_per_brick
-    );
     let (Some(plan), Some(output)) = (&args.plan, &args.output) else {
         anyhow::bail!("salfd demo needs a PLAN and -o DIR (or --print-profile)");
     };
     let structure = plan.read()?;
+    if let Some(lines) = objections(&structure, &plan.plan.display().to_string())? {
+        if !args.allow_unbuildable {
+            for line in lines {
+                eprintln!("{line}");
+            }
+            eprintln!(
+                "refused: a person could not build this plan as written; --allow-unbuildable records it anyway; nothing written"
+            );
+            return Ok(ExitCode::from(1));
+        }
+        for line in lines {
+            eprintln!("warning: {line}");
+        }
+        eprintln!(
+            "warning: recording a plan that cannot be built as written (--allow-unbuildable)"
+        );
+    }
     let mut options = DemoOptions::new(structure.plate);
     options.seed = args.seed;
     options.fps = args.fps;
