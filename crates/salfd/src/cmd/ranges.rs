@@ -18,22 +18,22 @@ fn number_in<T: FromStr>(
 
 /// Parses a layer base (`--z-base`, `--out-z-base`): 0 or 1.
 pub fn parse_z_base(text: &str) -> Result<u32, String> {
-    number_in(text, |&v| v <= 1, "0 or 1")
+    number_in(text, |&v: &u32| v <= 1, "0 or 1")
 }
 
 /// Parses a similarity threshold (`--delta-s`): in (0, 1].
 pub fn parse_delta_s(text: &str) -> Result<f32, String> {
-    number_in(text, |&v| v > 0.0 && v <= 1.0, "in (0, 1]")
+    number_in(text, |&v: &f32| v > 0.0 && v <= 1.0, "in (0, 1]")
 }
 
 /// Parses a learning rate: finite, positive and at most 1.
 pub fn parse_learning_rate(text: &str) -> Result<f64, String> {
-    number_in(text, |&v| v > 0.0 && v <= 1.0, "in (0, 1]")
+    number_in(text, |&v: &f64| v > 0.0 && v <= 1.0, "in (0, 1]")
 }
 
 /// Parses a count that must be at least 1 (samples, epochs, a batch, demonstrations, steps).
 pub fn parse_count(text: &str) -> Result<usize, String> {
-    number_in(text, |&v| v >= 1, "at least 1")
+    number_in(text, |&v: &usize| v >= 1, "at least 1")
 }
 
 /// The range of `salfd demo --seconds-per-brick`: a person takes at least a second per brick,
@@ -44,7 +44,7 @@ pub const SECONDS_PER_BRICK: std::ops::RangeInclusive<f64> = 1.0..=60.0;
 pub fn parse_seconds_per_brick(text: &str) -> Result<f64, String> {
     number_in(
         text,
-        |v| SECONDS_PER_BRICK.contains(v),
+        |v: &f64| SECONDS_PER_BRICK.contains(v),
         &format!(
             "from {} to {} seconds",
             SECONDS_PER_BRICK.start(),

@@ -72,7 +72,7 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 /// Runs `salfd render`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let picture_format = picture_format(&args.output)?;
+    let picture = picture_format(&args.output)?;
     let structure = args.plan.read()?;
     let structure = match args.steps {
         Some(n) => structure.prefix(n),
@@ -129,7 +129,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
             frame.depth_preview(near, far)
         }
     };
-    lego::atomic::write(&args.output, &encoded(&image, picture_format)?)
+    lego::atomic::write(&args.output, &encoded(&image, picture)?)
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     println!(
         "wrote {} ({w}x{h}, {} bricks)",
