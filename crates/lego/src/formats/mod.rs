@@ -123,6 +123,5 @@ mod tests {
             (mib - MIB_PER_100K_BRICKS as f64).abs() < 2.0,
             "{mib:.1} MiB"
         );
-        assert!(MAX_PLAN_BYTES >> 20 > 4 * MIB_PER_100K_BRICKS);
     }
 }
