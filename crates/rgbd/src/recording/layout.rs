@@ -7,6 +7,7 @@ use lego::Plate;
 use lego::catalogue::STUD_PITCH;
 use serde::{Deserialize, Serialize};
 
+use super::bounds;
 use crate::camera::{Camera, DEPTH_UNIT_M, Intrinsics, Pose};
 use crate::error::RgbdError;
 
@@ -48,14 +49,16 @@ impl IntrinsicJson {
                  lengths, and width and height positive",
             ));
         }
-        Ok(Intrinsics {
+        let k = Intrinsics {
             width: self.width,
             height: self.height,
             fx,
             fy,
             cx,
             cy,
-        })
+        };
+        bounds::check_intrinsics(&k).map_err(|m| RgbdError::malformed(path, m))?;
+        Ok(k)
     }
 }
 
@@ -82,8 +85,9 @@ impl PoseJson {
         }
     }
 
-    /// The pose, checked to be a rotation.
-    pub fn pose(&self) -> Result<Pose, String> {
+    /// The pose, checked to be a rotation with a finite translation; an error names the pose
+    /// as `field` (e.g. `camera`).
+    pub fn pose(&self, field: &str) -> Result<Pose, String> {
         let rows = self.rotation.map(DVec3::from_array);
         let rotation = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose();
         let error = (rotation.transpose() * rotation - DMat3::IDENTITY)
@@ -92,7 +96,10 @@ impl PoseJson {
             .fold(0.0f64, |m, v| m.max(v.abs()));
         let proper = error < 1e-4 && rotation.determinant() > 0.0;
         if !proper || self.translation.iter().any(|v| !v.is_finite()) {
-            return Err("camera.rotation must be a proper rotation matrix (rows) and camera.translation finite".into());
+            return Err(format!(
+                "{field}.rotation must be a proper rotation matrix (rows) and {field}.translation \
+                 finite"
+            ));
         }
         Ok(Pose {
             rotation,
@@ -170,30 +177,20 @@ impl RecordingInfo {
         path: &Path,
     ) -> Result<RecordingInfo, RgbdError> {
         let bad = |m: String| RgbdError::malformed(path, m);
-        if !(json.fps > 0.0 && json.fps.is_finite()) {
-            return Err(bad(format!("fps must be positive, got {}", json.fps)));
-        }
-        if !(json.depth_unit_m > 0.0 && json.depth_unit_m < 1.0) {
-            return Err(bad(format!(
-                "depth_unit_m must be in (0, 1) metres, got {}",
-                json.depth_unit_m
-            )));
-        }
-        if json.plate.width_studs == 0 || json.plate.depth_studs == 0 {
-            return Err(bad(
-                "plate.width_studs and plate.depth_studs must be positive".into(),
-            ));
-        }
-        let pose = json.camera.pose().map_err(bad)?;
+        bounds::check_recording(&json).map_err(bad)?;
+        let pose = json.camera.pose("camera").map_err(bad)?;
+        let camera = Camera { intrinsics, pose };
+        let plate = Plate {
+            width: json.plate.width_studs,
+            depth: json.plate.depth_studs,
+        };
+        bounds::check_view(&camera, plate).map_err(bad)?;
         Ok(RecordingInfo {
             fps: json.fps,
             frames: json.frames,
             depth_unit_m: json.depth_unit_m,
-            camera: Camera { intrinsics, pose },
-            plate: Plate {
-                width: json.plate.width_studs,
-                depth: json.plate.depth_studs,
-            },
+            camera,
+            plate,
         })
     }
 
