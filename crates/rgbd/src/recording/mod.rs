@@ -10,6 +10,7 @@
 //! A synthetic recording may hold files of its own beside these (the twin's `truth.json`).
 
 mod bounds;
+mod check;
 mod layout;
 mod read;
 mod write;

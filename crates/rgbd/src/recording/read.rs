@@ -1,11 +1,11 @@
 //! Reading a recording: checked when opened (files present, numbered without gaps, metadata
-//! well-formed), then streamed frame by frame, each checked (sizes, 16-bit depth).
+//! within range, every frame image whole and of the right size and colour type by its header),
+//! then streamed frame by frame.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use image::DynamicImage;
-
+use super::check::{FrameKind, check_frame, check_size};
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
     RecordingJson,
@@ -124,6 +124,11 @@ impl Recording {
                 "holds no frames",
             ));
         }
+        let k = &info.camera.intrinsics;
+        for (colour, depth) in colour.iter().zip(&depth) {
+            check_frame(colour, FrameKind::Colour, k)?;
+            check_frame(depth, FrameKind::Depth, k)?;
+        }
         Ok(Recording {
             dir: dir.to_path_buf(),
             info,
@@ -154,10 +159,10 @@ impl Recording {
     /// the depth image is much of the cost of reading a frame.
     pub fn read_colour(&self, index: usize) -> Result<RgbdFrame, RgbdError> {
         let path = &self.colour[index];
-        let colour = image::open(path)
-            .map_err(|e| RgbdError::malformed(path, e.to_string()))?
-            .into_rgb8();
-        self.check_size(path, colour.dimensions())?;
+        let colour = image::open(path).map_err(|e| RgbdError::malformed(path, e.to_string()))?;
+        FrameKind::Colour.check_colour_type(path, colour.color())?;
+        let colour = colour.into_rgb8();
+        check_size(path, colour.dimensions(), &self.info.camera.intrinsics)?;
         let (w, h) = colour.dimensions();
         let depth = image::ImageBuffer::new(w, h);
         Ok(RgbdFrame::from_images(colour, depth).expect("sizes agree"))
@@ -166,36 +171,11 @@ impl Recording {
     /// Reads frame `index`'s depth image, in depth counts row by row.
     pub fn read_depth(&self, index: usize) -> Result<Vec<u16>, RgbdError> {
         let path = &self.depth[index];
-        let depth =
-            match image::open(path).map_err(|e| RgbdError::malformed(path, e.to_string()))? {
-                DynamicImage::ImageLuma16(d) => d,
-                other => {
-                    return Err(RgbdError::malformed(
-                        path,
-                        format!(
-                            "depth must be a 16-bit greyscale PNG, this is {:?}",
-                            other.color()
-                        ),
-                    ));
-                }
-            };
-        self.check_size(path, depth.dimensions())?;
+        let depth = image::open(path).map_err(|e| RgbdError::malformed(path, e.to_string()))?;
+        FrameKind::Depth.check_colour_type(path, depth.color())?;
+        let depth = depth.into_luma16();
+        check_size(path, depth.dimensions(), &self.info.camera.intrinsics)?;
         Ok(depth.into_raw())
-    }
-
-    /// Refuses an image of another size than the calibration's.
-    fn check_size(&self, path: &Path, size: (u32, u32)) -> Result<(), RgbdError> {
-        let k = self.info.camera.intrinsics;
-        if size == (k.width, k.height) {
-            return Ok(());
-        }
-        Err(RgbdError::malformed(
-            path,
-            format!(
-                "is {}x{} but camera_intrinsic.json says {}x{}",
-                size.0, size.1, k.width, k.height
-            ),
-        ))
     }
 
     /// Every frame in order, read one at a time.
