@@ -165,3 +165,39 @@ fn the_main_job_learns_the_embedded_demonstration_and_builds_it() {
     assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
     assert!(robot.join("ASSEMBLY.LS").exists());
 }
+
+/// `salfd learn REC -o OUT --method baseline`.
+fn learn_baseline(rec: &str, out: &Path) -> std::process::Output {
+    salfd(&[
+        "learn",
+        rec,
+        "-o",
+        out.to_str().unwrap(),
+        "--method",
+        "baseline",
+    ])
+}
+
+#[test]
+fn an_output_that_is_a_directory_or_has_no_plan_extension_is_refused_before_learning() {
+    let tmp = tempfile::tempdir().unwrap();
+    // No recording is there: the output is checked first.
+    let missing = tmp.path().join("no-recording");
+    let missing = missing.to_str().unwrap();
+    let dir = format!("{}/", tmp.path().join("out").display());
+    let run = learn_baseline(missing, Path::new(&dir));
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("is a directory"), "{}", text(&run));
+    assert!(text(&run).contains("out/plan.json"), "{}", text(&run));
+    let run = learn_baseline(missing, tmp.path());
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("is a directory"), "{}", text(&run));
+    let run = learn_baseline(missing, &tmp.path().join("plan"));
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains("must end in one of .json, .ldr, .mpd, .txt"),
+        "{}",
+        text(&run)
+    );
+    assert!(!text(&run).contains("--format"), "{}", text(&run));
+}

@@ -128,6 +128,7 @@ fn as_written(plan: &Structure, output: &Path) -> Structure {
 
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
+    super::plan_args::output_format(&args.output).context("cannot write the learned plan there")?;
     let options = LearnOptions {
         delta_s: args.delta_s,
         ..LearnOptions::new(args.method)

@@ -1,8 +1,8 @@
 //! The arguments every command that reads a plan takes, and the reading itself.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use lego::Plate;
 use lego::formats::{self, Format, ReadOptions};
@@ -44,6 +44,28 @@ pub fn parse_format(name: &str) -> Result<Format, String> {
         format!(
             "unknown format '{name}'; one of: {}",
             Format::ALL.map(Format::name).join(", ")
+        )
+    })
+}
+
+/// The format a plan written to `path` will take, for commands without `--format` to check
+/// their output before any work: refuses a directory and a name whose extension no plan format
+/// has, saying what to give instead.
+pub fn output_format(path: &Path) -> Result<Format> {
+    let formats = Format::ALL.map(|f| format!(".{}", f.name())).join(", ");
+    let ends_in_separator = path.as_os_str().to_string_lossy().ends_with(['/', '\\']);
+    if path.is_dir() || ends_in_separator {
+        bail!(
+            "{} is a directory; give a plan file inside it, e.g. {}",
+            path.display(),
+            path.join("plan.json").display()
+        );
+    }
+    Format::from_path(path).with_context(|| {
+        format!(
+            "{}: a plan's name must end in one of {formats}, e.g. {}",
+            path.display(),
+            path.with_extension("json").display()
         )
     })
 }
