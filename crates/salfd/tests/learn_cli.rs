@@ -178,6 +178,57 @@ fn learn_baseline(rec: &str, out: &Path) -> std::process::Output {
     ])
 }
 
+/// The frames of the twin's recording `rec` in which the hand is out of view.
+fn still_frames(rec: &Path) -> Vec<usize> {
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rec.join("truth.json")).unwrap()).unwrap();
+    let frames = truth["frames"].as_array().unwrap();
+    (0..frames.len())
+        .filter(|&i| frames[i]["hand_visible"] == false)
+        .collect()
+}
+
+/// Replaces frame `i`'s colour and depth images with frame 0's.
+fn copy_first_frame_over(rec: &Path, i: usize) {
+    for dir in ["color", "depth"] {
+        let from = rec.join(dir).join("000000.png");
+        std::fs::copy(from, rec.join(dir).join(format!("{i:06}.png"))).unwrap();
+    }
+}
+
+#[test]
+fn a_recording_with_no_brick_placed_exits_1_and_writes_no_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let rec = Path::new(&rec);
+    // Every still scene shows the empty plate: the hand comes and goes, nothing stays.
+    for i in still_frames(rec).into_iter().filter(|&i| i > 0) {
+        copy_first_frame_over(rec, i);
+    }
+    let out = tmp.path().join("learned.json");
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert!(
+        text(&run).contains("no brick was learned"),
+        "{}",
+        text(&run)
+    );
+    assert!(!out.exists());
+    // Nothing but the empty plate, ever: one still scene.
+    let frames = std::fs::read_dir(rec.join("color")).unwrap().count();
+    for i in 1..frames {
+        copy_first_frame_over(rec, i);
+    }
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert!(
+        text(&run).contains("only one still scene"),
+        "{}",
+        text(&run)
+    );
+    assert!(!out.exists());
+}
+
 #[test]
 fn an_output_that_is_a_directory_or_has_no_plan_extension_is_refused_before_learning() {
     let tmp = tempfile::tempdir().unwrap();

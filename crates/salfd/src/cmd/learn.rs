@@ -126,6 +126,12 @@ fn as_written(plan: &Structure, output: &Path) -> Structure {
     Format::from_path(output).map_or_else(|| plan.clone(), |format| format.kept(plan))
 }
 
+/// Says why the recording gave no plan (exit 1: it was read, but there is nothing to build).
+fn no_plan(reason: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {reason}; no plan written");
+    ExitCode::from(1)
+}
+
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
     super::plan_args::output_format(&args.output).context("cannot write the learned plan there")?;
@@ -141,7 +147,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(nets) => Learner::for_method(info, options, nets),
         None => Learner::baseline(info, options),
     };
-    let (learned, truth) = if let Some(plan) = &args.demo {
+    let (learned, what, truth) = if let Some(plan) = &args.demo {
         let truth = demo_plan(plan.as_deref())?;
         let demo = Demonstration::new(
             &truth,
@@ -165,19 +171,19 @@ pub fn run(args: Args) -> Result<ExitCode> {
             learner.finish()
         });
         bar.finish_and_clear();
-        (
-            learned.context("cannot learn the demonstration")?,
-            Some(truth),
-        )
+        (learned, "the demonstration".to_string(), Some(truth))
     } else {
         let dir = args.dir.as_ref().expect("clap requires DIR without --demo");
         let recording = Recording::open(dir).context("cannot open the recording")?;
         let bar = progress_bar(recording.len(), args.method);
-        let learned = make(&recording.info)
-            .and_then(|l| learn_recording(&recording, l, |_| bar.inc(1)))
-            .with_context(|| format!("cannot learn {}", dir.display()));
+        let learned =
+            make(&recording.info).and_then(|l| learn_recording(&recording, l, |_| bar.inc(1)));
         bar.finish_and_clear();
-        (learned?, None)
+        (learned, dir.display().to_string(), None)
+    };
+    let learned = match learned {
+        Err(e @ LearnError::NothingPlaced { .. }) => return Ok(no_plan(e)),
+        learned => learned.with_context(|| format!("cannot learn {what}"))?,
     };
     if let Some(dir) = &args.report {
         let page = learn::report::write(&learned, dir)
@@ -194,12 +200,17 @@ pub fn run(args: Args) -> Result<ExitCode> {
     }
     let plan = match learned.plan() {
         Ok(plan) => plan,
-        Err(e @ LearnError::Unlearned(_)) => {
-            eprintln!("error: {e}; no plan written");
-            return Ok(ExitCode::from(1));
-        }
+        Err(e @ LearnError::Unlearned(_)) => return Ok(no_plan(e)),
         Err(e) => return Err(e.into()),
     };
+    if plan.is_empty() {
+        return Ok(no_plan(format!(
+            "no brick was learned from {} frames: the {} still scenes show no brick placed on \
+             the plate",
+            learned.frames,
+            learned.keyframes.len()
+        )));
+    }
     write_path(plan, &args.output, &WriteOptions::default())
         .with_context(|| format!("cannot write {}", args.output.display()))?;
     println!(
