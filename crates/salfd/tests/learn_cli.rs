@@ -252,3 +252,80 @@ fn an_output_that_is_a_directory_or_has_no_plan_extension_is_refused_before_lear
     );
     assert!(!text(&run).contains("--format"), "{}", text(&run));
 }
+
+/// Replaces `from` with `to` in the file at `path` (once, which must be there).
+fn replace_in(path: &Path, from: &str, to: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains(from), "{} lacks {from}", path.display());
+    std::fs::write(path, text.replacen(from, to, 1)).unwrap();
+}
+
+#[test]
+fn a_camera_that_cannot_see_the_plate_is_refused_at_open_naming_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let rec = Path::new(&rec);
+    let out = tmp.path().join("learned.json");
+    let intrinsic = rec.join("camera_intrinsic.json");
+    let kept = std::fs::read_to_string(&intrinsic).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&kept).unwrap();
+    let cx = doc["intrinsic_matrix"][6].to_string();
+    replace_in(&intrinsic, &cx, "1e9");
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains("camera_intrinsic.json"),
+        "{}",
+        text(&run)
+    );
+    assert!(text(&run).contains("cx must lie inside"), "{}", text(&run));
+    assert!(!out.exists());
+    std::fs::write(&intrinsic, kept).unwrap();
+
+    let meta = rec.join("recording.json");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&meta).unwrap()).unwrap();
+    let mut moved = doc.clone();
+    moved["camera"]["translation"][0] = 1000.0.into();
+    std::fs::write(&meta, moved.to_string()).unwrap();
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("recording.json"), "{}", text(&run));
+    assert!(text(&run).contains("camera.translation"), "{}", text(&run));
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_damaged_frame_the_learner_never_decodes_is_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let rec = Path::new(&rec);
+    let out = tmp.path().join("learned.json");
+    // A frame with the hand in view is never a keyframe: its depth is not decoded.
+    let still = still_frames(rec);
+    let moving = (0..).find(|i| !still.contains(i)).unwrap();
+    let depth = rec.join("depth").join(format!("{moving:06}.png"));
+    let kept = std::fs::read(&depth).unwrap();
+    image::GrayImage::new(640, 480).save(&depth).unwrap();
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    let name = format!("depth/{moving:06}.png");
+    assert!(text(&run).contains(&name), "{}", text(&run));
+    assert!(text(&run).contains("16-bit greyscale"), "{}", text(&run));
+    assert!(!out.exists());
+    std::fs::write(&depth, kept).unwrap();
+
+    let colour = rec.join("color").join(format!("{moving:06}.png"));
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::new(640, 480)
+        .save(&colour)
+        .unwrap();
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains(&format!("color/{moving:06}.png")),
+        "{}",
+        text(&run)
+    );
+    assert!(text(&run).contains("8-bit RGB"), "{}", text(&run));
+    assert!(!out.exists());
+}

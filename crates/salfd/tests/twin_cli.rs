@@ -45,6 +45,12 @@ fn demo_writes_a_recording_the_reader_accepts() {
     );
     let rec = rgbd::Recording::open(&out).unwrap();
     assert_eq!(rec.info.camera.intrinsics.width, 64);
+    // A rate the reader would refuse is refused before anything is written.
+    let slow = tmp.path().join("slow");
+    let run = salfd(&["demo", &plan, "-o", slow.to_str().unwrap(), "--fps", "0.5"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("between 1 and 120"));
+    assert!(!slow.exists());
     assert_eq!(
         twin::recording::read_truth(&rec)
             .unwrap()

@@ -61,8 +61,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     anyhow::ensure!(
-        args.fps > 0.0 && args.fps <= 120.0,
-        "--fps must be in (0, 120], got {}",
+        (1.0..=120.0).contains(&args.fps),
+        "--fps must be between 1 and 120, got {}",
         args.fps
     );
     anyhow::ensure!(
