@@ -165,3 +165,167 @@ fn the_main_job_learns_the_embedded_demonstration_and_builds_it() {
     assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
     assert!(robot.join("ASSEMBLY.LS").exists());
 }
+
+/// `salfd learn REC -o OUT --method baseline`.
+fn learn_baseline(rec: &str, out: &Path) -> std::process::Output {
+    salfd(&[
+        "learn",
+        rec,
+        "-o",
+        out.to_str().unwrap(),
+        "--method",
+        "baseline",
+    ])
+}
+
+/// The frames of the twin's recording `rec` in which the hand is out of view.
+fn still_frames(rec: &Path) -> Vec<usize> {
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rec.join("truth.json")).unwrap()).unwrap();
+    let frames = truth["frames"].as_array().unwrap();
+    (0..frames.len())
+        .filter(|&i| frames[i]["hand_visible"] == false)
+        .collect()
+}
+
+/// Replaces frame `i`'s colour and depth images with frame 0's.
+fn copy_first_frame_over(rec: &Path, i: usize) {
+    for dir in ["color", "depth"] {
+        let from = rec.join(dir).join("000000.png");
+        std::fs::copy(from, rec.join(dir).join(format!("{i:06}.png"))).unwrap();
+    }
+}
+
+#[test]
+fn a_recording_with_no_brick_placed_exits_1_and_writes_no_plan() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let rec = Path::new(&rec);
+    // Every still scene shows the empty plate: the hand comes and goes, nothing stays.
+    for i in still_frames(rec).into_iter().filter(|&i| i > 0) {
+        copy_first_frame_over(rec, i);
+    }
+    let out = tmp.path().join("learned.json");
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert!(
+        text(&run).contains("no brick was learned"),
+        "{}",
+        text(&run)
+    );
+    assert!(!out.exists());
+    // Nothing but the empty plate, ever: one still scene.
+    let frames = std::fs::read_dir(rec.join("color")).unwrap().count();
+    for i in 1..frames {
+        copy_first_frame_over(rec, i);
+    }
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert!(
+        text(&run).contains("only one still scene"),
+        "{}",
+        text(&run)
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn an_output_that_is_a_directory_or_has_no_plan_extension_is_refused_before_learning() {
+    let tmp = tempfile::tempdir().unwrap();
+    // No recording is there: the output is checked first.
+    let missing = tmp.path().join("no-recording");
+    let missing = missing.to_str().unwrap();
+    let dir = format!("{}/", tmp.path().join("out").display());
+    let run = learn_baseline(missing, Path::new(&dir));
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("is a directory"), "{}", text(&run));
+    assert!(text(&run).contains("out/plan.json"), "{}", text(&run));
+    let run = learn_baseline(missing, tmp.path());
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("is a directory"), "{}", text(&run));
+    let run = learn_baseline(missing, &tmp.path().join("plan"));
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains("must end in one of .json, .ldr, .mpd, .txt"),
+        "{}",
+        text(&run)
+    );
+    assert!(!text(&run).contains("--format"), "{}", text(&run));
+}
+
+/// Replaces `from` with `to` in the file at `path` (once, which must be there).
+fn replace_in(path: &Path, from: &str, to: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains(from), "{} lacks {from}", path.display());
+    std::fs::write(path, text.replacen(from, to, 1)).unwrap();
+}
+
+#[test]
+fn a_camera_that_cannot_see_the_plate_is_refused_at_open_naming_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let rec = Path::new(&rec);
+    let out = tmp.path().join("learned.json");
+    let intrinsic = rec.join("camera_intrinsic.json");
+    let kept = std::fs::read_to_string(&intrinsic).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&kept).unwrap();
+    let cx = doc["intrinsic_matrix"][6].to_string();
+    replace_in(&intrinsic, &cx, "1e9");
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains("camera_intrinsic.json"),
+        "{}",
+        text(&run)
+    );
+    assert!(text(&run).contains("cx must lie inside"), "{}", text(&run));
+    assert!(!out.exists());
+    std::fs::write(&intrinsic, kept).unwrap();
+
+    let meta = rec.join("recording.json");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&meta).unwrap()).unwrap();
+    let mut moved = doc.clone();
+    moved["camera"]["translation"][0] = 1000.0.into();
+    std::fs::write(&meta, moved.to_string()).unwrap();
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("recording.json"), "{}", text(&run));
+    assert!(text(&run).contains("camera.translation"), "{}", text(&run));
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_damaged_frame_the_learner_never_decodes_is_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let rec = Path::new(&rec);
+    let out = tmp.path().join("learned.json");
+    // A frame with the hand in view is never a keyframe: its depth is not decoded.
+    let still = still_frames(rec);
+    let moving = (0..).find(|i| !still.contains(i)).unwrap();
+    let depth = rec.join("depth").join(format!("{moving:06}.png"));
+    let kept = std::fs::read(&depth).unwrap();
+    image::GrayImage::new(640, 480).save(&depth).unwrap();
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    let name = format!("depth/{moving:06}.png");
+    assert!(text(&run).contains(&name), "{}", text(&run));
+    assert!(text(&run).contains("16-bit greyscale"), "{}", text(&run));
+    assert!(!out.exists());
+    std::fs::write(&depth, kept).unwrap();
+
+    let colour = rec.join("color").join(format!("{moving:06}.png"));
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::new(640, 480)
+        .save(&colour)
+        .unwrap();
+    let run = learn_baseline(rec.to_str().unwrap(), &out);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains(&format!("color/{moving:06}.png")),
+        "{}",
+        text(&run)
+    );
+    assert!(text(&run).contains("8-bit RGB"), "{}", text(&run));
+    assert!(!out.exists());
+}
