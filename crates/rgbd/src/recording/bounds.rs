@@ -9,7 +9,7 @@ use glam::{DMat3, DVec3};
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
 
-use super::layout::RecordingJson;
+use super::json::RecordingJson;
 use crate::camera::{Camera, Intrinsics, Pose, plate_centre};
 
 /// Accepted frame rates, frames per second.

@@ -11,10 +11,12 @@
 
 mod bounds;
 mod check;
+mod json;
 mod layout;
 mod read;
 mod write;
 
-pub use layout::{PlateJson, PoseJson, RecordingInfo};
+pub use json::{PlateJson, PoseJson};
+pub use layout::RecordingInfo;
 pub use read::{Recording, read_json};
 pub use write::{ColourFormat, RecordingWriter, write_json};

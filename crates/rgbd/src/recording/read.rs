@@ -6,9 +6,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::check::{FrameKind, check_frame, check_size};
+use super::json::RecordingJson;
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
-    RecordingJson,
 };
 use crate::error::RgbdError;
 use crate::frame::RgbdFrame;

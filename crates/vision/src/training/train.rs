@@ -500,7 +500,9 @@ mod tests {
             config,
             |progress| epochs_reported += usize::from(matches!(progress, Progress::Epoch(_))),
         );
-        let err = result.err().expect("training diverged");
+        let Err(err) = result else {
+            panic!("training did not stop on a loss that is not finite");
+        };
         assert_eq!((err.epoch, err.which), (1, "training"));
         assert_eq!(epochs_reported, 0);
         assert!(
