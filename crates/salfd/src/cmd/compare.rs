@@ -64,7 +64,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
 fn read_truth(path: &Path, plan: &PlanArgs) -> Result<Structure> {
     let truth_file = if path.is_dir() {
         path.join(TRUTH_FILE)
-    } else if path.file_name().is_some_and(|name| name == TRUTH_FILE) {
+    } else if path.file_name().is_some_and(|name| name == TRUTH_FILE) && is_recording_truth(path) {
         path.to_path_buf()
     } else {
         return PlanArgs {
@@ -86,4 +86,14 @@ fn read_truth(path: &Path, plan: &PlanArgs) -> Result<Structure> {
     let task = serde_json::to_string_pretty(&truth.task).context("the truth's task")?;
     formats::read_str(&task, Format::TaskJson, &name, &options)
         .context("cannot read the recording's truth")
+}
+
+/// Whether the JSON file at `path` is a recording's truth (it holds the demonstrated `task` and
+/// per-frame labels) rather than a plan that happens to be named `truth.json`.
+fn is_recording_truth(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    serde_json::from_str::<serde_json::Value>(&text)
+        .is_ok_and(|v| v.get("task").is_some_and(|t| t.is_object()) && v.get("frames").is_some())
 }
