@@ -64,9 +64,20 @@ pub fn run(args: Args) -> Result<ExitCode> {
 fn read_truth(path: &Path, plan: &PlanArgs) -> Result<Structure> {
     let truth_file = if path.is_dir() {
         path.join(TRUTH_FILE)
-    } else if path.file_name().is_some_and(|name| name == TRUTH_FILE) && is_recording_truth(path) {
-        path.to_path_buf()
     } else {
+        path.to_path_buf()
+    };
+    // A recording's truth.json is read as such; a plan that only shares its name is a plan.
+    let json: Option<serde_json::Value> = if path.is_dir() {
+        Some(rgbd::recording::read_json(&truth_file).context("cannot read the recording's truth")?)
+    } else if path.file_name().is_some_and(|name| name == TRUTH_FILE) {
+        rgbd::recording::read_json(&truth_file)
+            .ok()
+            .filter(is_recording_truth)
+    } else {
+        None
+    };
+    let Some(json) = json else {
         return PlanArgs {
             plan: path.to_path_buf(),
             format: None,
@@ -74,8 +85,9 @@ fn read_truth(path: &Path, plan: &PlanArgs) -> Result<Structure> {
         }
         .read();
     };
-    let truth: Truth =
-        rgbd::recording::read_json(&truth_file).context("cannot read the recording's truth")?;
+    let truth: Truth = serde_json::from_value(json)
+        .map_err(|e| rgbd::RgbdError::malformed(&truth_file, e.to_string()))
+        .context("cannot read the recording's truth")?;
     // `salfd demo` writes the task with the authors' 1-based layers.
     let options = ReadOptions {
         format: Some(Format::TaskJson),
@@ -88,12 +100,8 @@ fn read_truth(path: &Path, plan: &PlanArgs) -> Result<Structure> {
         .context("cannot read the recording's truth")
 }
 
-/// Whether the JSON file at `path` is a recording's truth (it holds the demonstrated `task` and
-/// per-frame labels) rather than a plan that happens to be named `truth.json`.
-fn is_recording_truth(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return false;
-    };
-    serde_json::from_str::<serde_json::Value>(&text)
-        .is_ok_and(|v| v.get("task").is_some_and(|t| t.is_object()) && v.get("frames").is_some())
+/// Whether `json` is a recording's truth (it holds the demonstrated `task` and per-frame labels)
+/// rather than a plan that happens to be named `truth.json`.
+fn is_recording_truth(json: &serde_json::Value) -> bool {
+    json.get("task").is_some_and(|t| t.is_object()) && json.get("frames").is_some()
 }
