@@ -23,4 +23,4 @@ pub use catalogue::BrickKind;
 pub use colour::Colour;
 pub use occupancy::Occupancy;
 pub use structure::{Plate, Structure};
-pub use verdict::{Fall, Verdict, validate};
+pub use verdict::{Fall, Verdict, validate, validate_with_progress};

@@ -10,7 +10,7 @@ use std::fmt;
 
 use crate::Structure;
 use crate::buildability::{self, Finding, Report};
-use crate::stability::{self, SequenceAnalysis, StabilityError};
+use crate::stability::{self, FallingState, StabilityError};
 
 /// The first state of building a plan that falls.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,26 +30,36 @@ pub struct Fall {
 #[derive(Clone, Debug)]
 pub struct Verdict {
     buildability: Report,
-    stability: Result<SequenceAnalysis, StabilityError>,
+    stability: Result<(), StabilityError>,
     fall: Option<Fall>,
     bricks: usize,
 }
 
 /// Checks the plan's buildability and analyses the stability of every state of building it.
 pub fn validate(plan: &Structure) -> Verdict {
+    validate_with_progress(plan, |_| {})
+}
+
+/// [`validate`], calling `progress(k)` once the stability of the first `k` states is settled
+/// (the buildability check, linear in the bricks, comes first).
+pub fn validate_with_progress(plan: &Structure, progress: impl FnMut(usize)) -> Verdict {
     let buildability = buildability::check(plan);
-    let stability = stability::analyse_sequence(plan);
-    let fall = stability.as_ref().ok().and_then(|sequence| {
-        sequence.first_assembly_fall().map(|step| Fall {
-            step,
-            weakest: sequence.states[step - 1].weakest_words(&plan.bricks),
-        })
-    });
+    let (stability, fall) = match stability::first_fall(plan, progress) {
+        Ok(fall) => (Ok(()), fall.map(|state| fall_in_words(plan, state))),
+        Err(error) => (Err(error), None),
+    };
     Verdict {
         buildability,
         stability,
         fall,
         bricks: plan.len(),
+    }
+}
+
+fn fall_in_words(plan: &Structure, state: FallingState) -> Fall {
+    Fall {
+        step: state.step,
+        weakest: state.analysis.weakest_words(&plan.bricks),
     }
 }
 
@@ -64,9 +74,9 @@ impl Verdict {
         self.buildability.is_buildable()
     }
 
-    /// The stability of every state, or why the analysis failed.
-    pub fn stability(&self) -> Result<&SequenceAnalysis, &StabilityError> {
-        self.stability.as_ref()
+    /// Whether the stability of every state could be analysed, or why not.
+    pub fn stability(&self) -> Result<(), &StabilityError> {
+        self.stability.as_ref().map(|_| ())
     }
 
     /// The first state that falls; `None` when every state stands or the analysis failed.

@@ -366,3 +366,25 @@ fn bricks_off_the_plate_or_below_it_float_without_a_panic() {
         ]
     );
 }
+
+#[test]
+fn the_fast_verdict_finds_the_same_first_falls() {
+    let plans = [
+        ("staircase", staircase(20)),
+        ("propped staircase", with(staircase(20), staircase_prop())),
+        ("stick", stick(3)),
+        ("propped stick", with(stick(3), stick_prop())),
+        ("overloaded lever", lever(10)),
+        ("lever", lever(8)),
+    ];
+    for (name, bricks) in plans {
+        let plan = on_plate(bricks);
+        let every_state = stability::analyse_sequence(&plan).unwrap();
+        let fast = stability::first_fall(&plan, |_| {}).unwrap();
+        assert_eq!(
+            fast.map(|f| f.step),
+            every_state.first_assembly_fall(),
+            "{name}"
+        );
+    }
+}

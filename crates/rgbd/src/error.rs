@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum RgbdError {
     /// A file or directory could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
+        /// The system's reason, part of the message (not a separate cause, so it prints once).
+        error: std::io::Error,
     },
     /// A file was read but its content is wrong.
     #[error("{}: {message}", path.display())]
@@ -26,10 +26,10 @@ pub enum RgbdError {
 
 impl RgbdError {
     /// An I/O error on `path`.
-    pub fn io(path: &Path, source: std::io::Error) -> RgbdError {
+    pub fn io(path: &Path, error: std::io::Error) -> RgbdError {
         RgbdError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 

@@ -44,21 +44,24 @@ pub struct Programs {
     pub disassembly: Program,
 }
 
-/// Refuses a plan that cannot be built as written (the first finding) or any of whose states
-/// would fall ([`lego::validate`]).
-fn refuse_invalid(plan: &Structure) -> Result<(), RobotError> {
-    let verdict = lego::validate(plan);
-    if let Some(finding) = verdict.findings().first() {
-        return Err(RobotError::NotBuildable {
+/// Refuses a plan that cannot be built as written: the first buildability finding.
+fn refuse_unbuildable(plan: &Structure) -> Result<(), RobotError> {
+    match lego::buildability::check(plan).findings.first() {
+        Some(finding) => Err(RobotError::NotBuildable {
             step: finding.step(),
             reason: finding.to_string(),
-        });
+        }),
+        None => Ok(()),
     }
-    verdict.stability().map_err(|e| RobotError::Unstable {
+}
+
+/// Refuses a plan any of whose states would fall ([`lego::stability::first_fall`]).
+fn refuse_unstable(plan: &Structure) -> Result<(), RobotError> {
+    let fall = lego::stability::first_fall(plan, |_| {}).map_err(|e| RobotError::Unstable {
         step: 0,
         reason: format!("the stability analysis failed: {e}"),
     })?;
-    match verdict.first_fall() {
+    match fall {
         Some(fall) => Err(RobotError::Unstable {
             step: fall.step,
             reason: format!(
@@ -82,8 +85,11 @@ pub fn build(
             reason: format!("speed scale {} is not in (0, 1]", options.speed_scale),
         });
     }
-    refuse_invalid(plan)?;
+    // The cheap checks first: buildability and storage are linear in the bricks, stability is
+    // not.
+    refuse_unbuildable(plan)?;
     let slots = allocate(plan, workcell)?;
+    refuse_unstable(plan)?;
     let mut plan = with_brick_seq(plan, workcell, &slots);
     let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);
     let clearance_z = clearance_height(workcell, &plan, &stored);

@@ -201,9 +201,9 @@ pub fn size_code(kind: BrickKind) -> u32 {
 impl Workcell {
     /// Reads a workcell file (either format).
     pub fn read_path(path: &Path) -> Result<Workcell, RobotError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| RobotError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })?;
         Workcell::from_json_str(&text, &path.display().to_string())
     }

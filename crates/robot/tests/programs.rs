@@ -228,7 +228,11 @@ fn a_plan_that_would_fall_is_refused_before_any_motion() {
         brick.x -= 18;
     }
     assert!(lego::buildability::check(&plan).is_buildable());
+    // The paper's storage holds too few red 2x4 bricks: that cheap check refuses it first.
     let err = build(&plan, &paper_workcell(), &Options::default()).unwrap_err();
+    assert!(matches!(err, RobotError::MissingBrick { .. }), "{err}");
+    let stocked = robot::storage::stock(&plan, &paper_workcell()).unwrap();
+    let err = build(&plan, &stocked, &Options::default()).unwrap_err();
     assert!(
         matches!(err, RobotError::Unstable { step: 20, .. }),
         "{err}"

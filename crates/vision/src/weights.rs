@@ -153,14 +153,9 @@ impl fmt::Display for WeightsError {
     }
 }
 
-impl std::error::Error for WeightsError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            WeightsError::Io { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
+/// The system's reason of an I/O error is part of the message, not a separate cause, so that it
+/// prints once.
+impl std::error::Error for WeightsError {}
 
 /// Writes `module`'s weights to `dir/network.file_name()` (through a temporary file in the same
 /// directory, so that a failure never leaves a half-written file) and returns the path.

@@ -59,12 +59,18 @@
 //! unchanged from the previous step keeps its solution, so each step solves only the component
 //! the new brick joins.
 //!
+//! The verdict of a plan needs only the first state that falls ([`first_fall`]): a step whose new
+//! brick adds to a standing state a load path that stays within capacity stands without its
+//! component being solved again (`load_path`), so the cost of a step grows with the bricks under
+//! the new one that its weight must pass through by pulls, not with the structure.
+//!
 //! The published examples hold as tests (`tests/stability_examples.rs`): a 19-step 2x4
 //! staircase stands, 20 steps fall, 20 with a 1x2 prop under the second step stand; a
 //! cantilevered 1xN stick stands with two 1x4 end loads, falls with three, stands with three and
 //! a prop.
 
 mod colour;
+mod load_path;
 mod model;
 mod physics;
 mod report;
@@ -77,6 +83,7 @@ pub use physics::{KNOB_CAPACITY_N, STANDARD_GRAVITY};
 pub use report::{Analysis, BrickStability, BrickStatus, SequenceAnalysis, Verdict};
 
 use crate::{Brick, Occupancy, Structure};
+use load_path::LoadPaths;
 use model::Contacts;
 use solve::{ComponentSolution, SolveFailure};
 
@@ -127,6 +134,46 @@ pub fn analyse_sequence_with_progress(
         progress(k + 1);
     }
     Ok(SequenceAnalysis { states })
+}
+
+/// The first state of building a plan that falls, with its analysis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FallingState {
+    /// The assembly step (1-based) whose brick makes the structure fall.
+    pub step: usize,
+    /// The stability of the state after that step.
+    pub analysis: Analysis,
+}
+
+/// The first state of building the plan that falls, `None` when every state stands (and so every
+/// state of taking it apart in reverse): the verdict [`analyse_sequence`] gives, found faster.
+///
+/// A state whose new brick sits on earlier bricks that can carry its weight by pushes alone
+/// stands when the state before it did (`load_path`); only the states that proof leaves open
+/// solve their new brick's component. Calls `progress(k)` once the first `k` states are settled.
+pub fn first_fall(
+    structure: &Structure,
+    mut progress: impl FnMut(usize),
+) -> Result<Option<FallingState>, StabilityError> {
+    let bricks = &structure.bricks;
+    let mut occupancy = Occupancy::new(structure.plate);
+    let mut paths = LoadPaths::new(bricks.len());
+    let mut solved = HashMap::new();
+    for (k, brick) in bricks.iter().enumerate() {
+        occupancy.fill(k, brick);
+        if !paths.carries(bricks, &occupancy, k) {
+            let analysis = analyse_state(&bricks[..=k], &occupancy, &mut solved)?;
+            if !analysis.stands() {
+                return Ok(Some(FallingState {
+                    step: k + 1,
+                    analysis,
+                }));
+            }
+            paths.solved(&analysis);
+        }
+        progress(k + 1);
+    }
+    Ok(None)
 }
 
 /// Analyses the state made of `bricks`, which `occupancy` indexes. `solved` holds the solutions

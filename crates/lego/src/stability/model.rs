@@ -64,8 +64,26 @@ impl Contacts {
     /// `i` under index `i`; where bricks collide, the earlier owns the cell and the later gets no
     /// contact there).
     pub fn of(bricks: &[Brick], occupancy: &Occupancy) -> Contacts {
+        Contacts::collect(bricks, occupancy, 0..bricks.len(), |_| true)
+    }
+
+    /// The contacts among `members` (sorted indices into `bricks`) and between them and the
+    /// plate, as [`Contacts::of`] finds them.
+    pub fn among(bricks: &[Brick], occupancy: &Occupancy, members: &[usize]) -> Contacts {
+        let is_member = |j: usize| members.binary_search(&j).is_ok();
+        Contacts::collect(bricks, occupancy, members.iter().copied(), is_member)
+    }
+
+    /// The contacts of the bricks `of`, with bodies for which `is_member` holds (or the plate).
+    fn collect(
+        bricks: &[Brick],
+        occupancy: &Occupancy,
+        of: impl Iterator<Item = usize>,
+        is_member: impl Fn(usize) -> bool,
+    ) -> Contacts {
         let mut contacts = Contacts::default();
-        for (i, brick) in bricks.iter().enumerate() {
+        for i in of {
+            let brick = &bricks[i];
             let first_joint = contacts.joints.len();
             let owns = |x: u32, y: u32| occupancy.at(x, y, brick.z) == Some(i);
             for cell @ (x, y) in brick.cells() {
@@ -74,7 +92,10 @@ impl Contacts {
                 }
                 let lower = match brick.z {
                     1 => Some(Support::Plate),
-                    z => occupancy.at(x, y, z - 1).map(Support::Brick),
+                    z => occupancy
+                        .at(x, y, z - 1)
+                        .filter(|&j| is_member(j))
+                        .map(Support::Brick),
                 };
                 if let Some(lower) = lower {
                     let joints = &mut contacts.joints[first_joint..];
@@ -90,6 +111,7 @@ impl Contacts {
                 let mut side = |nx: u32, ny: u32, axis: Axis| {
                     if let Some(j) = occupancy.at(nx, ny, brick.z)
                         && j != i
+                        && is_member(j)
                     {
                         contacts.sides.push(SideContact {
                             low: i,

@@ -86,6 +86,8 @@ impl Rows {
 struct ForceSystem {
     /// Bricks in the component.
     bricks: usize,
+    /// Per brick, the most its utilisation may be in the within-capacity programme.
+    capacity: Vec<f64>,
     /// Unknowns other than the peak.
     columns: usize,
     /// Equilibrium rows (equalities).
@@ -116,6 +118,38 @@ pub(crate) fn solve(
     system
         .solve(Objective::WithinCapacity)
         .or_else(|_| system.solve(Objective::LeastPeak))
+}
+
+/// Loads on a brick from outside its component's programme, in units of the knob capacity and
+/// stud pitches: the downward force and its torques about x and y through the brick's centre,
+/// as they enter the equilibrium rows (`Σ F·(y − c_y)` and `−Σ F·(x − c_x)`).
+pub(crate) type OuterLoad = [f64; 3];
+
+/// The distribution to add to that of a standing state so that it also balances `loads` (per
+/// member, in place of the members' weights): the least total utilisation within what each
+/// member has left of its capacity (`slack`, per member). The added utilisations, per member; a
+/// failure when no such distribution exists (the state may still stand with the whole
+/// distribution solved anew).
+///
+/// Adding pushes at contact points and raising a brick's pull bound by `δs` keeps every contact
+/// point of the earlier distribution within its bound, so the sum is a distribution within
+/// capacity when each `δs ≤ slack`. `contacts` must hold every joint under each member (the
+/// members are closed downward).
+pub(crate) fn solve_increment(
+    bricks: &[Brick],
+    members: &[usize],
+    contacts: &Contacts,
+    loads: &[OuterLoad],
+    slack: &[f64],
+) -> Result<Vec<f64>, SolveFailure> {
+    let mut system = ForceSystem::new(bricks, members, contacts);
+    for (b, load) in loads.iter().enumerate() {
+        system.equalities.rhs[EQUATIONS * b + 2..EQUATIONS * b + 5].copy_from_slice(load);
+    }
+    system.capacity = slack.to_vec();
+    system
+        .solve(Objective::WithinCapacity)
+        .map(|solution| solution.scores)
 }
 
 /// The column of brick `b`'s utilisation `s_b`.
@@ -246,6 +280,7 @@ impl ForceSystem {
 
         ForceSystem {
             bricks: n,
+            capacity: vec![1.0; n],
             columns,
             equalities,
             bounds,
@@ -263,7 +298,7 @@ impl ForceSystem {
         let peak_col = match objective {
             Objective::WithinCapacity => {
                 for b in 0..n {
-                    bounds.push(&[(score_col(b), 1.0)], 1.0);
+                    bounds.push(&[(score_col(b), 1.0)], self.capacity[b]);
                     q[score_col(b)] = 1.0;
                 }
                 None

@@ -75,7 +75,7 @@ pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
 pub fn write_all(dir: &Path, files: &[(String, String)]) -> Result<(), RobotError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
-        move |source| RobotError::Io { path, source }
+        move |error| RobotError::Io { path, error }
     };
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -85,12 +85,12 @@ pub fn write_all(dir: &Path, files: &[(String, String)]) -> Result<(), RobotErro
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
+    // Errors name the user's paths, never the staging folder's.
     let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
-    std::fs::create_dir_all(&staging).map_err(io(&staging))?;
+    std::fs::create_dir_all(&staging).map_err(io(dir))?;
     let result = (|| {
         for (file, text) in files {
-            let path = staging.join(file);
-            std::fs::write(&path, text).map_err(io(&path))?;
+            std::fs::write(staging.join(file), text).map_err(io(&dir.join(file)))?;
         }
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         for (file, _) in files {

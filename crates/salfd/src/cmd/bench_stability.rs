@@ -1,8 +1,9 @@
 //! `salfd bench stability`: times the stability analysis on generated structures of 50 and 250
-//! bricks (one state) and on every assembly state of 50-brick plans, against the targets
-//! 10 ms, 200 ms and 0.5 s: the median wall-clock time of repeated runs filling about a second,
-//! and, where Linux reports it, the mean CPU time of this thread per run (which other programs
-//! sharing the cores inflate far less).
+//! bricks (one state), on every assembly state of 50-brick plans, and the verdict of plans of
+//! 1,000 and 10,000 bricks as `salfd validate` finds it (the first state that falls), against
+//! the targets 10 ms, 200 ms, 0.5 s, 1 s and 30 s: the median wall-clock time of repeated runs
+//! filling about a second, and, where Linux reports it, the mean CPU time of this thread per run
+//! (which other programs sharing the cores inflate far less).
 //!
 //! The structures, all of 2x4 bricks, one connected component each (the worst case: nothing can
 //! be solved separately):
@@ -11,14 +12,18 @@
 //! - **block**: a solid block 16x16 studs, courses of 32 bricks alternating between lying along
 //!   x and along y, so every brick sits on several and touches 2–4 neighbours side to side;
 //! - **stairs**: StableLego's 20-step staircase (each 2x4 two studs along from the one below),
-//!   whose last state falls: it times the second, least-peak programme (no target).
+//!   whose last state falls: it times the second, least-peak programme (no target);
+//! - **slab**: `salfd bench validate`'s wall, 20 x 20 bricks a layer lying along y, alternate
+//!   layers shifted two studs (so the last row of every other layer overhangs): 1,000 bricks in
+//!   3 layers, 10,000 in 25.
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure, stability};
 
+use super::bench::wall as slab;
 use super::timing::median_time;
 
 /// What one case times.
@@ -28,6 +33,8 @@ enum Work {
     Finished,
     /// `stability::analyse_sequence`: every assembly (and so disassembly) state.
     EveryState,
+    /// `stability::first_fall`: the verdict of every state, as `salfd validate` finds it.
+    Verdict,
 }
 
 /// One timed case.
@@ -53,6 +60,9 @@ pub fn run() -> Result<()> {
             work: Work::EveryState,
             target: None,
         },
+        case("block", block(1000), Work::Verdict, 1000),
+        case("slab", slab(1000), Work::Verdict, 1000),
+        case("slab", slab(10_000), Work::Verdict, 30_000),
     ];
     let progress = ProgressBar::new(cases.len() as u64).with_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} cases {msg}")
@@ -62,9 +72,12 @@ pub fn run() -> Result<()> {
     for case in &cases {
         progress.set_message(format!("{} {}", case.name, case.structure.len()));
         // One run first: it checks the case and says what it found.
+        let started = Instant::now();
         let found = run_case(case)?;
+        let once = started.elapsed();
         let median = median_time(|| run_case(case));
-        let cpu = mean_cpu_time(|| run_case(case), 10);
+        let cpu_runs = (Duration::from_secs(1).as_secs_f64() / once.as_secs_f64()).clamp(1.0, 10.0);
+        let cpu = mean_cpu_time(|| run_case(case), cpu_runs as u32);
         let within = match case.target {
             None => "-",
             Some(target) if median <= target => "yes",
@@ -77,6 +90,7 @@ pub fn run() -> Result<()> {
             match case.work {
                 Work::Finished => "finished",
                 Work::EveryState => "every state",
+                Work::Verdict => "verdict",
             },
             median.as_secs_f64() * 1e3,
             cpu.map_or("-".to_string(), |t| format!("{:.2}", t.as_secs_f64() * 1e3)),
@@ -137,6 +151,10 @@ fn run_case(case: &Case) -> Result<String> {
             let standing = sequence.states.iter().filter(|s| s.stands()).count();
             format!("{standing}/{} states stand", sequence.states.len())
         }
+        Work::Verdict => match stability::first_fall(&case.structure, |_| {})? {
+            None => "every state stands".to_string(),
+            Some(fall) => format!("falls at step {}", fall.step),
+        },
     })
 }
 

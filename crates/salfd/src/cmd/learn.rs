@@ -15,6 +15,7 @@ use twin::{DemoOptions, Demonstration};
 use vision::Networks;
 use vision::weights::WeightsSource;
 
+use super::outputs::writable_dir;
 use super::ranges::parse_delta_s;
 
 /// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), small enough
@@ -137,6 +138,14 @@ fn no_plan(reason: impl std::fmt::Display) -> ExitCode {
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
     super::plan_args::output_format(&args.output).context("cannot write the learned plan there")?;
+    let plan_folder = args.output.parent().unwrap_or(Path::new(""));
+    writable_dir(plan_folder, "learned plan")?;
+    if let Some(dir) = &args.report {
+        writable_dir(dir, "report")?;
+    }
+    if let Some(dir) = &args.robot {
+        writable_dir(dir, "robot's programs")?;
+    }
     let options = LearnOptions {
         delta_s: args.delta_s,
         ..LearnOptions::new(args.method)

@@ -12,6 +12,7 @@ pub mod disassemble;
 pub mod eval;
 pub mod info;
 pub mod learn;
+mod outputs;
 mod plan_args;
 mod ranges;
 pub mod render;

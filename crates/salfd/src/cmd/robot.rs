@@ -26,6 +26,7 @@ use robot::timeline::{Moment, Timeline};
 use robot::workcell::Workcell;
 use robot::{Built, RobotError, build_and_simulate};
 
+use super::outputs::writable_dir;
 use super::plan_args::PlanArgs;
 use super::render::parse_size;
 
@@ -79,6 +80,7 @@ fn parse_speed_scale(text: &str) -> Result<f64, String> {
 /// Runs `salfd robot`.
 pub fn run(args: Args) -> Result<ExitCode> {
     let name = args.plan.plan.display().to_string();
+    check_outputs(&args)?;
     let Some((plan, workcell)) = plan_and_workcell(&args, &name)? else {
         return Ok(ExitCode::from(1));
     };
@@ -113,6 +115,19 @@ pub fn run(args: Args) -> Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Checks, before any work, that every output can be written where it is asked for.
+fn check_outputs(args: &Args) -> Result<()> {
+    writable_dir(&args.output, "programs")?;
+    if let Some(dir) = &args.frames {
+        writable_dir(dir, "frames")?;
+    }
+    if let Some(path) = &args.stock {
+        let folder = path.parent().unwrap_or(Path::new(""));
+        writable_dir(folder, "stocked workcell")?;
+    }
+    Ok(())
 }
 
 /// The plan and the workcell, its storage stocked for the plan with `--stock`; `None` once a
@@ -159,6 +174,12 @@ fn unless_refused(name: &str, built: Result<Built, RobotError>) -> Result<Option
         Err(e @ RobotError::Io { .. }) => Err(e.into()),
         Err(e) => {
             eprintln!("{name}: refused: {e}; nothing written");
+            if matches!(e, RobotError::MissingBrick { .. }) {
+                eprintln!(
+                    "{name}: `salfd robot {name} -o DIR --stock storage.json` lays out a storage \
+                     holding exactly the plan's bricks"
+                );
+            }
             Ok(None)
         }
     }

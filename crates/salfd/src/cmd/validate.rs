@@ -4,6 +4,7 @@
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
 
 use super::plan_args::PlanArgs;
 
@@ -18,7 +19,12 @@ pub struct Args {
 pub fn run(args: Args) -> Result<ExitCode> {
     let structure = args.plan.read()?;
     let name = args.plan.plan.display();
-    let verdict = lego::validate(&structure);
+    let progress = ProgressBar::new(structure.len() as u64).with_style(
+        ProgressStyle::with_template("stability {bar:40} {pos}/{len} states {elapsed}")
+            .expect("valid progress template"),
+    );
+    let verdict = lego::validate_with_progress(&structure, |k| progress.set_position(k as u64));
+    progress.finish_and_clear();
     for line in verdict.to_string().lines() {
         println!("{name}: {line}");
     }
