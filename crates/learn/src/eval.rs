@@ -32,37 +32,66 @@ pub struct Task {
     pub structure: Structure,
 }
 
-/// The task files named by `paths`: files as they are, directories by their `.json` files in
-/// name order.
+/// The tasks named by `paths`, in order: files as they are, directories by their `.json` files
+/// in name order, and a name that is no file but a built-in example's (`temple`) as that example.
 pub fn read_tasks(paths: &[PathBuf]) -> Result<Vec<Task>, String> {
-    let mut files = Vec::new();
+    let mut tasks = Vec::new();
     for path in paths {
-        if path.is_dir() {
-            let entries =
-                std::fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            let mut found: Vec<PathBuf> = entries
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "json"))
-                .collect();
-            found.sort();
-            if found.is_empty() {
-                return Err(format!("{}: holds no .json task files", path.display()));
+        let example = path.to_str().and_then(lego::examples::find);
+        match example {
+            Some(example) if !path.exists() => tasks.push(Task::example(example)),
+            None if !path.exists() => {
+                return Err(format!(
+                    "{}: no such file or folder, and no built-in example is called that (salfd \
+                     examples lists them)",
+                    path.display()
+                ));
             }
-            files.extend(found);
-        } else {
-            files.push(path.clone());
+            _ => {
+                for file in task_files(path)? {
+                    let structure =
+                        read_path(&file, &ReadOptions::default()).map_err(|e| e.to_string())?;
+                    tasks.push(Task {
+                        name: task_name(&file),
+                        structure,
+                    });
+                }
+            }
         }
     }
-    files
-        .iter()
-        .map(|file| {
-            let structure = read_path(file, &ReadOptions::default()).map_err(|e| e.to_string())?;
-            Ok(Task {
-                name: task_name(file),
-                structure,
-            })
-        })
-        .collect()
+    Ok(tasks)
+}
+
+/// The task files `path` names: itself, or a directory's `.json` files in name order.
+fn task_files(path: &Path) -> Result<Vec<PathBuf>, String> {
+    if !path.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let entries = std::fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut found: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    found.sort();
+    if found.is_empty() {
+        return Err(format!("{}: holds no .json task files", path.display()));
+    }
+    Ok(found)
+}
+
+impl Task {
+    /// A built-in example plan as a task.
+    pub fn example(example: lego::examples::Example) -> Task {
+        Task {
+            name: example.name.to_string(),
+            structure: example.structure(),
+        }
+    }
+
+    /// Every built-in example plan, in name order.
+    pub fn examples() -> Vec<Task> {
+        lego::examples::ALL.into_iter().map(Task::example).collect()
+    }
 }
 
 fn task_name(file: &Path) -> String {

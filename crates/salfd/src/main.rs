@@ -44,6 +44,8 @@ enum Command {
     Learn(cmd::learn::Args),
     /// Evaluate the methods on fresh demonstrations of every task (the paper's Tables I and II).
     Eval(cmd::eval::Args),
+    /// List the built-in example plans, or write them into a folder.
+    Examples(cmd::examples::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
     /// Make training data with the twin and train the networks from scratch.
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::Render(args) => cmd::render::run(args),
         Command::Learn(args) => cmd::learn::run(args),
         Command::Eval(args) => cmd::eval::run(args),
+        Command::Examples(args) => cmd::examples::run(args),
         Command::Bench(args) => cmd::bench::run(args),
         Command::Train(args) => cmd::train::run(args),
         Command::Card(args) => cmd::card::run(args),

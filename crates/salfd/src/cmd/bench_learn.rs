@@ -16,8 +16,8 @@ use rgbd::Recording;
 use twin::recording::write_demonstration;
 use twin::{DemoOptions, Demonstration};
 
-/// The plan the benchmark's recording shows: the paper's temple.
-const TEMPLE: &str = include_str!("../../../../examples/temple.json");
+/// The example the benchmark's recording shows: the paper's temple.
+const TEMPLE: &str = "temple";
 
 /// Arguments of `salfd bench learn`.
 #[derive(clap::Args)]
@@ -42,12 +42,9 @@ pub fn run(args: Args) -> Result<()> {
     let dir = match &args.recording {
         Some(dir) => dir.clone(),
         None => {
-            let plan = lego::formats::read_str(
-                TEMPLE,
-                lego::formats::Format::TaskJson,
-                "examples/temple.json (embedded)",
-                &lego::formats::ReadOptions::default(),
-            )?;
+            let plan = lego::examples::find(TEMPLE)
+                .expect("the temple is a built-in example")
+                .structure();
             let mut options = DemoOptions::new(plan.plate);
             options.fps = args.fps;
             options.seed = args.seed;

@@ -1,23 +1,25 @@
 //! `salfd eval`: the paper's Tables I and II on fresh in-memory demonstrations of every task.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use learn::LearnOptions;
 use learn::Method;
-use learn::eval::{EvalOptions, evaluate, markdown, page, read_tasks, summarise};
+use learn::eval::{EvalOptions, Task, evaluate, markdown, page, read_tasks, summarise};
 use twin::SensorProfile;
 use vision::Networks;
 
 use super::learn::{load_networks, parse_method};
+use super::outputs::writable_dir;
 use super::ranges::parse_delta_s;
 
 /// Arguments of `salfd eval`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Task files or directories of them (default: examples/).
+    /// Task files, directories of them, or names of built-in examples (default: every built-in
+    /// example).
     #[arg(long, num_args = 1..)]
     tasks: Vec<PathBuf>,
     /// Trials per task.
@@ -50,20 +52,21 @@ pub struct Args {
 }
 
 /// Writes `text` to `path` through a temporary file beside it.
-fn write_atomically(path: &PathBuf, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+fn write_atomically(path: &Path, text: &str) -> Result<()> {
+    lego::atomic::write(path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Runs `salfd eval`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    let paths = if args.tasks.is_empty() {
-        vec![PathBuf::from("examples")]
+    for path in args.json.iter().chain(&args.markdown) {
+        writable_dir(path.parent().unwrap_or(Path::new("")), "results")?;
+    }
+    let tasks = if args.tasks.is_empty() {
+        Task::examples()
     } else {
-        args.tasks
+        read_tasks(&args.tasks).map_err(anyhow::Error::msg)?
     };
-    let tasks = read_tasks(&paths).map_err(anyhow::Error::msg)?;
     if args.trials == 0 {
         bail!("--trials must be at least 1");
     }

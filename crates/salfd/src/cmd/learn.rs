@@ -18,9 +18,9 @@ use vision::weights::WeightsSource;
 use super::outputs::writable_dir;
 use super::ranges::parse_delta_s;
 
-/// The plan `--demo` demonstrates when given none: the spiral (5 bricks, 5 layers), small enough
-/// that the whole job — demonstration, learning, checks and the robot — takes seconds.
-const DEFAULT_DEMO: &str = include_str!("../../../../examples/spiral.json");
+/// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
+/// enough that the whole job — demonstration, learning, checks and the robot — takes seconds.
+const DEFAULT_DEMO: &str = "spiral";
 
 /// Arguments of `salfd learn`.
 #[derive(clap::Args)]
@@ -75,16 +75,12 @@ pub fn load_networks(weights: Option<PathBuf>) -> Result<Networks> {
     )
 }
 
-/// The plan `--demo` names (or the embedded default).
+/// The plan `--demo` names: a file, a built-in example's name, or by default the spiral.
 fn demo_plan(path: Option<&Path>) -> Result<Structure> {
-    match path {
-        None => Ok(lego::formats::read_str(
-            DEFAULT_DEMO,
-            Format::TaskJson,
-            "examples/spiral.json (embedded)",
-            &ReadOptions::default(),
-        )?),
-        Some(path) => lego::formats::read_path(path, &ReadOptions::default())
+    let path = path.unwrap_or(Path::new(DEFAULT_DEMO));
+    match path.to_str().and_then(lego::examples::find) {
+        Some(example) if !path.exists() => Ok(example.structure()),
+        _ => lego::formats::read_path(path, &ReadOptions::default())
             .context("cannot read the --demo plan"),
     }
 }

@@ -10,6 +10,7 @@ pub mod convert;
 pub mod demo;
 pub mod disassemble;
 pub mod eval;
+pub mod examples;
 pub mod info;
 pub mod learn;
 mod outputs;

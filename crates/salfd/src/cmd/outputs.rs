@@ -26,9 +26,12 @@ pub fn writable_dir(dir: &Path, what: &str) -> Result<()> {
             existing.display()
         );
     }
-    tempfile::Builder::new()
-        .prefix(".salfd-probe")
-        .tempfile_in(existing)
+    // A probe file of this process's own, removed at once; the system's error names no path.
+    let probe = existing.join(format!(".salfd-probe-{}", std::process::id()));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
         .with_context(|| {
             format!(
                 "cannot write the {what} into {}: {} does not take new files",
@@ -36,6 +39,7 @@ pub fn writable_dir(dir: &Path, what: &str) -> Result<()> {
                 existing.display()
             )
         })?;
+    let _ = std::fs::remove_file(&probe);
     Ok(())
 }
 

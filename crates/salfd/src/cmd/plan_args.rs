@@ -13,7 +13,8 @@ use super::wxh::{WxhError, parse_wxh};
 /// Which plan to read and how.
 #[derive(Args, Clone, Debug)]
 pub struct PlanArgs {
-    /// The plan file (.json task, .ldr/.mpd LDraw, .txt BrickGPT).
+    /// The plan file (.json task, .ldr/.mpd LDraw, .txt BrickGPT), or the name of a built-in
+    /// example (`salfd examples` lists them) where no such file exists.
     pub plan: PathBuf,
     /// The plan's format, when its extension does not say.
     #[arg(long, value_parser = parse_format)]
@@ -28,14 +29,31 @@ pub struct PlanArgs {
 }
 
 impl PlanArgs {
-    /// Reads the plan.
+    /// Reads the plan: the file, or the built-in example it names when there is no such file.
     pub fn read(&self) -> Result<lego::Structure> {
         let options = ReadOptions {
             format: self.format,
             z_base: self.z_base,
             plate: self.plate,
         };
-        formats::read_path(&self.plan, &options).context("cannot read the plan")
+        let example = self.plan.to_str().and_then(lego::examples::find);
+        match example {
+            Some(example) if !self.plan.exists() => {
+                let name = format!("{} (built-in example)", example.name);
+                let options = ReadOptions {
+                    format: Some(Format::TaskJson),
+                    ..options
+                };
+                formats::read_str(example.text, Format::TaskJson, &name, &options)
+                    .context("cannot read the plan")
+            }
+            _ if !self.plan.exists() => bail!(
+                "{}: no such file, and no built-in example is called that (salfd examples lists \
+                 them)",
+                self.plan.display()
+            ),
+            _ => formats::read_path(&self.plan, &options).context("cannot read the plan"),
+        }
     }
 }
 

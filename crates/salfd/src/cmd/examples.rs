@@ -1,0 +1,65 @@
+//! `salfd examples [--write DIR]`: the built-in example plans, a line each (bricks, layers, whether
+//! every state stands), or written into DIR as `NAME.json` — all of them or, when one cannot be
+//! written, none.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use lego::examples::ALL;
+
+use super::outputs::writable_dir;
+
+/// Arguments of `salfd examples`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Write the examples into this folder (created if missing) as NAME.json.
+    #[arg(long)]
+    write: Option<PathBuf>,
+}
+
+/// Runs `salfd examples`.
+pub fn run(args: Args) -> Result<ExitCode> {
+    match &args.write {
+        None => {
+            for example in ALL {
+                let plan = example.structure();
+                println!(
+                    "{:<18} {:>3} bricks {:>2} layers  {}",
+                    example.name,
+                    plan.len(),
+                    plan.top_layer(),
+                    if lego::validate(&plan).is_ok() {
+                        "buildable and stable"
+                    } else {
+                        "NOT valid"
+                    }
+                );
+            }
+            println!(
+                "(a command that reads a plan takes these by name where no such file is: salfd validate temple)"
+            );
+        }
+        Some(dir) => write_into(dir)?,
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes every example into `dir`, each through a temporary file; a failure removes those
+/// already written.
+fn write_into(dir: &std::path::Path) -> Result<()> {
+    writable_dir(dir, "examples")?;
+    let mut written = Vec::new();
+    for example in ALL {
+        let path = dir.join(example.file_name());
+        if let Err(error) = lego::atomic::write(&path, example.text.as_bytes()) {
+            for done in &written {
+                let _ = std::fs::remove_file(done);
+            }
+            return Err(error).with_context(|| format!("cannot write {}", path.display()));
+        }
+        written.push(path);
+    }
+    println!("{} examples written to {}", written.len(), dir.display());
+    Ok(())
+}
