@@ -104,6 +104,26 @@ fn read_only_folder(parent: &Path) -> Option<std::path::PathBuf> {
     }
 }
 
+/// Runs `salfd robot spiral -o programs --frames FRAMES` in `dir`, which must exit 2 with
+/// nothing written: what it said.
+fn refused_frames(dir: &Path, frames: &Path) -> String {
+    let run = salfd_in(
+        dir,
+        &[
+            "robot",
+            "spiral",
+            "-o",
+            "programs",
+            "--frames",
+            frames.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run.stderr));
+    let said = text(&run.stderr);
+    assert!(!dir.join("programs").exists(), "nothing written: {said}");
+    said
+}
+
 #[test]
 fn an_output_that_cannot_be_written_stops_the_command_before_anything_is_written() {
     let tmp = tempfile::tempdir().unwrap();
@@ -111,46 +131,19 @@ fn an_output_that_cannot_be_written_stops_the_command_before_anything_is_written
     let blocker = tmp.path().join("blocker");
     std::fs::write(&blocker, b"").unwrap();
     let frames = blocker.join("frames");
-    let run = salfd_in(
-        tmp.path(),
-        &[
-            "robot",
-            "spiral",
-            "-o",
-            "programs",
-            "--frames",
-            frames.to_str().unwrap(),
-        ],
-    );
-    assert_eq!(run.status.code(), Some(2), "{}", text(&run.stderr));
-    let said = text(&run.stderr);
+    let said = refused_frames(tmp.path(), &frames);
     assert!(
         said.contains("cannot write the frames into") && said.contains("is not a folder"),
         "{said}"
     );
-    assert!(
-        !tmp.path().join("programs").exists(),
-        "nothing written: {said}"
-    );
+    assert!(!said.contains("probe"), "no temporary path: {said}");
 
     let Some(read_only) = read_only_folder(tmp.path()) else {
         eprintln!("running as a user who can write anywhere: the read-only folder case is skipped");
         return;
     };
     let frames = read_only.join("frames");
-    let run = salfd_in(
-        tmp.path(),
-        &[
-            "robot",
-            "spiral",
-            "-o",
-            "programs",
-            "--frames",
-            frames.to_str().unwrap(),
-        ],
-    );
-    assert_eq!(run.status.code(), Some(2), "{}", text(&run.stderr));
-    let said = text(&run.stderr);
+    let said = refused_frames(tmp.path(), &frames);
     assert!(said.contains("does not take new files"), "{said}");
     assert_eq!(
         said.matches("Permission denied").count(),
@@ -161,7 +154,6 @@ fn an_output_that_cannot_be_written_stops_the_command_before_anything_is_written
         !said.contains(".partial") && !said.contains(".tmp"),
         "no temporary path: {said}"
     );
-    assert!(!tmp.path().join("programs").exists());
 }
 
 #[test]
