@@ -67,7 +67,7 @@ fn the_examples_are_found_from_any_folder() {
     assert_eq!(unknown.status.code(), Some(2));
     assert!(
         text(&unknown.stderr)
-            .contains("tempel: no such file, and no built-in example is called that"),
+            .contains("tempel: cannot read: no such file, and no built-in example is called that"),
         "{}",
         text(&unknown.stderr)
     );

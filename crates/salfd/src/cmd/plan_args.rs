@@ -48,8 +48,8 @@ impl PlanArgs {
                     .context("cannot read the plan")
             }
             _ if !self.plan.exists() => bail!(
-                "{}: no such file, and no built-in example is called that (salfd examples lists \
-                 them)",
+                "{}: cannot read: no such file, and no built-in example is called that (salfd \
+                 examples lists them)",
                 self.plan.display()
             ),
             _ => formats::read_path(&self.plan, &options).context("cannot read the plan"),
