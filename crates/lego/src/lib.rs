@@ -1,6 +1,7 @@
 //! LEGO bricks, colours and structures on a baseplate: the catalogue, the occupancy index,
 //! buildability and stability checks, the [`Verdict`] of both on a plan ([`validate`]), and the
-//! plan formats (task JSON, LDraw, BrickGPT text), and the project's example plans built in.
+//! plan formats (task JSON, LDraw, BrickGPT text), the project's example plans built in, and
+//! random plans as people build them.
 //!
 //! Conventions: plate frame in stud cells `(x, y)` with 1-based layers `z`, as in the authors'
 //! task JSON; metres elsewhere. A brick's short side `h` is at most its long side `w`; `ori = 0`
@@ -14,6 +15,7 @@ mod colour;
 pub mod compare;
 pub mod examples;
 pub mod formats;
+pub mod generate;
 mod occupancy;
 pub mod stability;
 mod structure;

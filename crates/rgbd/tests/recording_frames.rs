@@ -1,23 +1,17 @@
 //! A damaged frame image is refused when the recording is opened, naming the file and what is
 //! wrong with it, though its pixels are not decoded (a learner decodes few depth frames).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use image::{GrayImage, ImageBuffer, Luma, RgbImage};
-use lego::Plate;
-use rgbd::{Camera, ColourFormat, Recording, RecordingInfo, RecordingWriter, RgbdFrame};
+use rgbd::{ColourFormat, Recording};
 
 /// A valid three-frame 64x48 recording in a fresh directory under `root`.
 fn write_recording(root: &Path, format: ColourFormat) -> PathBuf {
     let dir = root.join("rec");
-    let camera = Camera::overhead(Plate::STANDARD, 64, 48);
-    let writer = RecordingWriter::create(&dir, format).unwrap();
-    for i in 0..3 {
-        writer.write_frame(i, &RgbdFrame::new(64, 48)).unwrap();
-    }
-    writer
-        .finish(&RecordingInfo::new(camera, 15.0, 3, Plate::STANDARD))
-        .unwrap();
+    common::write_recording(&dir, format, 3);
     dir
 }
 

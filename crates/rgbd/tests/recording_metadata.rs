@@ -1,23 +1,12 @@
 //! A recording whose metadata no camera over a LEGO plate could state is refused when opened,
 //! naming the file, the field and what it accepts.
 
+mod common;
+
 use std::path::Path;
 
-use lego::Plate;
-use rgbd::{Camera, ColourFormat, Recording, RecordingInfo, RecordingWriter, RgbdFrame};
+use rgbd::{ColourFormat, Recording};
 use serde_json::{Value, json};
-
-/// A valid two-frame recording in `dir` (the default overhead camera, 64x48).
-fn write_recording(dir: &Path) {
-    let camera = Camera::overhead(Plate::STANDARD, 64, 48);
-    let writer = RecordingWriter::create(dir, ColourFormat::Png).unwrap();
-    for i in 0..2 {
-        writer.write_frame(i, &RgbdFrame::new(64, 48)).unwrap();
-    }
-    writer
-        .finish(&RecordingInfo::new(camera, 15.0, 2, Plate::STANDARD))
-        .unwrap();
-}
 
 /// Sets `pointer` (a JSON pointer) of `file` in `dir` to `value`.
 fn edit(dir: &Path, file: &str, pointer: &str, value: Value) {
@@ -31,7 +20,7 @@ fn edit(dir: &Path, file: &str, pointer: &str, value: Value) {
 fn open_with(file: &str, pointer: &str, value: Value) -> String {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("rec");
-    write_recording(&dir);
+    common::write_recording(&dir, ColourFormat::Png, 2);
     edit(&dir, file, pointer, value);
     match Recording::open(&dir) {
         Ok(_) => "opened".into(),

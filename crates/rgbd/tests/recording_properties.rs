@@ -2,24 +2,13 @@
 //! recording, its bytes deleted, inserted or replaced at random, or every numeric field of its
 //! JSON set to a random value, gives a recording or an error that names the damaged file.
 
+mod common;
+
 use std::path::Path;
 
-use lego::Plate;
 use proptest::prelude::*;
-use rgbd::{Camera, ColourFormat, Recording, RecordingInfo, RecordingWriter, RgbdFrame};
+use rgbd::{ColourFormat, Recording};
 use serde_json::Value;
-
-/// A valid two-frame recording in `dir` (the default overhead camera, 32x24).
-fn write_recording(dir: &Path) {
-    let camera = Camera::overhead(Plate::STANDARD, 32, 24);
-    let writer = RecordingWriter::create(dir, ColourFormat::Png).unwrap();
-    for i in 0..2 {
-        writer.write_frame(i, &RgbdFrame::new(32, 24)).unwrap();
-    }
-    writer
-        .finish(&RecordingInfo::new(camera, 15.0, 2, Plate::STANDARD))
-        .unwrap();
-}
 
 /// The files of a recording a damage may hit, relative to its directory.
 const FILES: [&str; 4] = [
@@ -89,7 +78,7 @@ proptest! {
                                  damages in proptest::collection::vec(damage(), 1..6)) {
         let root = tempfile::tempdir().unwrap();
         let dir = root.path().join("rec");
-        write_recording(&dir);
+        common::write_recording(&dir, ColourFormat::Png, 2);
         let path = dir.join(file);
         let mut bytes = std::fs::read(&path).unwrap();
         for d in &damages {
@@ -111,7 +100,7 @@ proptest! {
     ) {
         let root = tempfile::tempdir().unwrap();
         let dir = root.path().join("rec");
-        write_recording(&dir);
+        common::write_recording(&dir, ColourFormat::Png, 2);
         let path = dir.join(file);
         let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         let mut pointers = Vec::new();

@@ -46,6 +46,8 @@ enum Command {
     Eval(cmd::eval::Args),
     /// List the built-in example plans, or write them into a folder.
     Examples(cmd::examples::Args),
+    /// Write a random plan, buildable and standing in every state, from a seed.
+    Generate(cmd::generate::Args),
     /// Benchmark the hot paths (release build).
     Bench(cmd::bench::Args),
     /// Make training data with the twin and train the networks from scratch.
@@ -79,6 +81,7 @@ fn main() -> ExitCode {
         Command::Learn(args) => cmd::learn::run(args),
         Command::Eval(args) => cmd::eval::run(args),
         Command::Examples(args) => cmd::examples::run(args),
+        Command::Generate(args) => cmd::generate::run(args),
         Command::Bench(args) => cmd::bench::run(args),
         Command::Train(args) => cmd::train::run(args),
         Command::Card(args) => cmd::card::run(args),

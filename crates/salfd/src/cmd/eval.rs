@@ -8,12 +8,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use learn::LearnOptions;
 use learn::Method;
 use learn::eval::{EvalOptions, Task, evaluate, markdown, page, read_tasks, summarise};
+use lego::generate::{GenerateOptions, random_plan_between};
 use twin::SensorProfile;
 use vision::Networks;
 
 use super::learn::{load_networks, parse_method};
 use super::outputs::writable_dir;
-use super::ranges::parse_delta_s;
+use super::ranges::{parse_count, parse_delta_s};
 
 /// Arguments of `salfd eval`.
 #[derive(clap::Args)]
@@ -22,6 +23,16 @@ pub struct Args {
     /// example).
     #[arg(long, num_args = 1..)]
     tasks: Vec<PathBuf>,
+    /// The plans demonstrated when no --tasks are given: the built-in examples, or random plans
+    /// (`salfd generate`'s, 8–20 bricks, up to 7 layers).
+    #[arg(long, value_enum, default_value_t = Structures::Examples, conflicts_with = "tasks")]
+    structures: Structures,
+    /// How many random plans (`--structures random`).
+    #[arg(long, default_value_t = 100, value_parser = parse_count)]
+    count: usize,
+    /// The seed of the first random plan; plan i has seed S + i.
+    #[arg(long, default_value_t = 1_000_000)]
+    structure_seed: u64,
     /// Trials per task.
     #[arg(long, default_value_t = 10)]
     trials: usize,
@@ -51,6 +62,33 @@ pub struct Args {
     markdown: Option<PathBuf>,
 }
 
+/// The plans `salfd eval` demonstrates when no --tasks are given.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Structures {
+    /// The built-in examples.
+    Examples,
+    /// Random plans.
+    Random,
+}
+
+/// The random plans of `--structures random`: seeds `first .. first + count`, named by seed.
+fn random_tasks(first: u64, count: usize) -> Result<Vec<Task>> {
+    let options = GenerateOptions {
+        max_layers: 7,
+        ..GenerateOptions::default()
+    };
+    (first..first + count as u64)
+        .map(|seed| {
+            let structure = random_plan_between(seed, 8..=20, &options)
+                .with_context(|| format!("random plan {seed}"))?;
+            Ok(Task {
+                name: format!("random-{seed}"),
+                structure,
+            })
+        })
+        .collect()
+}
+
 /// Writes `text` to `path` through a temporary file beside it.
 fn write_atomically(path: &Path, text: &str) -> Result<()> {
     lego::atomic::write(path, text.as_bytes())
@@ -62,10 +100,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
     for path in args.json.iter().chain(&args.markdown) {
         writable_dir(path.parent().unwrap_or(Path::new("")), "results")?;
     }
-    let tasks = if args.tasks.is_empty() {
-        Task::examples()
-    } else {
-        read_tasks(&args.tasks).map_err(anyhow::Error::msg)?
+    let tasks = match (args.tasks.is_empty(), args.structures) {
+        (false, _) => read_tasks(&args.tasks).map_err(anyhow::Error::msg)?,
+        (true, Structures::Examples) => Task::examples(),
+        (true, Structures::Random) => random_tasks(args.structure_seed, args.count)?,
     };
     if args.trials == 0 {
         bail!("--trials must be at least 1");

@@ -11,6 +11,7 @@ pub mod demo;
 pub mod disassemble;
 pub mod eval;
 pub mod examples;
+pub mod generate;
 pub mod info;
 pub mod learn;
 mod outputs;
