@@ -6,6 +6,7 @@
 //! and back, [`tool`] chooses the edge the tool presses, [`motion`] lays out each step's
 //! waypoints, [`trajectory`] times them under velocity, acceleration and jerk limits,
 //! [`program`] builds the whole assembly and disassembly, [`check`] checks every sample,
+//! [`path_error`] measures how far the stream strays from the planned path on a brick,
 //! [`export`] writes it for a controller and [`simulate`] runs the written programs in a
 //! simulated world; [`build_and_simulate`] does all of that for one plan in memory. [`timeline`]
 //! replays a program in time, [`scene`] draws the workcell as a twin scene (the arm as simple
@@ -30,6 +31,7 @@ pub mod export;
 pub mod ik;
 pub mod kinematics;
 pub mod motion;
+pub mod path_error;
 pub mod picture;
 pub mod program;
 pub mod scene;

@@ -237,12 +237,24 @@ fn engaged_path(
 
 /// How far `pose` is from the straight path between `start` and `end`: its distance from the line
 /// between their positions plus, at a 0.1 m lever, its angle from the nearest rotation on the
-/// slerp between theirs (sampled every 1/64 of the way), metres.
+/// slerp between theirs, metres.
 fn distance_from_path(
     pose: &IsometryMatrix3<f64>,
     start: &IsometryMatrix3<f64>,
     end: &IsometryMatrix3<f64>,
 ) -> f64 {
+    let (off_line, off_turn) = off_path(pose, start, end);
+    off_line + 0.1 * off_turn
+}
+
+/// How far `pose` is from the straight path between `start` and `end`: its distance from the line
+/// between their positions (metres) and its angle from the nearest rotation on the slerp between
+/// theirs, sampled every 1/64 of the way (radians).
+pub fn off_path(
+    pose: &IsometryMatrix3<f64>,
+    start: &IsometryMatrix3<f64>,
+    end: &IsometryMatrix3<f64>,
+) -> (f64, f64) {
     let (a, b, p) = (
         start.translation.vector,
         end.translation.vector,
@@ -261,7 +273,7 @@ fn distance_from_path(
             angle_between(&pose.rotation, &on_path)
         })
         .fold(f64::INFINITY, f64::min);
-    off_line + 0.1 * off_turn
+    (off_line, off_turn)
 }
 
 /// How close to its limit J4 or J6 may come at a crossing, degrees (the twists and presses that

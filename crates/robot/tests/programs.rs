@@ -239,3 +239,34 @@ fn a_plan_that_would_fall_is_refused_before_any_motion() {
     );
     assert!(err.to_string().contains("would fall"), "{err}");
 }
+
+#[test]
+fn each_step_reports_how_far_the_stream_strays_from_its_path() {
+    let programs = build(&wall(), &paper_workcell(), &Options::default()).unwrap();
+    for program in [&programs.assembly, &programs.disassembly] {
+        assert_eq!(program.path_errors.len(), 8);
+        for error in &program.path_errors {
+            assert!(error.mm.is_finite() && error.deg.is_finite(), "{error:?}");
+            // Every brick is pressed, twisted and lifted: some departure is measured.
+            assert!(error.mm > 0.0, "{error:?}");
+        }
+    }
+    // Away from the wrist singularity the halved moves keep to the path.
+    let (_, worst) = programs.disassembly.worst_path_error().unwrap();
+    assert!(worst.mm <= 0.6, "{worst:?}");
+    let timing: serde_json::Value = serde_json::from_str(
+        &files(&programs, 0.5)
+            .into_iter()
+            .find(|(name, _)| name == "timing.json")
+            .unwrap()
+            .1,
+    )
+    .unwrap();
+    assert_eq!(
+        timing["assembly_max_path_error_mm_per_step"]
+            .as_array()
+            .unwrap()
+            .len(),
+        8
+    );
+}

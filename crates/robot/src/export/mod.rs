@@ -31,6 +31,14 @@ pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
         "disassembly_seconds": programs.disassembly.duration(),
         "assembly_seconds_per_step": programs.assembly.step_seconds,
         "disassembly_seconds_per_step": programs.disassembly.step_seconds,
+        "assembly_max_path_error_mm_per_step": programs.assembly.path_errors.iter()
+            .map(|e| e.mm).collect::<Vec<_>>(),
+        "assembly_max_path_error_deg_per_step": programs.assembly.path_errors.iter()
+            .map(|e| e.deg).collect::<Vec<_>>(),
+        "disassembly_max_path_error_mm_per_step": programs.disassembly.path_errors.iter()
+            .map(|e| e.mm).collect::<Vec<_>>(),
+        "disassembly_max_path_error_deg_per_step": programs.disassembly.path_errors.iter()
+            .map(|e| e.deg).collect::<Vec<_>>(),
         "press_side_per_step": programs.plan.bricks.iter()
             .map(|b| b.meta.press_side.map(|s| s.code())).collect::<Vec<_>>(),
         "brick_seq_per_step": programs.plan.bricks.iter()

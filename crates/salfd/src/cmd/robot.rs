@@ -224,6 +224,15 @@ fn print_written(name: &str, built: &Built, speed_scale: f64, dir: &Path) {
         disassembly.duration(),
         disassembly.duration() / n,
     );
+    for (program, which) in [(assembly, "assembly"), (disassembly, "disassembly")] {
+        if let Some((step, error)) = program.worst_path_error() {
+            println!(
+                "{name}: {which}: on a brick the tool strays at most {:.2} mm and {:.2}° from its \
+                 planned path (at step {step}; each step's in timing.json)",
+                error.mm, error.deg
+            );
+        }
+    }
     println!(
         "{name}: wrote {} to {}",
         FILE_NAMES.join(", "),
