@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::dh::ToolFrame;
-use crate::kinematics::forward;
+use crate::kinematics::{Joints, forward};
 use crate::motion::{Stage, Waypoint, off_path};
 use crate::trajectory::Sample;
 
@@ -46,6 +46,34 @@ pub fn per_step(waypoints: &[Waypoint], samples: &[Sample], steps: usize) -> Vec
         error.widen(off_path(&forward(&sample.positions, *frame), &start, &end));
     }
     errors
+}
+
+/// How far the straight joint-space moves through `waypoints`, starting at `start`, take the
+/// tool from its planned path while it is on a brick: the largest distance (metres) at 16 points
+/// of each such move, which the stream follows.
+pub fn along_moves(start: &Joints, waypoints: &[Waypoint]) -> f64 {
+    let mut all = Vec::with_capacity(waypoints.len() + 1);
+    all.push(Waypoint {
+        step: 0,
+        stage: Stage::Home,
+        q: *start,
+    });
+    all.extend_from_slice(waypoints);
+    let frames = segment_frames(&all);
+    let mut worst: f64 = 0.0;
+    for (pair, frame) in all.windows(2).zip(frames) {
+        let Some(frame) = frame else {
+            continue;
+        };
+        let (from, to) = (&pair[0].q, &pair[1].q);
+        let (begin, end) = (forward(from, frame), forward(to, frame));
+        for k in 1..16 {
+            let s = f64::from(k) / 16.0;
+            let q: Joints = std::array::from_fn(|j| from[j] + s * (to[j] - from[j]));
+            worst = worst.max(off_path(&forward(&q, frame), &begin, &end).0);
+        }
+    }
+    worst
 }
 
 /// Per segment, the frame its move is planned in while the tool is on a brick; `None` for free

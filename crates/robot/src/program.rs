@@ -6,7 +6,8 @@ use lego::{Brick, Structure};
 use crate::check::check;
 use crate::error::RobotError;
 use crate::kinematics::home;
-use crate::motion::{Site, Stage, Waypoint, transfer};
+use crate::motion::{PATH_TOLERANCE, Site, Stage, Waypoint, transfer};
+use crate::path_error;
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
 use crate::timed::timed;
 use crate::tool::{PREFERENCE, obstruction};
@@ -14,6 +15,12 @@ use crate::trajectory::Limits;
 use crate::workcell::{PlatePose, Workcell};
 
 pub use crate::timed::Program;
+
+/// A press side whose moves on a brick stray less than this from their path (metres) is taken
+/// without trying the others: the halving of those moves keeps within [`PATH_TOLERANCE`] at the
+/// points it checks and a little more between them; a drift near the wrist singularity is
+/// millimetres.
+const KEEPS_TO_PATH: f64 = 2.0 * PATH_TOLERANCE;
 
 /// How far above the highest brick (built or stored) the tool tip crosses, metres.
 pub const CLEARANCE: f64 = 0.04;
@@ -136,13 +143,22 @@ pub fn build(
                 brick: target,
             };
             match transfer(step, from, to, side, clearance_z, &q) {
+                // A side whose moves keep to the path on the brick is taken at once; otherwise
+                // the side that strays least (near the wrist singularity, where no halving helps).
                 Ok(w) => {
-                    found = Some((side, w));
-                    break;
+                    let strays = path_error::along_moves(&q, &w);
+                    let keeps = strays <= KEEPS_TO_PATH;
+                    if found.as_ref().is_none_or(|(_, _, best)| strays < *best) {
+                        found = Some((side, w, strays));
+                    }
+                    if keeps {
+                        break;
+                    }
                 }
                 Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
             }
         }
+        let found = found.map(|(side, w, _)| (side, w));
         let Some((side, w)) = found else {
             let slot = &workcell.slots[slots[i]].name;
             return Err(if unreachable.is_empty() {
