@@ -1,11 +1,11 @@
 //! The assembly and disassembly programs of a plan: storage allocation, press sides, waypoints,
 //! timed trajectories, each checked sample by sample ([`crate::check`]).
 
-use lego::{Brick, Structure};
+use lego::{Brick, PressSide, Structure};
 
 use crate::check::check;
 use crate::error::RobotError;
-use crate::kinematics::home;
+use crate::kinematics::{Joints, home};
 use crate::motion::{PATH_TOLERANCE, Site, Stage, Waypoint, transfer};
 use crate::path_error;
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
@@ -109,6 +109,7 @@ pub fn build(
         q: start,
     }];
     let mut sides = Vec::with_capacity(plan.bricks.len());
+    let mut free_sides = Vec::with_capacity(plan.bricks.len());
     for i in 0..plan.bricks.len() {
         let step = i + 1;
         let target = &plan.bricks[i];
@@ -116,49 +117,36 @@ pub fn build(
         let slot_brick = &stored[slots[i]];
         let mut blocked = Vec::new();
         let mut unreachable = Vec::new();
-        let mut found = None;
         let given = target.meta.press_side;
         let candidates = given
             .into_iter()
             .chain(PREFERENCE.into_iter().filter(|s| Some(*s) != given));
+        let mut free = Vec::new();
         for side in candidates {
             if let Some(b) = obstruction(target, side, &plan.bricks[..i]) {
                 blocked.push(format!("side {}: the tool would hit {b}", side.code()));
-                continue;
-            }
-            if let Some(b) = obstruction(slot_brick, side, in_storage.iter().copied()) {
+            } else if let Some(b) = obstruction(slot_brick, side, in_storage.iter().copied()) {
                 blocked.push(format!(
                     "side {}: in storage the tool would hit {b}",
                     side.code()
                 ));
-                continue;
-            }
-            let q = waypoints.last().expect("starts at home").q;
-            let from = Site {
-                plate: &workcell.storage,
-                brick: slot_brick,
-            };
-            let to = Site {
-                plate: &workcell.assembly,
-                brick: target,
-            };
-            match transfer(step, from, to, side, clearance_z, &q) {
-                // A side whose moves keep to the path on the brick is taken at once; otherwise
-                // the side that strays least (near the wrist singularity, where no halving helps).
-                Ok(w) => {
-                    let strays = path_error::along_moves(&q, &w);
-                    let keeps = strays <= KEEPS_TO_PATH;
-                    if found.as_ref().is_none_or(|(_, _, best)| strays < *best) {
-                        found = Some((side, w, strays));
-                    }
-                    if keeps {
-                        break;
-                    }
-                }
-                Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
+            } else {
+                free.push(side);
             }
         }
-        let found = found.map(|(side, w, _)| (side, w));
+        let q = waypoints.last().expect("starts at home").q;
+        let from = Site {
+            plate: &workcell.storage,
+            brick: slot_brick,
+        };
+        let to = Site {
+            plate: &workcell.assembly,
+            brick: target,
+        };
+        let found = steadiest(&free, &q, &mut unreachable, |side| {
+            transfer(step, from, to, side, clearance_z, &q)
+        });
+        free_sides.push(free);
         let Some((side, w)) = found else {
             let slot = &workcell.slots[slots[i]].name;
             return Err(if unreachable.is_empty() {
@@ -190,48 +178,136 @@ pub fn build(
         brick.meta.press_side = Some(*side);
     }
 
-    // Disassembly: the same steps in reverse, each brick back to its slot.
-    let mut back = vec![Waypoint {
-        step: last_step,
-        stage: Stage::Home,
-        q: start,
-    }];
-    for i in (0..plan.bricks.len()).rev() {
-        let q = back.last().expect("starts at home").q;
-        let from = Site {
-            plate: &workcell.assembly,
-            brick: &plan.bricks[i],
-        };
-        let to = Site {
-            plate: &workcell.storage,
-            brick: &stored[slots[i]],
-        };
-        let w = transfer(i + 1, from, to, sides[i], clearance_z, &q).map_err(|what| {
-            RobotError::Unreachable {
-                step: i + 1,
-                what: format!("taking {} apart: {what}", plan.bricks[i]),
-            }
-        })?;
-        back.extend(w);
-    }
-    back.push(Waypoint {
-        step: 1,
-        stage: Stage::Home,
-        q: start,
-    });
-
+    // Disassembly: the same steps in reverse, each brick back to its slot; pressing where its
+    // moves keep to their path best, unless that carries a brick into another (the checks say),
+    // then on the assembly's sides.
     let limits = Limits::scaled(options.speed_scale);
     let assembly = timed(waypoints, &limits, plan.bricks.len());
-    let disassembly = timed(back, &limits, plan.bricks.len());
-    for program in [&assembly, &disassembly] {
-        check(program, &limits, &plan, workcell, &stored, &slots)?;
-    }
+    check(&assembly, &limits, &plan, workcell, &stored, &slots)?;
+    let layout = Layout {
+        plan: &plan,
+        workcell,
+        stored: &stored,
+        slots: &slots,
+        clearance_z,
+    };
+    let steadiest_sides = layout
+        .disassembly(&sides, Some(&free_sides))
+        .map(|back| timed(back, &limits, plan.bricks.len()))
+        .and_then(|program| {
+            check(&program, &limits, &plan, workcell, &stored, &slots)?;
+            Ok(program)
+        });
+    let disassembly = match steadiest_sides {
+        Ok(program) => program,
+        Err(_) => {
+            let program = timed(
+                layout.disassembly(&sides, None)?,
+                &limits,
+                plan.bricks.len(),
+            );
+            check(&program, &limits, &plan, workcell, &stored, &slots)?;
+            program
+        }
+    };
     Ok(Programs {
         plan,
         slots,
         assembly,
         disassembly,
     })
+}
+
+/// What the disassembly is laid out in.
+struct Layout<'a> {
+    plan: &'a Structure,
+    workcell: &'a Workcell,
+    stored: &'a [Brick],
+    slots: &'a [usize],
+    clearance_z: f64,
+}
+
+impl Layout<'_> {
+    /// The disassembly's waypoints: the plan's steps in reverse, each brick back to its slot,
+    /// pressed on the assembly's side or, given each step's free sides, on the one among them
+    /// whose moves keep to their path best.
+    fn disassembly(
+        &self,
+        sides: &[PressSide],
+        free_sides: Option<&[Vec<PressSide>]>,
+    ) -> Result<Vec<Waypoint>, RobotError> {
+        let (plan, workcell) = (self.plan, self.workcell);
+        let start = home();
+        let mut back = vec![Waypoint {
+            step: plan.bricks.len().max(1),
+            stage: Stage::Home,
+            q: start,
+        }];
+        for i in (0..plan.bricks.len()).rev() {
+            let q = back.last().expect("starts at home").q;
+            let from = Site {
+                plate: &workcell.assembly,
+                brick: &plan.bricks[i],
+            };
+            let to = Site {
+                plate: &workcell.storage,
+                brick: &self.stored[self.slots[i]],
+            };
+            let others = free_sides.map_or(&[][..], |free| &free[i][..]);
+            let order: Vec<PressSide> = std::iter::once(sides[i])
+                .chain(others.iter().copied().filter(|&s| s != sides[i]))
+                .collect();
+            let mut unreachable = Vec::new();
+            let found = steadiest(&order, &q, &mut unreachable, |side| {
+                transfer(i + 1, from, to, side, self.clearance_z, &q)
+            });
+            let Some((_, w)) = found else {
+                return Err(RobotError::Unreachable {
+                    step: i + 1,
+                    what: format!(
+                        "taking {} apart: {}",
+                        plan.bricks[i],
+                        unreachable.join("; ")
+                    ),
+                });
+            };
+            back.extend(w);
+        }
+        back.push(Waypoint {
+            step: 1,
+            stage: Stage::Home,
+            q: start,
+        });
+        Ok(back)
+    }
+}
+
+/// Of the `sides` (in order of preference), the first whose transfer keeps to its path while the
+/// tool is on a brick, or else the reachable one that strays least (near the wrist singularity,
+/// where halving a move does not help); `None` when none is reachable, with each reason in
+/// `unreachable`. `start` is where the transfer begins.
+fn steadiest(
+    sides: &[PressSide],
+    start: &Joints,
+    unreachable: &mut Vec<String>,
+    mut transfer_by: impl FnMut(PressSide) -> Result<Vec<Waypoint>, String>,
+) -> Option<(PressSide, Vec<Waypoint>)> {
+    let mut best: Option<(PressSide, Vec<Waypoint>, f64)> = None;
+    for &side in sides {
+        match transfer_by(side) {
+            Ok(w) => {
+                let strays = path_error::along_moves(start, &w);
+                if best.as_ref().is_none_or(|(_, _, least)| strays < *least) {
+                    best = Some((side, w, strays));
+                }
+                if strays <= KEEPS_TO_PATH {
+                    break;
+                }
+            }
+            Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
+        }
+    }
+    best.map(|(side, w, _)| (side, w))
 }
 
 /// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.
