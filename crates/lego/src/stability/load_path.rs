@@ -207,6 +207,9 @@ impl LoadPaths {
         };
         while let Some((_, i)) = pending.pop() {
             let load = loads.remove(&i).expect("a pending brick has a load");
+            if load.force <= 0.0 {
+                continue;
+            }
             if region.binary_search(&i).is_ok() {
                 sweep.absorbed.insert(i, load);
                 continue;
