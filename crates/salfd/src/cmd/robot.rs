@@ -26,7 +26,7 @@ use robot::timeline::{Moment, Timeline};
 use robot::workcell::Workcell;
 use robot::{Built, RobotError, build_and_simulate};
 
-use super::outputs::writable_dir;
+use super::outputs::{Staged, writable_dir};
 use super::plan_args::PlanArgs;
 use super::render::parse_size;
 
@@ -102,12 +102,22 @@ pub fn run(args: Args) -> Result<ExitCode> {
         }
         None => None,
     };
+    // The frames are rendered first, beside their folder, and moved in once the rest is written.
+    let frames = match (&args.frames, &moments) {
+        (Some(dir), Some(moments)) => Some(render_frames(&args, dir, moments, &workcell)?),
+        _ => None,
+    };
     if let Some(path) = &args.stock {
         write_stock(&args, &name, path, &workcell)?;
     }
     write_all(&args.output, &built.files)?;
-    if let (Some(dir), Some(moments)) = (&args.frames, &moments) {
-        write_frames(&args, dir, moments, &workcell)?;
+    if let (Some(staged), Some(dir), Some(moments)) = (frames, &args.frames, &moments) {
+        staged.commit()?;
+        println!(
+            "{name}: {} frames of the assembly written to {}",
+            moments.len(),
+            dir.display()
+        );
     }
     print_written(&name, &built, options.speed_scale, &args.output);
     Ok(if args.simulate {
@@ -287,14 +297,14 @@ fn frame_moments(
     })
 }
 
-/// Renders and writes the frames of the arm at work, `NAME.png` in `dir`.
-fn write_frames(
+/// Renders the frames of the arm at work, `NAME.png`, into a folder staged beside `dir`.
+fn render_frames(
     args: &Args,
     dir: &Path,
     moments: &[(String, Moment)],
     workcell: &Workcell,
-) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+) -> Result<Staged> {
+    let staged = Staged::beside(dir)?;
     let (w, h) = args.picture_size;
     let camera = workcell_camera(workcell, w, h);
     let bar = ProgressBar::new(moments.len() as u64).with_style(
@@ -303,18 +313,12 @@ fn write_frames(
             .progress_chars("=> "),
     );
     for (name, moment) in moments {
-        let path = dir.join(format!("{name}.png"));
+        let file = format!("{name}.png");
         let png = png_bytes(&moment_picture(workcell, moment, &camera)?)?;
-        lego::atomic::write(&path, &png)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        std::fs::write(staged.path().join(&file), &png)
+            .with_context(|| format!("cannot write {}", dir.join(&file).display()))?;
         bar.inc(1);
     }
     bar.finish_and_clear();
-    println!(
-        "{}: {} frames of the assembly written to {}",
-        args.plan.plan.display(),
-        moments.len(),
-        dir.display()
-    );
-    Ok(())
+    Ok(staged)
 }
