@@ -191,24 +191,17 @@ pub fn build(
         slots: &slots,
         clearance_z,
     };
-    let steadiest_sides = layout
-        .disassembly(&sides, Some(&free_sides))
-        .map(|back| timed(back, &limits, plan.bricks.len()))
-        .and_then(|program| {
-            check(&program, &limits, &plan, workcell, &stored, &slots)?;
-            Ok(program)
-        });
-    let disassembly = match steadiest_sides {
+    // The check places the carried brick by the side each step presses, so it is given the plan
+    // as the disassembly presses it.
+    let checked = |free: Option<&[Vec<PressSide>]>| {
+        let (back, pressed) = layout.disassembly(&sides, free)?;
+        let program = timed(back, &limits, plan.bricks.len());
+        check(&program, &limits, &pressed, workcell, &stored, &slots)?;
+        Ok::<Program, RobotError>(program)
+    };
+    let disassembly = match checked(Some(&free_sides)) {
         Ok(program) => program,
-        Err(_) => {
-            let program = timed(
-                layout.disassembly(&sides, None)?,
-                &limits,
-                plan.bricks.len(),
-            );
-            check(&program, &limits, &plan, workcell, &stored, &slots)?;
-            program
-        }
+        Err(_) => checked(None)?,
     };
     Ok(Programs {
         plan,
@@ -230,13 +223,14 @@ struct Layout<'a> {
 impl Layout<'_> {
     /// The disassembly's waypoints: the plan's steps in reverse, each brick back to its slot,
     /// pressed on the assembly's side or, given each step's free sides, on the one among them
-    /// whose moves keep to their path best.
+    /// whose moves keep to their path best; and the plan with the sides it presses.
     fn disassembly(
         &self,
         sides: &[PressSide],
         free_sides: Option<&[Vec<PressSide>]>,
-    ) -> Result<Vec<Waypoint>, RobotError> {
+    ) -> Result<(Vec<Waypoint>, Structure), RobotError> {
         let (plan, workcell) = (self.plan, self.workcell);
+        let mut pressed = plan.clone();
         let start = home();
         let mut back = vec![Waypoint {
             step: plan.bricks.len().max(1),
@@ -261,7 +255,7 @@ impl Layout<'_> {
             let found = steadiest(&order, &q, &mut unreachable, |side| {
                 transfer(i + 1, from, to, side, self.clearance_z, &q)
             });
-            let Some((_, w)) = found else {
+            let Some((side, w)) = found else {
                 return Err(RobotError::Unreachable {
                     step: i + 1,
                     what: format!(
@@ -271,6 +265,7 @@ impl Layout<'_> {
                     ),
                 });
             };
+            pressed.bricks[i].meta.press_side = Some(side);
             back.extend(w);
         }
         back.push(Waypoint {
@@ -278,7 +273,7 @@ impl Layout<'_> {
             stage: Stage::Home,
             q: start,
         });
-        Ok(back)
+        Ok((back, pressed))
     }
 }
 

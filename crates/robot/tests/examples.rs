@@ -1,6 +1,6 @@
 //! Every example plan in `examples/` yields programs on the default workcell that pass every
 //! check, read back from the written `.LS` files and simulate to the plan and back to storage,
-//! and whose assembly keeps the tool on its planned path while it is on a brick.
+//! and whose programs keep the tool on its planned path while it is on a brick.
 
 use lego::formats::{self, ReadOptions};
 use robot::export::{fanuc_ls, files, write_all};
@@ -53,14 +53,19 @@ fn every_example_builds_simulates_and_comes_apart() {
             report.storage_restored,
             "{name}: the storage is not as it was"
         );
-        // The press side is chosen so that the assembly's moves on a brick keep to their path
-        // (0.5 mm at the points the halving checks, the stream a little more between them).
-        let (step, strays) = programs.assembly.worst_path_error().unwrap();
-        assert!(
-            strays.mm <= 0.6,
-            "{name}: assembly step {step} strays {:.2} mm from its path",
-            strays.mm
-        );
+        // The press side is chosen so that the moves on a brick keep to their path (0.5 mm at
+        // the points the halving checks, the stream a little more between them).
+        for (program, which) in [
+            (&programs.assembly, "assembly"),
+            (&programs.disassembly, "disassembly"),
+        ] {
+            let (step, strays) = program.worst_path_error().unwrap();
+            assert!(
+                strays.mm <= 0.6,
+                "{name}: {which} step {step} strays {:.2} mm from its path",
+                strays.mm
+            );
+        }
         let n = plan.bricks.len() as f64;
         let worst = programs
             .assembly
