@@ -37,26 +37,23 @@ pub struct Task {
 pub fn read_tasks(paths: &[PathBuf]) -> Result<Vec<Task>, String> {
     let mut tasks = Vec::new();
     for path in paths {
-        let example = path.to_str().and_then(lego::examples::find);
-        match example {
-            Some(example) if !path.exists() => tasks.push(Task::example(example)),
-            None if !path.exists() => {
-                return Err(format!(
-                    "{}: no such file or folder, and no built-in example is called that (salfd \
-                     examples lists them)",
-                    path.display()
-                ));
-            }
-            _ => {
-                for file in task_files(path)? {
-                    let structure =
-                        read_path(&file, &ReadOptions::default()).map_err(|e| e.to_string())?;
-                    tasks.push(Task {
-                        name: task_name(&file),
-                        structure,
-                    });
-                }
-            }
+        if let Some(example) = lego::examples::named(path) {
+            tasks.push(Task::example(example));
+            continue;
+        }
+        if !path.exists() {
+            return Err(format!(
+                "{}: no such file or folder, and no built-in example is called that (salfd \
+                 examples lists them)",
+                path.display()
+            ));
+        }
+        for file in task_files(path)? {
+            let structure = read_path(&file, &ReadOptions::default()).map_err(|e| e.to_string())?;
+            tasks.push(Task {
+                name: task_name(&file),
+                structure,
+            });
         }
     }
     Ok(tasks)

@@ -1,6 +1,8 @@
 //! The project's example plans (`examples/*.json`), built into the library so that every command
 //! finds them wherever it runs: the paper's eight prompts and three stacks, as task JSON.
 
+use std::path::Path;
+
 use crate::Structure;
 use crate::formats::{Format, ReadOptions, read_str};
 
@@ -42,6 +44,15 @@ pub fn find(name: &str) -> Option<Example> {
     ALL.into_iter().find(|example| example.name == name)
 }
 
+/// The example a command's path argument names: the one called `path` when no such file or
+/// folder exists (a file of that name is the user's and wins).
+pub fn named(path: &Path) -> Option<Example> {
+    if path.exists() {
+        return None;
+    }
+    path.to_str().and_then(find)
+}
+
 impl Example {
     /// The file name it has in `examples/`.
     pub fn file_name(&self) -> String {
@@ -80,5 +91,7 @@ mod tests {
             assert_eq!(find(example.name), Some(example));
         }
         assert_eq!(find("nothing"), None);
+        assert_eq!(named(Path::new("temple")), find("temple"));
+        assert_eq!(named(Path::new(folder)), None);
     }
 }

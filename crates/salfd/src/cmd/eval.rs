@@ -13,7 +13,7 @@ use twin::SensorProfile;
 use vision::Networks;
 
 use super::learn::{load_networks, parse_method};
-use super::outputs::writable_dir;
+use super::outputs::writable_parent;
 use super::ranges::{parse_count, parse_delta_s};
 
 /// Arguments of `salfd eval`.
@@ -98,7 +98,7 @@ fn write_atomically(path: &Path, text: &str) -> Result<()> {
 /// Runs `salfd eval`.
 pub fn run(args: Args) -> Result<ExitCode> {
     for path in args.json.iter().chain(&args.markdown) {
-        writable_dir(path.parent().unwrap_or(Path::new("")), "results")?;
+        writable_parent(path, "results")?;
     }
     let tasks = match (args.tasks.is_empty(), args.structures) {
         (false, _) => read_tasks(&args.tasks).map_err(anyhow::Error::msg)?,

@@ -2,14 +2,14 @@
 //! them (walls, towers, overhangs, bridges of the paper's seven bricks in every colour), buildable
 //! top-down and standing in every state, the same for the same seed ([`lego::generate`]).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use lego::formats::{WriteOptions, write_path};
 use lego::generate::{GenerateOptions, random_plan};
 
-use super::outputs::writable_dir;
+use super::outputs::writable_parent;
 use super::plan_args::output_format;
 use super::ranges::parse_count;
 
@@ -34,7 +34,7 @@ pub struct Args {
 /// Runs `salfd generate`.
 pub fn run(args: Args) -> Result<ExitCode> {
     output_format(&args.output).context("cannot write the plan there")?;
-    writable_dir(args.output.parent().unwrap_or(Path::new("")), "plan")?;
+    writable_parent(&args.output, "plan")?;
     let options = GenerateOptions {
         bricks: args.bricks,
         max_layers: args.layers,

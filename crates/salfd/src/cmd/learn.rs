@@ -15,7 +15,7 @@ use twin::{DemoOptions, Demonstration};
 use vision::Networks;
 use vision::weights::WeightsSource;
 
-use super::outputs::writable_dir;
+use super::outputs::{writable_dir, writable_parent};
 use super::ranges::parse_delta_s;
 
 /// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
@@ -78,9 +78,9 @@ pub fn load_networks(weights: Option<PathBuf>) -> Result<Networks> {
 /// The plan `--demo` names: a file, a built-in example's name, or by default the spiral.
 fn demo_plan(path: Option<&Path>) -> Result<Structure> {
     let path = path.unwrap_or(Path::new(DEFAULT_DEMO));
-    match path.to_str().and_then(lego::examples::find) {
-        Some(example) if !path.exists() => Ok(example.structure()),
-        _ => lego::formats::read_path(path, &ReadOptions::default())
+    match lego::examples::named(path) {
+        Some(example) => Ok(example.structure()),
+        None => lego::formats::read_path(path, &ReadOptions::default())
             .context("cannot read the --demo plan"),
     }
 }
@@ -134,8 +134,7 @@ fn no_plan(reason: impl std::fmt::Display) -> ExitCode {
 /// Runs `salfd learn`.
 pub fn run(args: Args) -> Result<ExitCode> {
     super::plan_args::output_format(&args.output).context("cannot write the learned plan there")?;
-    let plan_folder = args.output.parent().unwrap_or(Path::new(""));
-    writable_dir(plan_folder, "learned plan")?;
+    writable_parent(&args.output, "learned plan")?;
     if let Some(dir) = &args.report {
         writable_dir(dir, "report")?;
     }

@@ -44,6 +44,11 @@ pub fn writable_dir(dir: &Path, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// Checks that the file `path` can be written: [`writable_dir`] of the folder it goes in.
+pub fn writable_parent(path: &Path, what: &str) -> Result<()> {
+    writable_dir(path.parent().unwrap_or(Path::new("")), what)
+}
+
 /// A folder of outputs written first into a hidden folder beside their destination, then moved
 /// into it together ([`Staged::commit`]); dropped before that, it removes what was written.
 pub struct Staged {

@@ -36,24 +36,23 @@ impl PlanArgs {
             z_base: self.z_base,
             plate: self.plate,
         };
-        let example = self.plan.to_str().and_then(lego::examples::find);
-        match example {
-            Some(example) if !self.plan.exists() => {
-                let name = format!("{} (built-in example)", example.name);
-                let options = ReadOptions {
-                    format: Some(Format::TaskJson),
-                    ..options
-                };
-                formats::read_str(example.text, Format::TaskJson, &name, &options)
-                    .context("cannot read the plan")
-            }
-            _ if !self.plan.exists() => bail!(
+        if let Some(example) = lego::examples::named(&self.plan) {
+            let name = format!("{} (built-in example)", example.name);
+            let options = ReadOptions {
+                format: Some(Format::TaskJson),
+                ..options
+            };
+            return formats::read_str(example.text, Format::TaskJson, &name, &options)
+                .context("cannot read the plan");
+        }
+        if !self.plan.exists() {
+            bail!(
                 "{}: cannot read: no such file, and no built-in example is called that (salfd \
                  examples lists them)",
                 self.plan.display()
-            ),
-            _ => formats::read_path(&self.plan, &options).context("cannot read the plan"),
+            );
         }
+        formats::read_path(&self.plan, &options).context("cannot read the plan")
     }
 }
 

@@ -26,7 +26,7 @@ use robot::timeline::{Moment, Timeline};
 use robot::workcell::Workcell;
 use robot::{Built, RobotError, build_and_simulate};
 
-use super::outputs::{Staged, writable_dir};
+use super::outputs::{Staged, writable_dir, writable_parent};
 use super::plan_args::PlanArgs;
 use super::render::parse_size;
 
@@ -134,8 +134,7 @@ fn check_outputs(args: &Args) -> Result<()> {
         writable_dir(dir, "frames")?;
     }
     if let Some(path) = &args.stock {
-        let folder = path.parent().unwrap_or(Path::new(""));
-        writable_dir(folder, "stocked workcell")?;
+        writable_parent(path, "stocked workcell")?;
     }
     Ok(())
 }
