@@ -8,6 +8,8 @@ pub mod joint_trajectory;
 
 use std::path::Path;
 
+use lego::atomic::StagedDir;
+
 use crate::error::RobotError;
 use crate::program::Programs;
 
@@ -81,31 +83,14 @@ pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
 /// Writes `files` into `dir` (created if missing): all are first written to a temporary folder
 /// beside it, then renamed into place, so a failure leaves no half-written output.
 pub fn write_all(dir: &Path, files: &[(String, String)]) -> Result<(), RobotError> {
+    // Errors name the user's paths, never the staging folder's.
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |error| RobotError::Io { path, error }
     };
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    // Errors name the user's paths, never the staging folder's.
-    let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
-    std::fs::create_dir_all(&staging).map_err(io(dir))?;
-    let result = (|| {
-        for (file, text) in files {
-            std::fs::write(staging.join(file), text).map_err(io(&dir.join(file)))?;
-        }
-        std::fs::create_dir_all(dir).map_err(io(dir))?;
-        for (file, _) in files {
-            std::fs::rename(staging.join(file), dir.join(file)).map_err(io(&dir.join(file)))?;
-        }
-        Ok(())
-    })();
-    let _ = std::fs::remove_dir_all(&staging);
-    result
+    let staged = StagedDir::beside(dir).map_err(io(dir))?;
+    for (file, text) in files {
+        std::fs::write(staged.path().join(file), text).map_err(io(&dir.join(file)))?;
+    }
+    staged.commit().map_err(io(dir))
 }

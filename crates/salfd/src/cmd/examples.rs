@@ -1,11 +1,12 @@
 //! `salfd examples [--write DIR]`: the built-in example plans, a line each (bricks, layers, whether
 //! every state stands), or written into DIR as `NAME.json` — all of them or, when one cannot be
-//! written, none.
+//! written, none (DIR is left as it was).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use lego::atomic::StagedDir;
 use lego::examples::ALL;
 
 use super::outputs::writable_dir;
@@ -45,21 +46,17 @@ pub fn run(args: Args) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes every example into `dir`, each through a temporary file; a failure removes those
-/// already written.
+/// Writes every example into `dir` through a folder staged beside it, so that a failure leaves
+/// `dir` as it was.
 fn write_into(dir: &std::path::Path) -> Result<()> {
     writable_dir(dir, "examples")?;
-    let mut written = Vec::new();
+    let cannot = || format!("cannot write the examples into {}", dir.display());
+    let staged = StagedDir::beside(dir).with_context(cannot)?;
     for example in ALL {
-        let path = dir.join(example.file_name());
-        if let Err(error) = lego::atomic::write(&path, example.text.as_bytes()) {
-            for done in &written {
-                let _ = std::fs::remove_file(done);
-            }
-            return Err(error).with_context(|| format!("cannot write {}", path.display()));
-        }
-        written.push(path);
+        std::fs::write(staged.path().join(example.file_name()), example.text)
+            .with_context(|| format!("cannot write {}", dir.join(example.file_name()).display()))?;
     }
-    println!("{} examples written to {}", written.len(), dir.display());
+    staged.commit().with_context(cannot)?;
+    println!("{} examples written to {}", ALL.len(), dir.display());
     Ok(())
 }

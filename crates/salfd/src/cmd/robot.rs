@@ -17,6 +17,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use lego::Structure;
+use lego::atomic::StagedDir;
 use robot::export::{FILE_NAMES, write_all};
 use robot::picture::{evenly, moment_picture, png_bytes, storage_picture, story, workcell_camera};
 use robot::program::Options;
@@ -26,7 +27,7 @@ use robot::timeline::{Moment, Timeline};
 use robot::workcell::Workcell;
 use robot::{Built, RobotError, build_and_simulate};
 
-use super::outputs::{Staged, writable_dir, writable_parent};
+use super::outputs::{writable_dir, writable_parent};
 use super::plan_args::PlanArgs;
 use super::render::parse_size;
 
@@ -112,7 +113,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
     }
     write_all(&args.output, &built.files)?;
     if let (Some(staged), Some(dir), Some(moments)) = (frames, &args.frames, &moments) {
-        staged.commit()?;
+        staged
+            .commit()
+            .with_context(|| format!("cannot write the frames into {}", dir.display()))?;
         println!(
             "{name}: {} frames of the assembly written to {}",
             moments.len(),
@@ -302,8 +305,9 @@ fn render_frames(
     dir: &Path,
     moments: &[(String, Moment)],
     workcell: &Workcell,
-) -> Result<Staged> {
-    let staged = Staged::beside(dir)?;
+) -> Result<StagedDir> {
+    let staged = StagedDir::beside(dir)
+        .with_context(|| format!("cannot write the frames beside {}", dir.display()))?;
     let (w, h) = args.picture_size;
     let camera = workcell_camera(workcell, w, h);
     let bar = ProgressBar::new(moments.len() as u64).with_style(
