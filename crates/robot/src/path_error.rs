@@ -29,11 +29,24 @@ impl PathError {
 /// Per plan step (indexed by step − 1), the largest path error of the `samples` streamed through
 /// `waypoints` (segment `i` runs from waypoint `i` to `i + 1`).
 pub fn per_step(waypoints: &[Waypoint], samples: &[Sample], steps: usize) -> Vec<PathError> {
-    let frames = segment_frames(waypoints);
+    // Per segment on a brick: its frame and the planned poses at its ends.
+    let planned: Vec<_> = segment_frames(waypoints)
+        .into_iter()
+        .zip(waypoints.windows(2))
+        .map(|(frame, pair)| {
+            frame.map(|frame| {
+                (
+                    frame,
+                    forward(&pair[0].q, frame),
+                    forward(&pair[1].q, frame),
+                )
+            })
+        })
+        .collect();
     let mut errors = vec![PathError::default(); steps];
     for sample in samples {
-        let (Some(Some(frame)), Some(target)) = (
-            frames.get(sample.segment),
+        let (Some(Some((frame, start, end))), Some(target)) = (
+            planned.get(sample.segment),
             waypoints.get(sample.segment + 1),
         ) else {
             continue;
@@ -41,9 +54,7 @@ pub fn per_step(waypoints: &[Waypoint], samples: &[Sample], steps: usize) -> Vec
         let Some(error) = target.step.checked_sub(1).and_then(|i| errors.get_mut(i)) else {
             continue;
         };
-        let start = forward(&waypoints[sample.segment].q, *frame);
-        let end = forward(&target.q, *frame);
-        error.widen(off_path(&forward(&sample.positions, *frame), &start, &end));
+        error.widen(off_path(&forward(&sample.positions, *frame), start, end));
     }
     errors
 }
