@@ -31,22 +31,8 @@ pub(super) const MIN_PLATE_IN_VIEW: f64 = 0.25;
 /// The fields of `recording.json` that stand alone: `fps`, `frames`, `depth_unit_m` and the
 /// plate's size, stud pitch and pose.
 pub(super) fn check_recording(json: &RecordingJson) -> Result<(), String> {
-    if !FPS.contains(&json.fps) {
-        return Err(format!(
-            "fps must be between {} and {} frames per second, got {}",
-            FPS.start(),
-            FPS.end(),
-            json.fps
-        ));
-    }
-    if !FRAMES.contains(&json.frames) {
-        return Err(format!(
-            "frames must be between {} and {}, got {}",
-            FRAMES.start(),
-            FRAMES.end(),
-            json.frames
-        ));
-    }
+    within("fps", json.fps, &FPS, " frames per second")?;
+    within("frames", json.frames, &FRAMES, "")?;
     if !(json.depth_unit_m > 0.0 && json.depth_unit_m < 1.0) {
         return Err(format!(
             "depth_unit_m must be in (0, 1) metres, got {}",
@@ -54,18 +40,8 @@ pub(super) fn check_recording(json: &RecordingJson) -> Result<(), String> {
         ));
     }
     let plate = &json.plate;
-    for (name, studs) in [
-        ("width_studs", plate.width_studs),
-        ("depth_studs", plate.depth_studs),
-    ] {
-        if !PLATE_STUDS.contains(&studs) {
-            return Err(format!(
-                "plate.{name} must be between {} and {}, got {studs}",
-                PLATE_STUDS.start(),
-                PLATE_STUDS.end()
-            ));
-        }
-    }
+    within("plate.width_studs", plate.width_studs, &PLATE_STUDS, "")?;
+    within("plate.depth_studs", plate.depth_studs, &PLATE_STUDS, "")?;
     let (lo, hi) = (
         STUD_PITCH * (1.0 - STUD_PITCH_TOLERANCE),
         STUD_PITCH * (1.0 + STUD_PITCH_TOLERANCE),
@@ -90,6 +66,23 @@ pub(super) fn check_recording(json: &RecordingJson) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// Refuses a `value` of `field` outside `range`, naming both (`unit` follows the range).
+fn within<T: PartialOrd + std::fmt::Display>(
+    field: &str,
+    value: T,
+    range: &RangeInclusive<T>,
+    unit: &str,
+) -> Result<(), String> {
+    if range.contains(&value) {
+        return Ok(());
+    }
+    Err(format!(
+        "{field} must be between {} and {}{unit}, got {value}",
+        range.start(),
+        range.end()
+    ))
 }
 
 /// The principal point and focal lengths of `camera_intrinsic.json`.
