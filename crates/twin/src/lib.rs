@@ -39,9 +39,11 @@ pub mod recording;
 pub mod render;
 pub mod scene;
 pub mod sensor;
+pub mod world;
 
 pub use demo::{DemoFrame, DemoOptions, Demonstration, FrameLabel};
 pub use recording::{Truth, write_demonstration};
 pub use render::{GBuffer, RenderOptions, Renderer, render};
-pub use scene::{BrickInstance, Lighting, Primitive, Scene, Surface};
+pub use scene::{BrickInstance, FillLight, Lighting, Primitive, Scene, Surface, TablePattern};
 pub use sensor::{SensorModel, SensorProfile, SimToReal};
+pub use world::{Room, TrainingWorld, World};

@@ -6,6 +6,7 @@ use lego::catalogue::{BRICK_HEIGHT, SIDE_CLEARANCE, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
 
 use crate::geometry::{Aabb, Hit, Ray, Shape, StudGrid};
+use crate::world::TableTexture;
 use rgbd::colour::srgb_to_linear_rgb;
 
 /// Baseplate thickness below its top face, metres.
@@ -212,7 +213,29 @@ impl Baseplate {
     }
 }
 
-/// The light: ambient plus one directional source that casts shadows.
+/// A directional light that casts no shadow (a room's second or third lamp).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FillLight {
+    /// Unit vector towards the light.
+    pub direction: Vec3,
+    /// Irradiance per channel (linear) on a surface facing it; zero is off.
+    pub irradiance: Vec3,
+}
+
+impl FillLight {
+    /// No light.
+    pub const OFF: FillLight = FillLight {
+        direction: Vec3::Z,
+        irradiance: Vec3::ZERO,
+    };
+
+    /// Whether it lights anything.
+    pub fn is_on(&self) -> bool {
+        self.irradiance != Vec3::ZERO
+    }
+}
+
+/// The light: ambient plus one directional source that casts shadows, and up to two fills.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lighting {
     /// Ambient irradiance (fraction of white).
@@ -225,6 +248,8 @@ pub struct Lighting {
     pub tint: Vec3,
     /// Whether the directional light casts shadows.
     pub shadows: bool,
+    /// Further lights that cast no shadow.
+    pub fills: [FillLight; 2],
 }
 
 impl Lighting {
@@ -239,7 +264,59 @@ impl Lighting {
             sun_direction,
             tint: Vec3::ONE,
             shadows: true,
+            fills: [FillLight::OFF; 2],
         }
+    }
+}
+
+/// The table's pattern: its albedo times a factor that varies over the table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TablePattern {
+    /// The kind of pattern.
+    pub texture: TableTexture,
+    /// How far the grain or weave swings the albedo, relative.
+    pub contrast: f32,
+    /// Period of the grain or weave, metres.
+    pub period_m: f32,
+    /// How far slow blotches swing the albedo, relative.
+    pub blotch: f32,
+    /// Phases of the pattern's waves, radians.
+    pub phase: [f32; 4],
+}
+
+impl TablePattern {
+    /// One colour.
+    pub const PLAIN: TablePattern = TablePattern {
+        texture: TableTexture::Plain,
+        contrast: 0.0,
+        period_m: 0.01,
+        blotch: 0.0,
+        phase: [0.0; 4],
+    };
+
+    /// Whether the table is one colour.
+    pub fn is_plain(&self) -> bool {
+        self.blotch == 0.0 && (self.texture == TableTexture::Plain || self.contrast == 0.0)
+    }
+
+    /// The albedo factor at table point `(x, y)`, metres.
+    pub fn factor(&self, x: f32, y: f32) -> f32 {
+        use std::f32::consts::TAU;
+        let k = TAU / self.period_m;
+        let [a, b, c, d] = self.phase;
+        let pattern = match self.texture {
+            TableTexture::Plain => 0.0,
+            // Bands along x whose position wavers slowly with x and y.
+            TableTexture::Wood => {
+                let waver = 0.35 * (x * 9.0 + a).sin() + 0.2 * (x * 23.0 + b).sin();
+                0.7 * ((y + waver * self.period_m * 3.0) * k).sin()
+                    + 0.3 * ((y * 2.7 + x * 0.3) * k + c).sin()
+            }
+            // A fine weave: threads along x and y.
+            TableTexture::Cloth => 0.5 * ((x * k + a).sin() + (y * k + b).sin()),
+        };
+        let slow = (x * 11.0 + c).sin() * (y * 7.0 + d).sin();
+        (1.0 + self.contrast * pattern + self.blotch * slow).max(0.0)
     }
 }
 
@@ -252,6 +329,10 @@ pub struct Scene {
     pub storage: Option<Baseplate>,
     /// The table's linear albedo (an infinite plane under the plate).
     pub table_albedo: Vec3,
+    /// The table's pattern.
+    pub table_pattern: TablePattern,
+    /// Strength of the key light's glossy highlight on bricks (0: matte).
+    pub brick_gloss: f32,
     /// Linear colour of the background where rays leave the scene.
     pub background: Vec3,
     /// The bricks.
@@ -271,6 +352,8 @@ impl Scene {
             baseplate: Some(Baseplate::dark_grey(plate, Vec2::ZERO)),
             storage: None,
             table_albedo: srgb_to_linear_rgb([0xC8, 0xB4, 0x96]),
+            table_pattern: TablePattern::PLAIN,
+            brick_gloss: 0.0,
             background: srgb_to_linear_rgb([0x50, 0x50, 0x50]),
             bricks: Vec::new(),
             hand: Vec::new(),

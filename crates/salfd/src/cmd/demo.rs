@@ -15,22 +15,29 @@ use super::plan_args::PlanArgs;
 use super::ranges::parse_seconds_per_brick;
 use super::render::parse_size;
 use super::verdict::objections;
+use super::world_arg::read_world;
 
-/// Arguments of `salfd demo`. The plan may be left out with `--print-profile`.
+/// Arguments of `salfd demo`. The plan may be left out with `--print-profile` or
+/// `--print-world`.
 #[derive(clap::Args)]
-#[command(mut_arg("plan", |a| a.required(false).required_unless_present("print_profile")))]
+#[command(mut_arg("plan", |a| a.required(false).required_unless_present_any(["print_profile", "print_world"])))]
 pub struct Args {
     #[command(flatten)]
     plan: Option<PlanArgs>,
     /// The output directory (must not exist or be empty).
-    #[arg(short, long, required_unless_present = "print_profile")]
+    #[arg(short, long, required_unless_present_any = ["print_profile", "print_world"])]
     output: Option<PathBuf>,
-    /// Seed of every random choice (timeline, skin tone, calibration error, light, noise).
+    /// Seed of every random choice (timeline, skin tone, calibration error, light, noise, and
+    /// the set-up drawn from the world).
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// A sensor profile (TOML); see --print-profile for every key.
     #[arg(long)]
     profile: Option<PathBuf>,
+    /// The world the set-up is drawn from: `default`, `randomized`, `heldout` or a TOML file
+    /// (see --print-world).
+    #[arg(long, default_value = "default")]
+    world: String,
     /// Frames per second.
     #[arg(long, default_value_t = 10.0)]
     fps: f64,
@@ -53,6 +60,9 @@ pub struct Args {
     /// exit.
     #[arg(long)]
     print_profile: bool,
+    /// Print the world (--world's) with every key documented, and exit.
+    #[arg(long)]
+    print_world: bool,
 }
 
 /// Runs `salfd demo`.
@@ -61,8 +71,14 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(path) => SensorProfile::read(path)?,
         None => SensorProfile::default(),
     };
-    if args.print_profile {
-        print!("{}", profile.documented_toml());
+    let world = read_world(&args.world)?;
+    if args.print_profile || args.print_world {
+        if args.print_profile {
+            print!("{}", profile.documented_toml());
+        }
+        if args.print_world {
+            print!("{}", world.documented_toml());
+        }
         return Ok(ExitCode::SUCCESS);
     }
     anyhow::ensure!(
@@ -76,7 +92,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         args.pass_over
     );
     let (Some(plan), Some(output)) = (&args.plan, &args.output) else {
-        anyhow::bail!("salfd demo needs a PLAN and -o DIR (or --print-profile)");
+        anyhow::bail!("salfd demo needs a PLAN and -o DIR (or --print-profile, --print-world)");
     };
     let structure = plan.read()?;
     if let Some(lines) = objections(&structure, &plan.plan.display().to_string())? {
@@ -101,6 +117,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     options.fps = args.fps;
     options.calibration = Camera::overhead(structure.plate, args.size.0, args.size.1);
     options.profile = profile;
+    options.world = world;
     options.behaviour.seconds_per_brick = args.seconds_per_brick;
     options.behaviour.pass_over_probability = args.pass_over;
     let demo = Demonstration::new(&structure, options);
@@ -130,6 +147,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         structure.len(),
         output.display()
     );
+    if demo.room().world != "default" {
+        println!("world: {}", describe(demo.room()));
+    }
     println!(
         "calibration error: {:.2} mm, {:.3}°, focal {:+.2}%",
         (real.pose.translation - calibration.pose.translation).length() * 1e3,
@@ -137,4 +157,34 @@ pub fn run(args: Args) -> Result<ExitCode> {
         (real.intrinsics.fx / calibration.intrinsics.fx - 1.0) * 100.0
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// One line of what the world drew: camera distance and tilt, light, the person, the capture.
+fn describe(room: &twin::Room) -> String {
+    let light = room.lighting;
+    let lights = 1 + light.fills.iter().filter(|f| f.is_on()).count();
+    let camera = room.camera.map_or_else(
+        || "camera as calibrated".to_string(),
+        |pose| {
+            let axis = pose.rotation.z_axis;
+            format!(
+                "camera {:.2} m up, {:.0}° from vertical",
+                pose.translation.z,
+                (-axis.z).clamp(-1.0, 1.0).acos().to_degrees()
+            )
+        },
+    );
+    format!(
+        "{} ({camera}, {lights} light(s), person on the {:?} side{}{}{})",
+        room.world,
+        room.side,
+        if room.glove.is_some() { ", gloves" } else { "" },
+        if room.resting.is_some() {
+            ", a resting hand"
+        } else {
+            ""
+        },
+        room.jpeg_quality
+            .map_or(String::new(), |q| format!(", JPEG {q}")),
+    )
 }

@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use learn::LearnOptions;
 use learn::Method;
-use learn::eval::{EvalOptions, Task, evaluate, markdown, page, read_tasks, summarise};
+use learn::eval::{EvalOptions, Task, evaluate, markdown, overall, page, read_tasks, summarise};
 use lego::generate::{GenerateOptions, random_plan_between};
 use twin::SensorProfile;
 use vision::Networks;
@@ -15,6 +15,7 @@ use vision::Networks;
 use super::learn::{load_networks, parse_method};
 use super::outputs::writable_parent;
 use super::ranges::{parse_count, parse_delta_s};
+use super::world_arg::read_world;
 
 /// Arguments of `salfd eval`.
 #[derive(clap::Args)]
@@ -42,6 +43,10 @@ pub struct Args {
     /// A sensor profile (TOML) instead of the default.
     #[arg(long)]
     profile: Option<PathBuf>,
+    /// The world every demonstration's set-up is drawn from: `default`, `randomized`,
+    /// `heldout` or a TOML file (`salfd demo --print-world`).
+    #[arg(long, default_value = "default")]
+    world: String,
     /// The seed every trial's seed is drawn from.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -112,6 +117,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Some(path) => SensorProfile::read(path).context("cannot read the profile")?,
         None => SensorProfile::default(),
     };
+    let world = read_world(&args.world)?;
     let nets: Option<Networks> = if !args.methods.iter().any(|m| m.uses_networks()) {
         None
     } else if args.initial_weights {
@@ -123,6 +129,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         trials: args.trials,
         methods: args.methods.clone(),
         profile,
+        world,
         seed: args.seed,
         learn: LearnOptions {
             delta_s: args.delta_s,
@@ -141,6 +148,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let rows = summarise(&tasks, &trials, &args.methods);
     let table = markdown(&rows, &args.methods);
     println!("{table}");
+    println!("{}", overall(&trials, &args.methods));
     if args.initial_weights {
         println!("(networks with initial, untrained weights: timings only)");
     }
@@ -152,7 +160,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
         let command: Vec<String> = std::iter::once("salfd".to_string())
             .chain(std::env::args().skip(1))
             .collect();
-        write_atomically(path, &page(&rows, &args.methods, &command.join(" ")))?;
+        write_atomically(
+            path,
+            &page(&rows, &trials, &args.methods, &command.join(" ")),
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

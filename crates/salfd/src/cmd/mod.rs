@@ -24,4 +24,5 @@ mod timing;
 pub mod train;
 pub mod validate;
 mod verdict;
+mod world_arg;
 mod wxh;

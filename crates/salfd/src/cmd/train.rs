@@ -13,6 +13,8 @@ use vision::training::train::{self, EpochReport, Objective, Progress, TrainConfi
 use vision::weights::{self, Network};
 
 use super::ranges::{parse_count, parse_learning_rate};
+use super::world_arg::read_world;
+use twin::TrainingWorld;
 
 /// Which network to train.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -51,6 +53,10 @@ pub struct Args {
     /// Samples per optimiser step.
     #[arg(long, default_value_t = 32, value_parser = parse_count)]
     batch_size: usize,
+    /// The world the training data's set-ups are drawn from: `default`, `randomized` or a
+    /// TOML file; an evaluation-only world (`heldout`) is refused.
+    #[arg(long, default_value = "default")]
+    world: String,
     /// Directory for the weights and the metrics.
     #[arg(short = 'o', long)]
     output: PathBuf,
@@ -64,9 +70,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
         learning_rate: args.learning_rate,
         seed: args.seed,
     };
+    let world = TrainingWorld::new(read_world(&args.world)?).map_err(anyhow::Error::msg)?;
     let start = Instant::now();
     let data = |offset: u64| DataConfig {
         seed: args.seed.wrapping_mul(0x9E37_79B9).wrapping_add(offset),
+        world: world.clone(),
         ..DataConfig::default()
     };
     let validation = |n: usize| n.div_ceil(5).max(1);

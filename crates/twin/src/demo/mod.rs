@@ -18,8 +18,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::render::{GBuffer, RenderOptions, Renderer};
-use crate::scene::{BrickInstance, Lighting, Scene, Surface};
+use crate::scene::{BrickInstance, Scene, Surface};
+use crate::sensor::capture::{ColourMap, blur_hand, expose, jpeg_round_trip};
 use crate::sensor::{SensorModel, SensorProfile, SimToReal};
+use crate::world::{Room, World};
 use rgbd::camera::Camera;
 use rgbd::frame::RgbdFrame;
 
@@ -36,11 +38,14 @@ pub struct DemoOptions {
     pub profile: SensorProfile,
     /// How the person moves.
     pub behaviour: Behaviour,
+    /// The world the set-up is drawn from (plate, table, light, camera placement, optics,
+    /// people); where it places the camera, its placement replaces the calibration's pose.
+    pub world: World,
 }
 
 impl DemoOptions {
     /// The defaults for a plan on `plate`: seed 0, 10 frames/s, the default L515 set-up at
-    /// 640x480, the default profile and behaviour.
+    /// 640x480, the default profile, behaviour and world.
     pub fn new(plate: lego::Plate) -> DemoOptions {
         DemoOptions {
             seed: 0,
@@ -48,6 +53,7 @@ impl DemoOptions {
             calibration: Camera::default_for(plate),
             profile: SensorProfile::default(),
             behaviour: Behaviour::default(),
+            world: World::default(),
         }
     }
 }
@@ -85,23 +91,45 @@ pub struct Demonstration {
     options: DemoOptions,
     script: Script,
     hand: Hand,
+    room: Room,
     real: SimToReal,
+    /// The recording camera after the room's nudge, if it is nudged.
+    nudged: Option<Camera>,
+    colour_map: Option<ColourMap>,
     sensor: SensorModel,
     frames: usize,
 }
 
 impl Demonstration {
     /// The demonstration of `structure` built in plan order.
-    pub fn new(structure: &Structure, options: DemoOptions) -> Demonstration {
+    pub fn new(structure: &Structure, mut options: DemoOptions) -> Demonstration {
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-        let script = Script::plan(structure, &options.behaviour, &mut rng);
-        let hand = Hand::with_tone(rng.random_range(0.0..1.0));
+        let room = options.world.draw(structure.plate, options.seed);
+        if let Some(pose) = room.camera {
+            options.calibration.pose = pose;
+        }
+        let script = Script::plan(structure, &options.behaviour, room.side, &mut rng);
+        let tone: f32 = rng.random_range(0.0..1.0);
+        let [light, dark] = room.skin_tone;
+        let hand = Hand {
+            glove: room.glove,
+            sleeve: room.sleeve,
+            scale: room.hand_scale,
+            yaw: room.side.yaw() + room.yaw_jitter,
+            ..Hand::with_tone(light + (dark - light) * tone)
+        };
         let real = SimToReal::sample(
             &options.profile,
             &options.calibration,
-            &Lighting::nominal(),
+            &room.lighting,
             options.seed,
         );
+        let nudged = room.nudge.map(|n| Camera {
+            pose: real.camera.pose.perturbed(n.offset, n.turn),
+            ..real.camera
+        });
+        let colour_map = (!room.optics.is_identity())
+            .then(|| ColourMap::new(&room.optics, &real.camera.intrinsics));
         let sensor = SensorModel::new(options.profile.clone(), options.seed);
         let frames = (script.duration() * options.fps).ceil().max(1.0) as usize;
         Demonstration {
@@ -109,10 +137,31 @@ impl Demonstration {
             options,
             script,
             hand,
+            room,
             real,
+            nudged,
+            colour_map,
             sensor,
             frames,
         }
+    }
+
+    /// The set-up drawn from the world.
+    pub fn room(&self) -> &Room {
+        &self.room
+    }
+
+    /// The camera that records frame `index` (the room's nudge included).
+    pub fn camera_at(&self, index: usize) -> &Camera {
+        match (&self.nudged, self.room.nudge) {
+            (Some(camera), Some(n)) if self.fraction(index) >= n.at => camera,
+            _ => &self.real.camera,
+        }
+    }
+
+    /// How far through the recording frame `index` is (0 to 1).
+    fn fraction(&self, index: usize) -> f64 {
+        index as f64 / self.frames.max(1) as f64
     }
 
     /// The plan being demonstrated.
@@ -159,6 +208,7 @@ impl Demonstration {
     /// under the room's light.
     pub fn scene(&self, index: usize) -> Scene {
         let moment = self.moment(index);
+        let room = &self.room;
         let mut scene = Scene::of_structure(&self.structure.prefix(moment.placed));
         scene.lighting = self.real.lighting;
         if let Some((step, corner)) = moment.carried {
@@ -171,10 +221,52 @@ impl Demonstration {
                 step as u32,
             ));
         }
+        room.dress(&mut scene);
         if let Some((pinch, half_width)) = moment.hand {
             scene.hand = self.hand.primitives(pinch, half_width);
         }
+        if let Some(rest) = room.resting {
+            let t = self.fraction(index);
+            if (rest.from..rest.until).contains(&t) {
+                let other = Hand {
+                    yaw: self.hand.yaw + std::f32::consts::PI / 7.0,
+                    ..self.hand
+                };
+                scene.hand.extend(other.primitives(rest.pinch, 0.012));
+            }
+        }
         scene
+    }
+
+    /// The room's exposure at frame `index`: the product of the auto-exposure steps taken by
+    /// then, each eased in over a tenth of a second.
+    fn exposure_step(&self, index: usize) -> f32 {
+        let t = self.time_of(index);
+        let duration = self.frames as f64 / self.options.fps;
+        self.room
+            .exposure_steps
+            .iter()
+            .map(|&(at, factor)| {
+                let eased = ((t - at * duration) / 0.1).clamp(0.0, 1.0) as f32;
+                1.0 + (factor - 1.0) * eased
+            })
+            .product()
+    }
+
+    /// How far the hand moved in the image while the shutter was open before frame `index`,
+    /// pixels, or zero without blur.
+    fn hand_motion(&self, index: usize, camera: &Camera) -> [f32; 2] {
+        let shutter = self.room.motion_blur_s;
+        let t = self.time_of(index);
+        let now = self.script.at(t).hand;
+        let before = self.script.at(t - shutter).hand;
+        let (Some((a, _)), Some((b, _)), true) = (before, now, shutter > 0.0) else {
+            return [0.0; 2];
+        };
+        match (camera.project(a.as_dvec3()), camera.project(b.as_dvec3())) {
+            (Some((u0, v0, _)), Some((u1, v1, _))) => [(u1 - u0) as f32, (v1 - v0) as f32],
+            _ => [0.0; 2],
+        }
     }
 
     /// Renders frame `index` (with a fresh renderer: for many frames use
@@ -204,11 +296,16 @@ impl Demonstration {
         options: RenderOptions,
     ) -> DemoFrame {
         let scene = self.scene(index);
-        renderer.render_into(&scene, &self.real.camera, g, options);
+        let camera = self.camera_at(index);
+        renderer.render_into(&scene, camera, g, options);
+        self.capture(index, camera, g);
         let mut rgbd = RgbdFrame::default();
         let time_s = self.time_of(index);
         self.sensor
             .apply(g, index as u64, time_s, &mut rgbd, options);
+        if let Some(quality) = self.room.jpeg_quality {
+            jpeg_round_trip(&mut rgbd, quality);
+        }
         let moment = self.moment(index);
         let hand_code = Surface::Hand.code();
         DemoFrame {
@@ -221,6 +318,22 @@ impl Demonstration {
                 carrying: moment.carried.map(|(step, _)| step),
                 hand_visible: g.samples.iter().any(|s| s.surface == hand_code),
             },
+        }
+    }
+
+    /// The colour camera's own effects on a render of frame `index`: exposure steps, the
+    /// moving hand's blur, the lens and registration left in colour.
+    fn capture(&self, index: usize, camera: &Camera, g: &mut GBuffer) {
+        let gain = self.exposure_step(index);
+        if gain != 1.0 {
+            expose(g, gain);
+        }
+        let mut scratch = Vec::new();
+        if self.room.motion_blur_s > 0.0 {
+            blur_hand(g, self.hand_motion(index, camera), &mut scratch);
+        }
+        if let Some(map) = &self.colour_map {
+            map.apply(g, &mut scratch);
         }
     }
 }

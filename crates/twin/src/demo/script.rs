@@ -7,6 +7,8 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::world::Side;
+
 /// What the person is doing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -113,9 +115,17 @@ fn along(points: &[Vec3], times: &[f64], t: f64) -> (usize, Vec3) {
 }
 
 impl Script {
-    /// The timeline of a person building `structure` in order.
-    pub fn plan(structure: &Structure, behaviour: &Behaviour, rng: &mut ChaCha8Rng) -> Script {
+    /// The timeline of a person building `structure` in order, standing on `side` of the plate.
+    pub fn plan(
+        structure: &Structure,
+        behaviour: &Behaviour,
+        side: Side,
+        rng: &mut ChaCha8Rng,
+    ) -> Script {
         let pitch = STUD_PITCH as f32;
+        let plate = structure.plate;
+        let far = [plate.width as f32 * pitch, plate.depth as f32 * pitch];
+        let [out_x, out_y] = side.outward();
         let mut segments = Vec::new();
         let mut t = 0.0;
         let push = |segments: &mut Vec<(f64, f64, Segment)>, t: &mut f64, len: f64, s: Segment| {
@@ -131,12 +141,15 @@ impl Script {
         let scale = behaviour.seconds_per_brick / 5.0;
         for (step, brick) in structure.bricks.iter().enumerate() {
             let target = pinch_at_place(brick);
+            // Where the hand comes from and goes to: beyond the person's edge of the plate.
             let side = |rng: &mut ChaCha8Rng, z: f32| {
-                Vec3::new(
-                    target.x + rng.random_range(-0.08..0.08),
-                    -0.12 - rng.random_range(0.0..0.08),
-                    z,
-                )
+                let along = rng.random_range(-0.08..0.08);
+                let out = 0.12 + rng.random_range(0.0..0.08);
+                let beyond = |o: f32, edge: f32| if o < 0.0 { -out } else { edge + out };
+                match (out_x != 0.0, out_y != 0.0) {
+                    (true, _) => Vec3::new(beyond(out_x, far[0]), target.y + along, z),
+                    _ => Vec3::new(target.x + along, beyond(out_y, far[1]), z),
+                }
             };
             if rng.random_bool(behaviour.pass_over_probability.clamp(0.0, 1.0)) {
                 let over = Vec3::new(
@@ -159,7 +172,13 @@ impl Script {
                     Segment::Still { placed: step },
                 );
             }
-            let half_width = (brick.extent_x() as f32 * pitch - 0.0002) / 2.0;
+            // The fingers hold the brick's faces across the person's line of sight.
+            let held = if out_x != 0.0 {
+                brick.extent_y()
+            } else {
+                brick.extent_x()
+            };
+            let half_width = (held as f32 * pitch - 0.0002) / 2.0;
             let corner = Vec3::new(
                 brick.x as f32 * pitch,
                 brick.y as f32 * pitch,
@@ -179,7 +198,7 @@ impl Script {
                     ),
                 target + Vec3::new(0.0, 0.0, 0.006),
                 target,
-                target + Vec3::new(0.0, -0.01, 0.025),
+                target + Vec3::new(0.01 * out_x, 0.01 * out_y, 0.025),
                 side(rng, exit_z),
             ];
             let durations = [

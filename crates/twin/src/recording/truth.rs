@@ -15,6 +15,9 @@ pub const TRUTH_FILE: &str = "truth.json";
 pub struct Truth {
     /// The seed the demonstration was made with.
     pub seed: u64,
+    /// The world its set-up was drawn from.
+    #[serde(default = "default_world")]
+    pub world: String,
     /// The plan as demonstrated, in the authors' task JSON form.
     pub task: Value,
     /// The camera that really recorded (the calibration plus its error).
@@ -23,6 +26,10 @@ pub struct Truth {
     pub true_focal: [f64; 2],
     /// Per-frame labels.
     pub frames: Vec<FrameLabel>,
+}
+
+fn default_world() -> String {
+    "default".into()
 }
 
 /// The synthetic truth of `recording`, if it has a `truth.json`, checked to label every frame.

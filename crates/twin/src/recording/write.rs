@@ -45,6 +45,7 @@ pub fn write_demonstration(
     let real = demo.real().camera;
     let truth = Truth {
         seed: demo.options().seed,
+        world: demo.room().world.clone(),
         task: serde_json::from_str(&task_text).expect("task JSON parses"),
         true_camera: PoseJson::of(&real.pose),
         true_focal: [real.intrinsics.fx, real.intrinsics.fy],

@@ -11,6 +11,16 @@ use crate::geometry::{Hit, Ray};
 use crate::scene::{Scene, Surface};
 use rgbd::colour::LUMA;
 
+const TABLE: u32 = Surface::Table.code();
+
+/// The glossy highlight of a surface with `normal` seen along `view` under a light towards
+/// `to_light` (Blinn–Phong, plastic's sharp lobe).
+#[inline]
+fn highlight(normal: Vec3, view: Vec3, to_light: Vec3) -> f32 {
+    let half = (to_light - view.normalize()).normalize_or_zero();
+    normal.dot(half).max(0.0).powi(48)
+}
+
 pub(super) struct Tracer<'a> {
     pub(super) scene: &'a Scene,
     pub(super) items: &'a Items,
@@ -39,7 +49,13 @@ impl Tracer<'_> {
             };
         };
         let p = origin + dir * hit.t;
-        let light = &self.scene.lighting;
+        let scene = self.scene;
+        let light = &scene.lighting;
+        let albedo = if surface == TABLE && !scene.table_pattern.is_plain() {
+            albedo * scene.table_pattern.factor(p.x, p.y)
+        } else {
+            albedo
+        };
         let lambert = hit.normal.dot(light.sun_direction).max(0.0);
         let lit = lambert > 0.0
             && !self
@@ -47,8 +63,19 @@ impl Tracer<'_> {
                 .is_some_and(|grid| grid.occluded(self.items, p, hit.normal));
         let irradiance = light.ambient + if lit { light.sun * lambert } else { 0.0 };
         let facing = -hit.normal.dot(dir) / dir.length();
+        let mut colour = albedo * light.tint * irradiance;
+        for fill in light.fills.iter().filter(|f| f.is_on()) {
+            colour += albedo * fill.irradiance * hit.normal.dot(fill.direction).max(0.0);
+        }
+        if lit
+            && scene.brick_gloss > 0.0
+            && matches!(Surface::from_code(surface), Surface::Brick(_))
+        {
+            colour += light.tint
+                * (light.sun * scene.brick_gloss * highlight(hit.normal, dir, light.sun_direction));
+        }
         Sample {
-            colour: (albedo * light.tint * irradiance).to_array(),
+            colour: colour.to_array(),
             depth: hit.t,
             surface,
             facing,

@@ -34,8 +34,8 @@ fn unit_vector(rng: &mut ChaCha8Rng) -> DVec3 {
 }
 
 impl SimToReal {
-    /// Draws the recording camera around `calibration` and the room's light around `nominal`,
-    /// within the profile's bounds.
+    /// Draws the recording camera around `calibration` and the room's light around `nominal`
+    /// (the twin's nominal light, or a world's), within the profile's bounds.
     pub fn sample(
         profile: &SensorProfile,
         calibration: &Camera,
@@ -68,7 +68,7 @@ impl SimToReal {
             Vec3::new(turned.x as f32, turned.y as f32, (turned.z as f32).max(0.2)).normalize();
         lighting.sun *= sun as f32;
         lighting.ambient *= ambient as f32;
-        lighting.tint = Vec3::from_array(tint);
+        lighting.tint = nominal.tint * Vec3::from_array(tint);
         SimToReal { camera, lighting }
     }
 }

@@ -1,7 +1,9 @@
 //! The sensor model: what turns the twin's ideal render into an L515 recording — depth noise,
 //! per-brick bias, dropouts, flying pixels, colour noise, exposure and white-balance drift —
-//! and the sim-to-real gap between the recording camera and room and their calibration.
+//! the sim-to-real gap between the recording camera and room and their calibration, and what
+//! a colour camera's optics and pipeline do ([`capture`]).
 
+pub mod capture;
 mod gap;
 mod noise;
 mod profile;

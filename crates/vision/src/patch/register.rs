@@ -284,6 +284,7 @@ mod tests {
         let plate = Plate::STANDARD;
         let calibration = Camera::default_for(plate);
         let profile = SensorProfile::default();
+        let default_room = twin::World::default().draw(plate, 0);
         // A window off the plate's middle (a turn of the camera and its focal length move it
         // most there), with bricks in it.
         let origin = [8, 8];
@@ -306,7 +307,15 @@ mod tests {
         for seed in 0..6 {
             let real = SimToReal::sample(&profile, &calibration, &Lighting::nominal(), seed);
             let sensor = SensorModel::new(profile.clone(), seed);
-            let observed = observe(&structure, &real, &sensor, start, &mut renderer, &mut g);
+            let observed = observe(
+                &structure,
+                &default_room,
+                &real,
+                &sensor,
+                start,
+                &mut renderer,
+                &mut g,
+            );
             let twin = render_twin(&structure, &calibration, &mut renderer);
             let registered =
                 register(&observed, &twin, &calibration, plate).corrected(&calibration);
@@ -352,6 +361,7 @@ mod tests {
         let plate = Plate::STANDARD;
         let calibration = Camera::default_for(plate);
         let profile = SensorProfile::default();
+        let default_room = twin::World::default().draw(plate, 0);
         let structure = Structure::new(
             plate,
             vec![Brick::new(
@@ -373,7 +383,15 @@ mod tests {
                 index: 0,
                 time_s: 0.0,
             };
-            let observed = observe(&structure, &real, &sensor, start, &mut renderer, &mut g);
+            let observed = observe(
+                &structure,
+                &default_room,
+                &real,
+                &sensor,
+                start,
+                &mut renderer,
+                &mut g,
+            );
             let twin = render_twin(&structure, &calibration, &mut renderer);
             let corrected = register(&observed, &twin, &calibration, plate).corrected(&calibration);
             for p in [

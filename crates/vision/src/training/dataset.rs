@@ -26,7 +26,9 @@ use rand_chacha::ChaCha8Rng;
 use rgbd::{Camera, RgbdFrame};
 use twin::demo::Phase;
 use twin::render::{GBuffer, RenderOptions, Renderer};
-use twin::{DemoOptions, Demonstration, Scene, SensorModel, SensorProfile, SimToReal};
+use twin::{
+    DemoOptions, Demonstration, Room, Scene, SensorModel, SensorProfile, SimToReal, TrainingWorld,
+};
 
 use rayon::prelude::*;
 
@@ -41,6 +43,8 @@ pub struct DataConfig {
     pub seed: u64,
     /// The sensor and room profile.
     pub profile: SensorProfile,
+    /// The world each sample's set-up is drawn from (never an evaluation-only world).
+    pub world: TrainingWorld,
     /// The plate.
     pub plate: Plate,
     /// Largest side of the square region (studs, near the plate's middle) a random structure
@@ -62,6 +66,7 @@ impl Default for DataConfig {
         DataConfig {
             seed: 0,
             profile: SensorProfile::default(),
+            world: TrainingWorld::default(),
             plate: Plate::STANDARD,
             region: 24,
             min_region: 4,
@@ -92,6 +97,7 @@ impl DataConfig {
         options.seed = rng.random();
         options.calibration = self.camera(rng);
         options.profile = self.profile.clone();
+        options.world = self.world.world().clone();
         options.behaviour.pass_over_probability = 0.3;
         Demonstration::new(&structure, options)
     }
@@ -288,10 +294,11 @@ impl Moment {
     }
 }
 
-/// Renders `structure` as `real` records it at `moment`: the real camera and light, then the
-/// sensor model.
+/// Renders `structure` in `room` as `real` records it at `moment`: the real camera and light,
+/// then the sensor model.
 pub(crate) fn observe(
     structure: &Structure,
+    room: &Room,
     real: &SimToReal,
     sensor: &SensorModel,
     moment: Moment,
@@ -300,6 +307,7 @@ pub(crate) fn observe(
 ) -> RgbdFrame {
     let mut scene = Scene::of_structure(structure);
     scene.lighting = real.lighting;
+    room.dress(&mut scene);
     let serial = RenderOptions { parallel: false };
     renderer.render_into(&scene, &real.camera, g, serial);
     let mut frame = RgbdFrame::default();
@@ -376,6 +384,7 @@ pub fn hard_negative(
 /// The calibration refined against the twin on the empty plate, as the pipeline does at a
 /// recording's first keyframe.
 fn registered(
+    room: &Room,
     real: &SimToReal,
     sensor: &SensorModel,
     calibration: &Camera,
@@ -386,6 +395,7 @@ fn registered(
     let empty = Structure::new(plate, Vec::new());
     let observed = observe(
         &empty,
+        room,
         real,
         sensor,
         Moment {
@@ -408,23 +418,30 @@ fn pair_sample(
     g: &mut GBuffer,
 ) -> Option<PairSamples> {
     let structure = config.structure(rng);
-    let calibration = config.camera(rng);
+    let mut calibration = config.camera(rng);
     let seed: u64 = rng.random();
-    let real = SimToReal::sample(
-        &config.profile,
-        &calibration,
-        &twin::Lighting::nominal(),
-        seed,
-    );
+    let room = config.world.world().draw(config.plate, seed);
+    if let Some(pose) = room.camera {
+        calibration.pose = pose;
+    }
+    let real = SimToReal::sample(&config.profile, &calibration, &room.lighting, seed);
     let sensor = SensorModel::new(config.profile.clone(), seed);
     let step = rng.random_range(0..structure.len());
     let before_structure = structure.prefix(step);
     let after_structure = structure.prefix(step + 1);
-    let camera = registered(&real, &sensor, &calibration, config.plate, renderer, g);
+    let camera = registered(
+        &room,
+        &real,
+        &sensor,
+        &calibration,
+        config.plate,
+        renderer,
+        g,
+    );
     let first = Moment::random(rng).later(1.0);
     let second = first.later(rng.random_range(3.0..15.0));
-    let before = observe(&before_structure, &real, &sensor, first, renderer, g);
-    let after = observe(&after_structure, &real, &sensor, second, renderer, g);
+    let before = observe(&before_structure, &room, &real, &sensor, first, renderer, g);
+    let after = observe(&after_structure, &room, &real, &sensor, second, renderer, g);
     let origin = patch::changed_cells(&before, &after, &camera, config.plate)?.origin;
     let view =
         |frame: &RgbdFrame| PlateView::of(frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
