@@ -181,3 +181,28 @@ pub fn bench_render(
         frame_parallel,
     }
 }
+
+/// Frames per second of whole demonstration frames of [`fifty_bricks`] at 640x480 in `world`
+/// (scene, render, capture effects, sensor model), `frames` of them from the recording's
+/// middle, where the hand is at work.
+pub fn bench_world(world: &crate::World, frames: usize) -> f64 {
+    let structure = fifty_bricks();
+    let demo = crate::Demonstration::new(
+        &structure,
+        crate::DemoOptions {
+            seed: 3,
+            fps: 30.0,
+            world: world.clone(),
+            ..crate::DemoOptions::new(structure.plate)
+        },
+    );
+    let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
+    let first = demo.len() / 2;
+    let options = RenderOptions { parallel: true };
+    demo.frame_with(first, &mut renderer, &mut g, options);
+    let start = Instant::now();
+    for i in first..(first + frames).min(demo.len()) {
+        demo.frame_with(i, &mut renderer, &mut g, options);
+    }
+    frames.min(demo.len() - first) as f64 / start.elapsed().as_secs_f64()
+}

@@ -1,7 +1,9 @@
 //! `salfd bench render`: RGB-D frames per second of a 50-brick scene with a moving hand, at
 //! 640x480 and 96x96, clean and through the sensor model.
 
-use twin::bench::{RenderBench, bench_render};
+use twin::World;
+use twin::bench::{RenderBench, bench_render, bench_world};
+use twin::world::WORLD_NAMES;
 
 /// Runs the render benchmark for about `frames` frames at 640x480 (twenty times as many at
 /// 96x96) and prints one line per configuration.
@@ -20,6 +22,11 @@ pub fn run(frames: usize) {
     );
     for run in &runs {
         print_run(run);
+    }
+    println!("demonstration frames (scene, render, capture, sensor), 640x480, tile-parallel:");
+    for name in WORLD_NAMES {
+        let world = World::named(name).expect("a named world");
+        println!("  {name:>10}: {:7.1} frames/s", bench_world(&world, frames));
     }
 }
 
