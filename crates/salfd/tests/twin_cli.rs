@@ -120,10 +120,17 @@ fn a_world_is_printed_written_back_and_recorded_and_heldout_never_trains() {
     let printed = salfd(&["demo", "--print-world", "--world", "randomized"]);
     assert!(printed.status.success());
     let text = String::from_utf8_lossy(&printed.stdout).into_owned();
-    assert!(text.contains("# Each light's colour temperature, kelvin"), "{text}");
+    assert!(
+        text.contains("# Each light's colour temperature, kelvin"),
+        "{text}"
+    );
     // The printed world, edited, is a world file.
     let file = tmp.path().join("bench_top.toml");
-    std::fs::write(&file, text.replace("name = \"randomized\"", "name = \"bench top\"")).unwrap();
+    std::fs::write(
+        &file,
+        text.replace("name = \"randomized\"", "name = \"bench top\""),
+    )
+    .unwrap();
     let plan = plan(tmp.path());
     let out = tmp.path().join("rec");
     let run = salfd(&[
@@ -138,16 +145,33 @@ fn a_world_is_printed_written_back_and_recorded_and_heldout_never_trains() {
         "--world",
         file.to_str().unwrap(),
     ]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert!(String::from_utf8_lossy(&run.stdout).contains("world: bench top"));
     let rec = rgbd::Recording::open(&out).unwrap();
-    assert_eq!(twin::recording::read_truth(&rec).unwrap().unwrap().world, "bench top");
+    assert_eq!(
+        twin::recording::read_truth(&rec).unwrap().unwrap().world,
+        "bench top"
+    );
     // An unknown world names the named ones; nothing is written.
     let nowhere = tmp.path().join("nowhere");
-    let run = salfd(&["demo", &plan, "-o", nowhere.to_str().unwrap(), "--world", "mars"]);
+    let run = salfd(&[
+        "demo",
+        &plan,
+        "-o",
+        nowhere.to_str().unwrap(),
+        "--world",
+        "mars",
+    ]);
     assert_eq!(run.status.code(), Some(2));
     let err = String::from_utf8_lossy(&run.stderr).into_owned();
-    assert!(err.contains("mars") && err.contains("randomized, heldout"), "{err}");
+    assert!(
+        err.contains("mars") && err.contains("randomized, heldout"),
+        "{err}"
+    );
     assert!(!nowhere.exists());
     // Training refuses the held-out world before making any data.
     let weights = tmp.path().join("weights");

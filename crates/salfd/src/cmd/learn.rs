@@ -17,6 +17,7 @@ use vision::weights::WeightsSource;
 
 use super::outputs::{writable_dir, writable_parent};
 use super::ranges::parse_delta_s;
+use super::world_arg::read_world;
 
 /// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
 /// enough that the whole job — demonstration, learning, checks and the robot — takes seconds.
@@ -35,6 +36,10 @@ pub struct Args {
     /// Seed of the `--demo` demonstration.
     #[arg(long, default_value_t = 0, requires = "demo")]
     seed: u64,
+    /// The world the `--demo` demonstration's set-up is drawn from (`default`, `randomized`,
+    /// `heldout` or a TOML file).
+    #[arg(long, requires = "demo")]
+    world: Option<String>,
     /// Where to write the learned plan (task JSON).
     #[arg(short, long)]
     output: PathBuf,
@@ -155,10 +160,12 @@ pub fn run(args: Args) -> Result<ExitCode> {
     };
     let (learned, what, truth) = if let Some(plan) = &args.demo {
         let truth = demo_plan(plan.as_deref())?;
+        let world = read_world(args.world.as_deref().unwrap_or("default"))?;
         let demo = Demonstration::new(
             &truth,
             DemoOptions {
                 seed: args.seed,
+                world,
                 ..DemoOptions::new(truth.plate)
             },
         );
