@@ -5,6 +5,7 @@
 //! - [`camera`]: pinhole intrinsics, the camera → plate pose, projection and unprojection;
 //! - [`frame`]: an RGB-D frame, 8-bit sRGB colour pixel-aligned to 16-bit depth;
 //! - [`colour`]: sRGB encoding and decoding;
+//! - [`calibrate`]: the camera → plate pose found from a recording's still frames;
 //! - [`recording`]: recordings on disk (the Open3D / RealSense layout and `recording.json`),
 //!   read checked and streamed, written atomically.
 //!
@@ -12,6 +13,7 @@
 //! the plate's top face, x and y along the stud indices, z up; camera axes are OpenCV's (x right,
 //! y down, z forward).
 
+pub mod calibrate;
 pub mod camera;
 pub mod colour;
 pub mod error;

@@ -55,6 +55,8 @@ enum Topic {
     },
     /// Learning a 30 fps recording of the temple from disk with every method, against real time.
     Learn(super::bench_learn::Args),
+    /// Calibration from the still frames of twin demonstrations, against the true camera.
+    Calibrate(super::bench_calibrate::Args),
     /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
     Render {
         /// Frames at 640x480 per configuration (twenty times as many at 96x96).
@@ -78,6 +80,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         } => bench_vision(frames, batch, bricks, candidates),
         Topic::Render { frames } => super::bench_render::run(frames),
         Topic::Learn(args) => super::bench_learn::run(args)?,
+        Topic::Calibrate(args) => super::bench_calibrate::run(args)?,
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,85 @@
+//! The stud lattice: the plate's studs stand 1.7 mm on an 8 mm grid, so the heights over the
+//! plate's top repeat every 8 mm along both edges. The phase of that repetition places the
+//! grid to a fraction of a millimetre; its strength, summed over the plate, peaks when the
+//! grid's direction is right.
+
+use glam::DVec2;
+use lego::catalogue::STUD_PITCH;
+
+use super::outline::axes;
+
+/// A point on the plate's top: in-plane coordinates and height above the plane, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Sample {
+    pub(super) at: DVec2,
+    pub(super) height: f64,
+}
+
+/// The grid found: its direction, its low corner, and how well it fits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Lattice {
+    /// The first grid direction's angle from `e1`, radians.
+    pub(super) angle: f64,
+    /// The plate's low corner (in-plane coordinates), metres.
+    pub(super) corner: DVec2,
+    /// The repetition's amplitude relative to the heights' spread (0: no studs seen, about
+    /// 0.5 for clean studs).
+    pub(super) contrast: f64,
+}
+
+/// The fundamental of the heights along both grid directions at `angle`, measured from the
+/// in-plane point `corner`: complex sums `(re, im)` per direction, and the heights' spread.
+fn fundamentals(samples: &[Sample], angle: f64, corner: DVec2) -> ([DVec2; 2], f64) {
+    let (d1, d2) = axes(angle);
+    let k = std::f64::consts::TAU / STUD_PITCH;
+    let mean = samples.iter().map(|s| s.height).sum::<f64>() / samples.len().max(1) as f64;
+    let mut sums = [DVec2::ZERO; 2];
+    let mut spread = 0.0;
+    for s in samples {
+        let h = s.height - mean;
+        let rel = s.at - corner;
+        for (sum, d) in sums.iter_mut().zip([d1, d2]) {
+            let phase = k * rel.dot(d);
+            *sum += DVec2::new(phase.cos(), -phase.sin()) * h;
+        }
+        spread += h.abs();
+    }
+    (sums, spread)
+}
+
+/// Places the grid near `angle` with its low corner near the in-plane point `corner` (within
+/// ±4 mm: the phase tells the offset only modulo one pitch), turning it by up to `search`
+/// radians.
+pub(super) fn place(samples: &[Sample], angle: f64, corner: DVec2, search: f64) -> Lattice {
+    let strength = |a: f64| {
+        let ([s1, s2], _) = fundamentals(samples, a, corner);
+        s1.length() + s2.length()
+    };
+    let mut best = angle;
+    let mut step = search / 8.0;
+    while step > 1e-5 {
+        let candidates = [best - step, best, best + step];
+        best = candidates
+            .into_iter()
+            .max_by(|a, b| strength(*a).total_cmp(&strength(*b)))
+            .expect("candidates");
+        if best == candidates[1] {
+            step /= 2.0;
+        }
+    }
+    let ([s1, s2], spread) = fundamentals(samples, best, corner);
+    let (d1, d2) = axes(best);
+    // Studs peak at half a pitch from the corner: the fundamental's phase there is −π.
+    let offset = |s: DVec2| {
+        let phase = s.y.atan2(s.x);
+        let shift = -(phase + std::f64::consts::PI) / std::f64::consts::TAU;
+        (shift - shift.round()) * STUD_PITCH
+    };
+    let corner = corner + d1 * offset(s1) + d2 * offset(s2);
+    let n = samples.len().max(1) as f64;
+    Lattice {
+        angle: best,
+        corner,
+        contrast: (s1.length() + s2.length()) / 2.0 / n / (spread / n).max(1e-12),
+    }
+}

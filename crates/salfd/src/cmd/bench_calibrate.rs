@@ -1,0 +1,121 @@
+//! `salfd bench calibrate`: calibration from the still frames of twin demonstrations, against
+//! the camera that really recorded them.
+
+use anyhow::Result;
+use glam::DVec3;
+use lego::catalogue::STUD_PITCH;
+use rgbd::Pose;
+use rgbd::calibrate::{CalibrateOptions, Corner, calibrate, corner_poses};
+use rgbd::camera::DEPTH_UNIT_M;
+use twin::{DemoOptions, Demonstration};
+
+use super::world_arg::read_world;
+
+/// Arguments of `salfd bench calibrate`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The world the demonstrations' set-ups are drawn from.
+    #[arg(long, default_value = "randomized")]
+    world: String,
+    /// How many demonstrations (seeds S, S + 1, ...).
+    #[arg(long, default_value_t = 50)]
+    count: u64,
+    /// The first demonstration's seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Still frames calibrated from.
+    #[arg(long, default_value_t = 10)]
+    frames: usize,
+}
+
+/// How far a calibration puts the plate from where it is: the largest displacement of the
+/// plate's centre and corners, mm, and the rotation between the two, degrees.
+fn error(found: &Pose, truth: &Pose, size: f64) -> (f64, f64) {
+    let points = [
+        DVec3::new(size / 2.0, size / 2.0, 0.0),
+        DVec3::ZERO,
+        DVec3::new(size, 0.0, 0.0),
+        DVec3::new(0.0, size, 0.0),
+        DVec3::new(size, size, 0.0),
+    ];
+    let worst = points
+        .iter()
+        .map(|p| (found.to_plate(truth.to_camera(*p)) - *p).length())
+        .fold(0.0, f64::max);
+    (worst * 1e3, found.angle_to(truth).to_degrees())
+}
+
+/// Runs the benchmark and prints the error distribution.
+pub fn run(args: Args) -> Result<()> {
+    let world = read_world(&args.world)?;
+    let plan = lego::examples::find("spiral")
+        .expect("the spiral is built in")
+        .structure();
+    let size = f64::from(plan.plate.width) * STUD_PITCH;
+    let options = CalibrateOptions {
+        plate: plan.plate,
+        origin: Corner::TopRight,
+    };
+    let (mut mm, mut deg, mut failed) = (Vec::new(), Vec::new(), Vec::new());
+    for seed in args.seed..args.seed + args.count {
+        let demo = Demonstration::new(
+            &plan,
+            DemoOptions {
+                seed,
+                world: world.clone(),
+                ..DemoOptions::new(plan.plate)
+            },
+        );
+        let frames: Vec<_> = (0..args.frames.min(demo.len()))
+            .map(|i| demo.frame(i).rgbd)
+            .collect();
+        let truth = demo.real().camera.pose;
+        match calibrate(
+            &frames,
+            &demo.real().camera.intrinsics,
+            DEPTH_UNIT_M,
+            &options,
+        ) {
+            Ok(found) => {
+                let (e_mm, e_deg) = corner_poses(&found, plan.plate)
+                    .iter()
+                    .map(|pose| error(pose, &truth, size))
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .expect("four corners");
+                println!(
+                    "seed {seed}: {e_mm:.2} mm, {e_deg:.3}° (edges {}, contrast {:.2}, plane rms {:.2} mm)",
+                    found.edges_seen, found.lattice_contrast, found.plane_rms_mm
+                );
+                mm.push(e_mm);
+                deg.push(e_deg);
+            }
+            Err(e) => {
+                println!("seed {seed}: refused: {e}");
+                failed.push(seed);
+            }
+        }
+    }
+    let quantiles = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let q = |f: f64| {
+            v.get(((v.len().max(1) - 1) as f64 * f) as usize)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        format!(
+            "median {:.2}, 90 % {:.2}, max {:.2}",
+            q(0.5),
+            q(0.9),
+            q(1.0)
+        )
+    };
+    println!(
+        "calibrate, world {}: {} of {} calibrated; plate displacement mm: {}; rotation °: {}",
+        world.name,
+        mm.len(),
+        args.count,
+        quantiles(&mut mm),
+        quantiles(&mut deg)
+    );
+    Ok(())
+}
