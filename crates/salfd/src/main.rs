@@ -40,6 +40,9 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Draw a structure as a PNG or JPEG picture.
     Render(cmd::render::Args),
+    /// Find the camera → plate pose from a recording's still first frames and write its
+    /// recording.json (exit 2 when the plate cannot be fitted).
+    Calibrate(cmd::calibrate::Args),
     /// Learn the construction plan from a recording directory.
     Learn(cmd::learn::Args),
     /// Evaluate the methods on fresh demonstrations of every task (the paper's Tables I and II).
@@ -78,6 +81,7 @@ fn main() -> ExitCode {
         Command::Robot(args) => cmd::robot::run(args),
         Command::Demo(args) => cmd::demo::run(args),
         Command::Render(args) => cmd::render::run(args),
+        Command::Calibrate(args) => cmd::calibrate::run(args),
         Command::Learn(args) => cmd::learn::run(args),
         Command::Eval(args) => cmd::eval::run(args),
         Command::Examples(args) => cmd::examples::run(args),

@@ -150,7 +150,8 @@ pub fn calibrate(
         f64::from(options.plate.width),
         f64::from(options.plate.depth),
     ) * STUD_PITCH;
-    let outline = outline::find(&near_top(&points, &top, &frame), size)?;
+    let reach = size.length();
+    let outline = outline::find(&near_top(&points, &top, &frame, reach), size)?;
     let (d1, d2) = outline::axes(outline.angle);
     let corner = d1 * outline.corner.x + d2 * outline.corner.y;
     let samples = inside(&points, &top, &frame, outline.angle, corner, size);
@@ -165,7 +166,7 @@ pub fn calibrate(
             grid.contrast
         ));
     }
-    let grid = snap_to_edges(grid, &near_top(&points, &top, &frame), size);
+    let grid = snap_to_edges(grid, &near_top(&points, &top, &frame, reach), size);
     let pose = origin_pose(&frame, &grid, size, intrinsics, options.origin);
     Ok(Calibration {
         camera: Camera {
@@ -262,12 +263,33 @@ fn plate_top(points: &[DVec3], dominant: Plane) -> Result<Plane, String> {
 }
 
 /// The in-plane coordinates and heights of the points on the plate's top (its studs
-/// included) and on the table around it.
-fn near_top(points: &[DVec3], top: &Plane, frame: &PlaneFrame) -> Vec<(DVec2, f64)> {
-    points
+/// included) and on the table around it: within `reach` of the plate's points' median (a
+/// camera tilted far sees the table to the horizon).
+fn near_top(points: &[DVec3], top: &Plane, frame: &PlaneFrame, reach: f64) -> Vec<(DVec2, f64)> {
+    let near: Vec<(DVec2, f64)> = points
         .iter()
         .map(|p| (frame.coords(*p), top.height(*p)))
         .filter(|(_, h)| (-PLATE_STEP_M - 0.002..0.0036).contains(h))
+        .collect();
+    let mut on_top: Vec<DVec2> = near
+        .iter()
+        .filter(|(_, h)| *h > -PLATE_STEP_M / 2.0)
+        .map(|(p, _)| *p)
+        .collect();
+    if on_top.is_empty() {
+        return near;
+    }
+    let middle = |values: &mut Vec<f64>| {
+        values.sort_by(f64::total_cmp);
+        values[values.len() / 2]
+    };
+    let centre = DVec2::new(
+        middle(&mut on_top.iter().map(|p| p.x).collect()),
+        middle(&mut on_top.iter().map(|p| p.y).collect()),
+    );
+    on_top.clear();
+    near.into_iter()
+        .filter(|(p, _)| p.distance(centre) < reach)
         .collect()
 }
 

@@ -290,7 +290,7 @@ fn low_edge(
             )
         })
         .collect();
-    peaks.sort_by(|a, b| b.0.cmp(&a.0));
+    peaks.sort_by_key(|p| std::cmp::Reverse(p.0));
     peaks.truncate(6);
     let pair = peaks
         .iter()

@@ -121,6 +121,21 @@ impl RecordingInfo {
         })
     }
 
+    /// Writes this as a `recording.json` at `path`: to a temporary file beside it, then
+    /// renamed over it, so a reader never sees half a file.
+    pub fn write(&self, path: &Path) -> Result<(), RgbdError> {
+        let name = path.file_name().map_or_else(
+            || "recording.json".into(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let staging = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+        super::write_json(&staging, &self.json())?;
+        std::fs::rename(&staging, path).map_err(|e| {
+            std::fs::remove_file(&staging).ok();
+            RgbdError::io(path, e)
+        })
+    }
+
     /// The metadata of a recording with this calibration, depth in the L515's unit
     /// ([`DEPTH_UNIT_M`]).
     pub fn new(camera: Camera, fps: f64, frames: usize, plate: Plate) -> RecordingInfo {

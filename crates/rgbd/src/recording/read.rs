@@ -10,8 +10,10 @@ use super::json::RecordingJson;
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
 };
+use crate::camera::{Camera, Intrinsics, Pose};
 use crate::error::RgbdError;
 use crate::frame::RgbdFrame;
+use lego::Plate;
 
 /// An opened recording.
 #[derive(Clone, Debug)]
@@ -82,32 +84,10 @@ fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, RgbdErro
 impl Recording {
     /// Opens the recording in `dir`.
     pub fn open(dir: &Path) -> Result<Recording, RgbdError> {
-        if !dir.is_dir() {
-            return Err(RgbdError::malformed(dir, "is not a recording directory"));
-        }
-        let intrinsic_path = dir.join(INTRINSIC_FILE);
-        let intrinsics =
-            read_json::<IntrinsicJson>(&intrinsic_path)?.intrinsics(&intrinsic_path)?;
+        let (intrinsics, colour, depth) = frames_of(dir)?;
         let recording_path = dir.join(RECORDING_FILE);
         let json: RecordingJson = read_json(&recording_path)?;
         let info = RecordingInfo::from_json(json, intrinsics, &recording_path)?;
-        let colour = frame_files(&dir.join(COLOUR_DIR), &["png", "jpg", "jpeg"])?;
-        let depth = frame_files(&dir.join(DEPTH_DIR), &["png"])?;
-        if colour.len() != depth.len() {
-            let (longer, n) = if colour.len() > depth.len() {
-                (&colour, depth.len())
-            } else {
-                (&depth, colour.len())
-            };
-            return Err(RgbdError::malformed(
-                &longer[n],
-                format!(
-                    "has no partner: {} colour frames but {} depth frames",
-                    colour.len(),
-                    depth.len()
-                ),
-            ));
-        }
         if colour.len() != info.frames {
             return Err(RgbdError::malformed(
                 &recording_path,
@@ -118,23 +98,35 @@ impl Recording {
                 ),
             ));
         }
-        if colour.is_empty() {
-            return Err(RgbdError::malformed(
-                &dir.join(COLOUR_DIR),
-                "holds no frames",
-            ));
-        }
-        let k = &info.camera.intrinsics;
-        for (colour, depth) in colour.iter().zip(&depth) {
-            check_frame(colour, FrameKind::Colour, k)?;
-            check_frame(depth, FrameKind::Depth, k)?;
-        }
         Ok(Recording {
             dir: dir.to_path_buf(),
             info,
             colour,
             depth,
         })
+    }
+
+    /// Opens the frames and intrinsics in `dir` without its `recording.json` (a recording as
+    /// Open3D's RealSense recorder writes it), at `fps` on `plate`. Its camera pose is the
+    /// default set-up's until [`Recording::with_pose`] gives it a calibrated one.
+    pub fn open_uncalibrated(dir: &Path, fps: f64, plate: Plate) -> Result<Recording, RgbdError> {
+        let (intrinsics, colour, depth) = frames_of(dir)?;
+        let camera = Camera {
+            intrinsics,
+            pose: Camera::default_for(plate).pose,
+        };
+        Ok(Recording {
+            dir: dir.to_path_buf(),
+            info: RecordingInfo::new(camera, fps, colour.len(), plate),
+            colour,
+            depth,
+        })
+    }
+
+    /// The recording with the camera → plate pose `pose`.
+    pub fn with_pose(mut self, pose: Pose) -> Recording {
+        self.info.camera.pose = pose;
+        self
     }
 
     /// Number of frames.
@@ -182,4 +174,41 @@ impl Recording {
     pub fn frames(&self) -> impl Iterator<Item = Result<RgbdFrame, RgbdError>> + '_ {
         (0..self.len()).map(|i| self.read_frame(i))
     }
+}
+
+/// The intrinsics and the checked colour and depth frame files of the recording in `dir`.
+fn frames_of(dir: &Path) -> Result<(Intrinsics, Vec<PathBuf>, Vec<PathBuf>), RgbdError> {
+    if !dir.is_dir() {
+        return Err(RgbdError::malformed(dir, "is not a recording directory"));
+    }
+    let intrinsic_path = dir.join(INTRINSIC_FILE);
+    let intrinsics = read_json::<IntrinsicJson>(&intrinsic_path)?.intrinsics(&intrinsic_path)?;
+    let colour = frame_files(&dir.join(COLOUR_DIR), &["png", "jpg", "jpeg"])?;
+    let depth = frame_files(&dir.join(DEPTH_DIR), &["png"])?;
+    if colour.len() != depth.len() {
+        let (longer, n) = if colour.len() > depth.len() {
+            (&colour, depth.len())
+        } else {
+            (&depth, colour.len())
+        };
+        return Err(RgbdError::malformed(
+            &longer[n],
+            format!(
+                "has no partner: {} colour frames but {} depth frames",
+                colour.len(),
+                depth.len()
+            ),
+        ));
+    }
+    if colour.is_empty() {
+        return Err(RgbdError::malformed(
+            &dir.join(COLOUR_DIR),
+            "holds no frames",
+        ));
+    }
+    for (colour, depth) in colour.iter().zip(&depth) {
+        check_frame(colour, FrameKind::Colour, &intrinsics)?;
+        check_frame(depth, FrameKind::Depth, &intrinsics)?;
+    }
+    Ok((intrinsics, colour, depth))
 }

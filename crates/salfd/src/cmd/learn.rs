@@ -15,9 +15,12 @@ use twin::{DemoOptions, Demonstration};
 use vision::Networks;
 use vision::weights::WeightsSource;
 
+use super::calibrate::calibrate_recording;
 use super::outputs::{writable_dir, writable_parent};
 use super::ranges::parse_delta_s;
 use super::world_arg::read_world;
+use lego::Plate;
+use rgbd::calibrate::{CalibrateOptions, Corner};
 
 /// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
 /// enough that the whole job — demonstration, learning, checks and the robot — takes seconds.
@@ -60,7 +63,48 @@ pub struct Args {
     /// run them in the simulated workcell (as `salfd robot PLAN -o DIR --simulate`).
     #[arg(long)]
     robot: Option<PathBuf>,
+    /// For a recording without recording.json (as Open3D's RealSense recorder writes it): its
+    /// frames per second; it is calibrated from its first frames (`salfd calibrate`).
+    #[arg(long, default_value_t = 15.0, conflicts_with = "demo")]
+    fps: f64,
 }
+
+/// The recording in `dir`; one without a `recording.json` is calibrated from its first,
+/// still frames (plate 48x48, origin at the image's top-right corner), and says so. The inner
+/// error is why it could not be calibrated.
+fn open_or_calibrate(dir: &Path, fps: f64) -> Result<Result<Recording, String>> {
+    if dir.join("recording.json").exists() || !dir.join("camera_intrinsic.json").exists() {
+        return Ok(Ok(
+            Recording::open(dir).context("cannot open the recording")?
+        ));
+    }
+    anyhow::ensure!(
+        (1.0..=120.0).contains(&fps),
+        "--fps must be between 1 and 120, got {fps}"
+    );
+    let recording = Recording::open_uncalibrated(dir, fps, Plate::STANDARD)
+        .context("cannot open the recording")?;
+    let options = CalibrateOptions {
+        plate: Plate::STANDARD,
+        origin: Corner::TopRight,
+    };
+    Ok(
+        calibrate_recording(&recording, STILL_FRAMES, &options)?.map(|calibration| {
+            println!(
+                "{}: no recording.json: calibrated from the first {STILL_FRAMES} frames ({} of 4 \
+                 plate edges in view, stud contrast {:.2}); `salfd calibrate` writes it with a \
+                 picture to check",
+                dir.display(),
+                calibration.edges_seen,
+                calibration.lattice_contrast
+            );
+            recording.with_pose(calibration.camera.pose)
+        }),
+    )
+}
+
+/// Still frames a recording without calibration is calibrated from.
+const STILL_FRAMES: usize = 10;
 
 /// Parses a `--method` value.
 pub fn parse_method(name: &str) -> Result<Method, String> {
@@ -187,7 +231,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
         (learned, "the demonstration".to_string(), Some(truth))
     } else {
         let dir = args.dir.as_ref().expect("clap requires DIR without --demo");
-        let recording = Recording::open(dir).context("cannot open the recording")?;
+        let recording = match open_or_calibrate(dir, args.fps)? {
+            Ok(recording) => recording,
+            Err(reason) => {
+                eprintln!("{}: cannot calibrate: {reason}", dir.display());
+                return Ok(ExitCode::from(2));
+            }
+        };
         let bar = progress_bar(recording.len(), args.method);
         let learned =
             make(&recording.info).and_then(|l| learn_recording(&recording, l, |_| bar.inc(1)));

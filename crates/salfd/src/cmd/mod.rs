@@ -5,6 +5,7 @@ pub mod bench_calibrate;
 pub mod bench_learn;
 pub mod bench_render;
 mod bench_stability;
+pub mod calibrate;
 pub mod card;
 pub mod compare;
 pub mod convert;

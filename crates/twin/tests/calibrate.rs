@@ -1,0 +1,102 @@
+//! Calibration from a recording's still frames against the camera that really recorded them,
+//! in the default world and in randomized set-ups (any side, tilt, distance, plate and table).
+
+use glam::DVec3;
+use lego::Plate;
+use lego::catalogue::STUD_PITCH;
+use rgbd::Pose;
+use rgbd::calibrate::{CalibrateOptions, Corner, calibrate, corner_poses};
+use rgbd::camera::DEPTH_UNIT_M;
+use twin::{DemoOptions, Demonstration, World};
+
+/// The largest displacement of the plate's centre and corners between `found` and `truth`,
+/// mm, and the angle between them, degrees.
+fn error(found: &Pose, truth: &Pose) -> (f64, f64) {
+    let size = 48.0 * STUD_PITCH;
+    let worst = [[0.5, 0.5], [0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
+        .iter()
+        .map(|[x, y]| {
+            let p = DVec3::new(x * size, y * size, 0.0);
+            (found.to_plate(truth.to_camera(p)) - p).length()
+        })
+        .fold(0.0, f64::max);
+    (worst * 1e3, found.angle_to(truth).to_degrees())
+}
+
+fn calibrated(world: &World, seed: u64, origin: Corner) -> Option<(f64, f64, bool)> {
+    let plan = lego::examples::find("spiral").unwrap().structure();
+    let demo = Demonstration::new(
+        &plan,
+        DemoOptions {
+            seed,
+            world: world.clone(),
+            ..DemoOptions::new(Plate::STANDARD)
+        },
+    );
+    let frames: Vec<_> = (0..8).map(|i| demo.frame(i).rgbd).collect();
+    let options = CalibrateOptions {
+        plate: Plate::STANDARD,
+        origin,
+    };
+    let found = calibrate(
+        &frames,
+        &demo.real().camera.intrinsics,
+        DEPTH_UNIT_M,
+        &options,
+    )
+    .ok()?;
+    let truth = demo.real().camera.pose;
+    let (at_origin, _) = error(&found.camera.pose, &truth);
+    let (mm, deg) = corner_poses(&found, Plate::STANDARD)
+        .iter()
+        .map(|pose| error(pose, &truth))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    Some((mm, deg, (at_origin - mm).abs() < 1e-6))
+}
+
+#[test]
+fn the_default_set_up_calibrates_to_its_true_camera_with_the_origin_at_the_top_right() {
+    for seed in 0..3 {
+        let (mm, deg, origin_right) =
+            calibrated(&World::default(), seed, Corner::TopRight).expect("calibrates");
+        assert!(mm < 1.0 && deg < 0.2, "seed {seed}: {mm} mm, {deg}°");
+        assert!(
+            origin_right,
+            "seed {seed}: the origin is cell (0, 0)'s corner"
+        );
+    }
+}
+
+#[test]
+fn randomized_set_ups_calibrate_within_a_millimetre_and_a_fifth_of_a_degree() {
+    let world = World::named("randomized").unwrap();
+    let results: Vec<_> = (700..708)
+        .filter_map(|seed| calibrated(&world, seed, Corner::TopLeft))
+        .collect();
+    assert!(results.len() >= 7, "{} of 8 calibrated", results.len());
+    for (mm, deg, _) in results {
+        assert!(mm < 1.0 && deg < 0.2, "{mm} mm, {deg}°");
+    }
+}
+
+#[test]
+fn frames_without_a_plate_are_refused_with_a_reason() {
+    let plan = lego::examples::find("spiral").unwrap().structure();
+    let demo = Demonstration::new(&plan, DemoOptions::new(Plate::STANDARD));
+    let mut frame = demo.frame(0).rgbd;
+    // A flat table and nothing on it.
+    frame.depth.iter_mut().for_each(|d| *d = 2000);
+    let options = CalibrateOptions {
+        plate: Plate::STANDARD,
+        origin: Corner::TopRight,
+    };
+    let err = calibrate(
+        &[frame],
+        &demo.real().camera.intrinsics,
+        DEPTH_UNIT_M,
+        &options,
+    )
+    .unwrap_err();
+    assert!(err.contains("edge"), "{err}");
+}
