@@ -188,3 +188,65 @@ fn a_world_is_printed_written_back_and_recorded_and_heldout_never_trains() {
     assert!(err.contains("evaluation only"), "{err}");
     assert!(!weights.exists());
 }
+
+#[test]
+fn calibrate_writes_the_recordings_calibration_or_refuses_with_the_picture() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rec = tmp.path().join("rec");
+    let run = salfd(&[
+        "demo",
+        "spiral",
+        "-o",
+        rec.to_str().unwrap(),
+        "--fps",
+        "1",
+        "--seed",
+        "2",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stated = rgbd::Recording::open(&rec).unwrap().info.camera.pose;
+    std::fs::remove_file(rec.join("recording.json")).unwrap();
+    let run = salfd(&[
+        "calibrate",
+        rec.to_str().unwrap(),
+        "--fps",
+        "1",
+        "--still-frames",
+        "1",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(rec.join("calibration.png").exists());
+    let found = rgbd::Recording::open(&rec).unwrap().info.camera.pose;
+    // The stated calibration is the real camera's within the twin's calibration error.
+    assert!((found.translation - stated.translation).length() < 0.01);
+    assert!(found.angle_to(&stated).to_degrees() < 1.0);
+    // Depth that shows no plate: refused with the picture, and no recording.json.
+    std::fs::remove_file(rec.join("recording.json")).unwrap();
+    let flat = image::ImageBuffer::<image::Luma<u16>, _>::from_pixel(640, 480, image::Luma([2000]));
+    flat.save(rec.join("depth/000000.png")).unwrap();
+    std::fs::remove_file(rec.join("calibration.png")).unwrap();
+    let run = salfd(&[
+        "calibrate",
+        rec.to_str().unwrap(),
+        "--fps",
+        "1",
+        "--still-frames",
+        "1",
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&run.stderr).into_owned();
+    assert!(
+        err.contains("cannot calibrate") && err.contains("calibration.png"),
+        "{err}"
+    );
+    assert!(rec.join("calibration.png").exists());
+    assert!(!rec.join("recording.json").exists());
+}

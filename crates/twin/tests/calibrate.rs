@@ -40,7 +40,7 @@ fn calibrated(world: &World, seed: u64, origin: Corner) -> Option<(f64, f64, boo
     };
     let found = calibrate(
         &frames,
-        &demo.real().camera.intrinsics,
+        &demo.calibration().intrinsics,
         DEPTH_UNIT_M,
         &options,
     )
@@ -93,7 +93,7 @@ fn frames_without_a_plate_are_refused_with_a_reason() {
     };
     let err = calibrate(
         &[frame],
-        &demo.real().camera.intrinsics,
+        &demo.calibration().intrinsics,
         DEPTH_UNIT_M,
         &options,
     )

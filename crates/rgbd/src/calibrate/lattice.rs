@@ -27,11 +27,12 @@ pub(super) struct Lattice {
     pub(super) contrast: f64,
 }
 
-/// The fundamental of the heights along both grid directions at `angle`, measured from the
-/// in-plane point `corner`: complex sums `(re, im)` per direction, and the heights' spread.
-fn fundamentals(samples: &[Sample], angle: f64, corner: DVec2) -> ([DVec2; 2], f64) {
+/// The fundamental of the heights along both grid directions at `angle` with period `pitch`,
+/// measured from the in-plane point `corner`: complex sums `(re, im)` per direction, and the
+/// heights' spread.
+fn fundamentals(samples: &[Sample], angle: f64, corner: DVec2, pitch: f64) -> ([DVec2; 2], f64) {
     let (d1, d2) = axes(angle);
-    let k = std::f64::consts::TAU / STUD_PITCH;
+    let k = std::f64::consts::TAU / pitch;
     let mean = samples.iter().map(|s| s.height).sum::<f64>() / samples.len().max(1) as f64;
     let mut sums = [DVec2::ZERO; 2];
     let mut spread = 0.0;
@@ -52,22 +53,11 @@ fn fundamentals(samples: &[Sample], angle: f64, corner: DVec2) -> ([DVec2; 2], f
 /// radians.
 pub(super) fn place(samples: &[Sample], angle: f64, corner: DVec2, search: f64) -> Lattice {
     let strength = |a: f64| {
-        let ([s1, s2], _) = fundamentals(samples, a, corner);
+        let ([s1, s2], _) = fundamentals(samples, a, corner, STUD_PITCH);
         s1.length() + s2.length()
     };
-    let mut best = angle;
-    let mut step = search / 8.0;
-    while step > 1e-5 {
-        let candidates = [best - step, best, best + step];
-        best = candidates
-            .into_iter()
-            .max_by(|a, b| strength(*a).total_cmp(&strength(*b)))
-            .expect("candidates");
-        if best == candidates[1] {
-            step /= 2.0;
-        }
-    }
-    let ([s1, s2], spread) = fundamentals(samples, best, corner);
+    let best = climb(angle, search / 8.0, 1e-5, strength);
+    let ([s1, s2], spread) = fundamentals(samples, best, corner, STUD_PITCH);
     let (d1, d2) = axes(best);
     // Studs peak at half a pitch from the corner: the fundamental's phase there is −π.
     let offset = |s: DVec2| {
@@ -82,4 +72,32 @@ pub(super) fn place(samples: &[Sample], angle: f64, corner: DVec2, search: f64) 
         corner,
         contrast: (s1.length() + s2.length()) / 2.0 / n / (spread / n).max(1e-12),
     }
+}
+
+/// How much larger the grid's period looks than a stud pitch: the scale the camera's stated
+/// focal length is off by, as far as the plate's points show it.
+pub(super) fn pitch_scale(samples: &[Sample], lattice: &Lattice) -> f64 {
+    let strength = |scale: f64| {
+        let ([s1, s2], _) =
+            fundamentals(samples, lattice.angle, lattice.corner, STUD_PITCH * scale);
+        s1.length() + s2.length()
+    };
+    climb(1.0, 0.004, 1e-6, strength)
+}
+
+/// The value near `start` where `f` peaks: steps of `step`, halved whenever neither
+/// neighbour is higher, down to `finest`.
+fn climb(start: f64, mut step: f64, finest: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let mut best = start;
+    while step > finest {
+        let candidates = [best - step, best, best + step];
+        best = candidates
+            .into_iter()
+            .max_by(|a, b| f(*a).total_cmp(&f(*b)))
+            .expect("candidates");
+        if best == candidates[1] {
+            step /= 2.0;
+        }
+    }
+    best
 }

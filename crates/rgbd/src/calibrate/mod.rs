@@ -92,8 +92,10 @@ pub struct CalibrateOptions {
 /// The calibration found, with how well it fits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Calibration {
-    /// The camera, with the found pose.
+    /// The camera, with the found pose and focal length.
     pub camera: Camera,
+    /// The found focal length relative to the stated one.
+    pub focal_scale: f64,
     /// RMS height of the points between the studs about the plate's plane, mm (depth noise
     /// and any warp of the plate).
     pub plane_rms_mm: f64,
@@ -134,7 +136,32 @@ pub fn calibrate(
     options: &CalibrateOptions,
 ) -> Result<Calibration, String> {
     let depth = still_depth(frames, depth_unit_m);
-    let points = camera_points(&depth, intrinsics);
+    let mut k = *intrinsics;
+    let mut found = fit(&depth, &k, options)?;
+    // A focal length that is off scales the plate's points across the view: the studs'
+    // period shows it; scale the focal length by it and fit again.
+    for _ in 0..6 {
+        if (found.1 - 1.0).abs() < 1e-4 {
+            break;
+        }
+        k.fx *= found.1;
+        k.fy *= found.1;
+        found = fit(&depth, &k, options)?;
+    }
+    let (mut calibration, _) = found;
+    calibration.focal_scale = k.fx / intrinsics.fx;
+    Ok(calibration)
+}
+
+/// One fit of the still depth through intrinsics `k`, with the studs' period relative to a
+/// pitch.
+fn fit(
+    depth: &[f64],
+    k: &Intrinsics,
+    options: &CalibrateOptions,
+) -> Result<(Calibration, f64), String> {
+    let intrinsics = k;
+    let points = camera_points(depth, intrinsics);
     if points.len() < 1000 {
         return Err(format!(
             "only {} pixels have depth in the still frames: is the plate in view?",
@@ -166,9 +193,10 @@ pub fn calibrate(
             grid.contrast
         ));
     }
+    let scale = lattice::pitch_scale(&samples, &grid);
     let grid = snap_to_edges(grid, &near_top(&points, &top, &frame, reach), size);
     let pose = origin_pose(&frame, &grid, size, intrinsics, options.origin);
-    Ok(Calibration {
+    let calibration = Calibration {
         camera: Camera {
             intrinsics: *intrinsics,
             pose,
@@ -177,7 +205,9 @@ pub fn calibrate(
         lattice_contrast: grid.contrast,
         edges_seen: outline.edges_seen,
         plate_points: samples.len(),
-    })
+        focal_scale: 1.0,
+    };
+    Ok((calibration, scale))
 }
 
 /// The pose for each corner as the origin, in turns of a quarter anticlockwise from the

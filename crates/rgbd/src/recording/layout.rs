@@ -121,19 +121,9 @@ impl RecordingInfo {
         })
     }
 
-    /// Writes this as a `recording.json` at `path`: to a temporary file beside it, then
-    /// renamed over it, so a reader never sees half a file.
+    /// Writes this as a `recording.json` at `path`, atomically ([`write_json_atomically`]).
     pub fn write(&self, path: &Path) -> Result<(), RgbdError> {
-        let name = path.file_name().map_or_else(
-            || "recording.json".into(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        let staging = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-        super::write_json(&staging, &self.json())?;
-        std::fs::rename(&staging, path).map_err(|e| {
-            std::fs::remove_file(&staging).ok();
-            RgbdError::io(path, e)
-        })
+        write_json_atomically(path, &self.json())
     }
 
     /// The metadata of a recording with this calibration, depth in the L515's unit
@@ -147,4 +137,23 @@ impl RecordingInfo {
             plate,
         }
     }
+}
+
+/// Writes intrinsics as a `camera_intrinsic.json` (Open3D's layout) at `path`, atomically.
+pub fn write_intrinsics(path: &Path, k: &Intrinsics) -> Result<(), RgbdError> {
+    write_json_atomically(path, &IntrinsicJson::of(k))
+}
+
+/// Writes `value` as JSON at `path`: to a temporary file beside it, then renamed over it, so a
+/// reader never sees half a file.
+pub fn write_json_atomically(path: &Path, value: &impl Serialize) -> Result<(), RgbdError> {
+    let name = path
+        .file_name()
+        .map_or_else(|| "file.json".into(), |n| n.to_string_lossy().into_owned());
+    let staging = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    super::write_json(&staging, value)?;
+    std::fs::rename(&staging, path).map_err(|e| {
+        std::fs::remove_file(&staging).ok();
+        RgbdError::io(path, e)
+    })
 }

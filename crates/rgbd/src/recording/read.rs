@@ -10,7 +10,7 @@ use super::json::RecordingJson;
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
 };
-use crate::camera::{Camera, Intrinsics, Pose};
+use crate::camera::{Camera, Intrinsics};
 use crate::error::RgbdError;
 use crate::frame::RgbdFrame;
 use lego::Plate;
@@ -108,7 +108,7 @@ impl Recording {
 
     /// Opens the frames and intrinsics in `dir` without its `recording.json` (a recording as
     /// Open3D's RealSense recorder writes it), at `fps` on `plate`. Its camera pose is the
-    /// default set-up's until [`Recording::with_pose`] gives it a calibrated one.
+    /// default set-up's until [`Recording::with_camera`] gives it a calibrated one.
     pub fn open_uncalibrated(dir: &Path, fps: f64, plate: Plate) -> Result<Recording, RgbdError> {
         let (intrinsics, colour, depth) = frames_of(dir)?;
         let camera = Camera {
@@ -123,9 +123,16 @@ impl Recording {
         })
     }
 
-    /// The recording with the camera → plate pose `pose`.
-    pub fn with_pose(mut self, pose: Pose) -> Recording {
-        self.info.camera.pose = pose;
+    /// The recording with `camera` (intrinsics and pose) as its calibration; its image size
+    /// stays the frames'.
+    pub fn with_camera(mut self, camera: Camera) -> Recording {
+        let (width, height) = (
+            self.info.camera.intrinsics.width,
+            self.info.camera.intrinsics.height,
+        );
+        self.info.camera = camera;
+        self.info.camera.intrinsics.width = width;
+        self.info.camera.intrinsics.height = height;
         self
     }
 

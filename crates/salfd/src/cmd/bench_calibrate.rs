@@ -72,7 +72,7 @@ pub fn run(args: Args) -> Result<()> {
         let truth = demo.real().camera.pose;
         match calibrate(
             &frames,
-            &demo.real().camera.intrinsics,
+            &demo.calibration().intrinsics,
             DEPTH_UNIT_M,
             &options,
         ) {
@@ -83,8 +83,13 @@ pub fn run(args: Args) -> Result<()> {
                     .min_by(|a, b| a.0.total_cmp(&b.0))
                     .expect("four corners");
                 println!(
-                    "seed {seed}: {e_mm:.2} mm, {e_deg:.3}° (edges {}, contrast {:.2}, plane rms {:.2} mm)",
-                    found.edges_seen, found.lattice_contrast, found.plane_rms_mm
+                    "seed {seed}: {e_mm:.2} mm, {e_deg:.3}° (edges {}, contrast {:.2}, plane rms {:.2} mm, focal {:+.2} % found, {:+.2} % true)",
+                    found.edges_seen,
+                    found.lattice_contrast,
+                    found.plane_rms_mm,
+                    (found.focal_scale - 1.0) * 100.0,
+                    (demo.real().camera.intrinsics.fx / demo.calibration().intrinsics.fx - 1.0)
+                        * 100.0
                 );
                 mm.push(e_mm);
                 deg.push(e_deg);

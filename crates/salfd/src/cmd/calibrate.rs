@@ -75,8 +75,11 @@ pub fn run(args: Args) -> Result<ExitCode> {
     match found {
         Ok(calibration) => {
             save(&overlay(first, &calibration.camera, args.plate), &picture)?;
+            if (calibration.focal_scale - 1.0).abs() > FOCAL_TOLERANCE {
+                refine_focal(&args.recording, &calibration)?;
+            }
             recording
-                .with_pose(calibration.camera.pose)
+                .with_camera(calibration.camera)
                 .info
                 .write(&output)?;
             report(&calibration, &output, &picture);
@@ -110,6 +113,30 @@ pub fn calibrate_recording(
         info.depth_unit_m,
         options,
     ))
+}
+
+/// A focal length off by more than this is corrected in the recording's intrinsics.
+const FOCAL_TOLERANCE: f64 = 5e-4;
+
+/// Writes the found focal length into the recording's `camera_intrinsic.json`, keeping the
+/// stated one beside it as `camera_intrinsic.stated.json` (once: a second calibration keeps
+/// the first stated file).
+fn refine_focal(dir: &Path, calibration: &Calibration) -> Result<()> {
+    let current = dir.join("camera_intrinsic.json");
+    let stated = dir.join("camera_intrinsic.stated.json");
+    if !stated.exists() {
+        std::fs::copy(&current, &stated).with_context(|| {
+            format!("cannot keep the stated intrinsics as {}", stated.display())
+        })?;
+    }
+    rgbd::recording::write_intrinsics(&current, &calibration.camera.intrinsics)?;
+    println!(
+        "focal length {:+.2} % from the stated one: wrote it into {} (the stated one is in {})",
+        (calibration.focal_scale - 1.0) * 100.0,
+        current.display(),
+        stated.display()
+    );
+    Ok(())
 }
 
 fn report(calibration: &Calibration, output: &Path, picture: &Path) {

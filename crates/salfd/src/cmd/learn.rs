@@ -98,7 +98,7 @@ fn open_or_calibrate(dir: &Path, fps: f64) -> Result<Result<Recording, String>> 
                 calibration.edges_seen,
                 calibration.lattice_contrast
             );
-            recording.with_pose(calibration.camera.pose)
+            recording.with_camera(calibration.camera)
         }),
     )
 }
