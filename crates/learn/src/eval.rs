@@ -109,6 +109,9 @@ pub struct EvalOptions {
     pub profile: SensorProfile,
     /// The world each demonstration's set-up is drawn from.
     pub world: World,
+    /// Calibrate each demonstration from its own first frames ([`rgbd::calibrate`]) instead
+    /// of using the calibration stated with it.
+    pub calibrate: bool,
     /// The seed every trial's seed is drawn from.
     pub seed: u64,
     /// Learning options besides the method.
@@ -189,7 +192,10 @@ pub fn run_trial(
             ..DemoOptions::new(plate)
         },
     );
-    let info = RecordingInfo::new(*demo.calibration(), demo.options().fps, demo.len(), plate);
+    let camera = match options.calibrate {
+        true => self_calibrated(&demo),
+        false => Ok(*demo.calibration()),
+    };
     let mut learners: Vec<(Method, Result<Learner, String>, f64)> = options
         .methods
         .iter()
@@ -198,13 +204,16 @@ pub fn run_trial(
                 method,
                 ..options.learn
             };
-            let learner = match (method.uses_networks(), nets) {
-                (false, _) => Learner::baseline(&info, learn).map_err(|e| e.to_string()),
-                (true, Some(nets)) => {
-                    Learner::for_method(&info, learn, nets).map_err(|e| e.to_string())
+            let learner = camera.clone().and_then(|camera| {
+                let info = RecordingInfo::new(camera, demo.options().fps, demo.len(), plate);
+                match (method.uses_networks(), nets) {
+                    (false, _) => Learner::baseline(&info, learn).map_err(|e| e.to_string()),
+                    (true, Some(nets)) => {
+                        Learner::for_method(&info, learn, nets).map_err(|e| e.to_string())
+                    }
+                    (true, None) => Err("no network weights".to_string()),
                 }
-                (true, None) => Err("no network weights".to_string()),
-            };
+            });
             (method, learner, 0.0)
         })
         .collect();
@@ -268,6 +277,42 @@ pub fn run_trial(
         demo_s: demo.len() as f64 / demo.options().fps,
         methods,
     }
+}
+
+/// Still frames a self-calibrated trial is calibrated from.
+const STILL_FRAMES: usize = 10;
+
+/// The camera found from the demonstration's first frames alone ([`rgbd::calibrate`]), with
+/// the stated intrinsics as the only prior; its origin is the corner nearest the stated
+/// calibration's (a square plate looks the same from four corners: the user names the corner).
+fn self_calibrated(demo: &Demonstration) -> Result<rgbd::Camera, String> {
+    let stated = demo.calibration();
+    let plate = demo.structure().plate;
+    let frames: Vec<_> = (0..STILL_FRAMES.min(demo.len()))
+        .map(|i| demo.frame(i).rgbd)
+        .collect();
+    let options = rgbd::calibrate::CalibrateOptions {
+        plate,
+        origin: rgbd::calibrate::Corner::TopRight,
+    };
+    let found = rgbd::calibrate::calibrate(
+        &frames,
+        &stated.intrinsics,
+        rgbd::camera::DEPTH_UNIT_M,
+        &options,
+    )
+    .map_err(|e| format!("cannot calibrate: {e}"))?;
+    let distance = |pose: &rgbd::Pose| {
+        (pose.translation - stated.pose.translation).length() + pose.angle_to(&stated.pose)
+    };
+    let pose = rgbd::calibrate::corner_poses(&found, plate)
+        .into_iter()
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .expect("four corners");
+    Ok(rgbd::Camera {
+        pose,
+        ..found.camera
+    })
 }
 
 /// Every trial of every task, in parallel; `progress` hears of each finished trial.

@@ -47,6 +47,10 @@ pub struct Args {
     /// `heldout` or a TOML file (`salfd demo --print-world`).
     #[arg(long, default_value = "default")]
     world: String,
+    /// Calibrate each demonstration from its first frames (as `salfd calibrate` does) instead
+    /// of giving the methods the calibration recorded with it.
+    #[arg(long)]
+    calibrate: bool,
     /// The seed every trial's seed is drawn from.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -130,6 +134,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         methods: args.methods.clone(),
         profile,
         world,
+        calibrate: args.calibrate,
         seed: args.seed,
         learn: LearnOptions {
             delta_s: args.delta_s,
