@@ -86,6 +86,37 @@ fn the_baseline_learns_a_recording_and_places_its_bricks_where_the_truth_has_the
 }
 
 #[test]
+fn a_recording_without_its_calibration_is_calibrated_and_learned_the_same() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, rec) = recording(tmp.path());
+    let learn = |out: &Path| {
+        salfd(&[
+            "learn",
+            &rec,
+            "-o",
+            out.to_str().unwrap(),
+            "--method",
+            "baseline",
+            "--fps",
+            "10",
+        ])
+    };
+    let with = tmp.path().join("with.json");
+    assert!(learn(&with).status.success());
+    std::fs::remove_file(Path::new(&rec).join("recording.json")).unwrap();
+    let without = tmp.path().join("without.json");
+    let run = learn(&without);
+    assert!(run.status.success(), "{}", text(&run));
+    assert!(
+        text(&run).contains("no recording.json: calibrated from the first 10 frames"),
+        "{}",
+        text(&run)
+    );
+    let compare = salfd(&["compare", without.to_str().unwrap(), with.to_str().unwrap()]);
+    assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
+}
+
+#[test]
 fn networks_without_weights_are_refused_with_advice() {
     let tmp = tempfile::tempdir().unwrap();
     let (_, rec) = recording(tmp.path());

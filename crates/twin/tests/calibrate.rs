@@ -1,27 +1,12 @@
 //! Calibration from a recording's still frames against the camera that really recorded them,
 //! in the default world and in randomized set-ups (any side, tilt, distance, plate and table).
 
-use glam::DVec3;
 use lego::Plate;
-use lego::catalogue::STUD_PITCH;
-use rgbd::Pose;
-use rgbd::calibrate::{CalibrateOptions, Corner, calibrate, corner_poses};
+use rgbd::calibrate::{
+    CalibrateOptions, Corner, calibrate, misplacement, misplacement_up_to_corner,
+};
 use rgbd::camera::DEPTH_UNIT_M;
 use twin::{DemoOptions, Demonstration, World};
-
-/// The largest displacement of the plate's centre and corners between `found` and `truth`,
-/// mm, and the angle between them, degrees.
-fn error(found: &Pose, truth: &Pose) -> (f64, f64) {
-    let size = 48.0 * STUD_PITCH;
-    let worst = [[0.5, 0.5], [0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
-        .iter()
-        .map(|[x, y]| {
-            let p = DVec3::new(x * size, y * size, 0.0);
-            (found.to_plate(truth.to_camera(p)) - p).length()
-        })
-        .fold(0.0, f64::max);
-    (worst * 1e3, found.angle_to(truth).to_degrees())
-}
 
 fn calibrated(world: &World, seed: u64, origin: Corner) -> Option<(f64, f64, bool)> {
     let plan = lego::examples::find("spiral").unwrap().structure();
@@ -46,12 +31,8 @@ fn calibrated(world: &World, seed: u64, origin: Corner) -> Option<(f64, f64, boo
     )
     .ok()?;
     let truth = demo.real().camera.pose;
-    let (at_origin, _) = error(&found.camera.pose, &truth);
-    let (mm, deg) = corner_poses(&found, Plate::STANDARD)
-        .iter()
-        .map(|pose| error(pose, &truth))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .unwrap();
+    let (at_origin, _) = misplacement(&found.camera.pose, &truth, Plate::STANDARD);
+    let (mm, deg) = misplacement_up_to_corner(&found, &truth, Plate::STANDARD);
     Some((mm, deg, (at_origin - mm).abs() < 1e-6))
 }
 

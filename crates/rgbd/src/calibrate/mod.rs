@@ -217,6 +217,35 @@ pub fn corner_poses(calibration: &Calibration, plate: Plate) -> Vec<Pose> {
     corner_candidates(&calibration.camera.pose, size)
 }
 
+/// How far `found` puts the plate from where `truth` has it: the largest displacement of the
+/// plate's centre and corners (mm, how far a brick would be misplaced) and the angle between
+/// the two (degrees).
+pub fn misplacement(found: &Pose, truth: &Pose, plate: Plate) -> (f64, f64) {
+    let size = DVec2::new(f64::from(plate.width), f64::from(plate.depth)) * STUD_PITCH;
+    let worst = [[0.5, 0.5], [0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
+        .iter()
+        .map(|[x, y]| {
+            let p = DVec3::new(x * size.x, y * size.y, 0.0);
+            (found.to_plate(truth.to_camera(p)) - p).length()
+        })
+        .fold(0.0, f64::max);
+    (worst * 1e3, found.angle_to(truth).to_degrees())
+}
+
+/// [`misplacement`] of the calibration's nearest corner pose to `truth` (the corner is the
+/// user's choice: a square plate looks the same from all four).
+pub fn misplacement_up_to_corner(
+    calibration: &Calibration,
+    truth: &Pose,
+    plate: Plate,
+) -> (f64, f64) {
+    corner_poses(calibration, plate)
+        .iter()
+        .map(|pose| misplacement(pose, truth, plate))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("four corners")
+}
+
 /// The four poses of a square plate's frame with its origin at each corner, starting with
 /// `base`'s own.
 fn corner_candidates(base: &Pose, size: DVec2) -> Vec<Pose> {

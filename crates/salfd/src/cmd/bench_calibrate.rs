@@ -2,10 +2,7 @@
 //! the camera that really recorded them.
 
 use anyhow::Result;
-use glam::DVec3;
-use lego::catalogue::STUD_PITCH;
-use rgbd::Pose;
-use rgbd::calibrate::{CalibrateOptions, Corner, calibrate, corner_poses};
+use rgbd::calibrate::{CalibrateOptions, Corner, calibrate, misplacement_up_to_corner};
 use rgbd::camera::DEPTH_UNIT_M;
 use twin::{DemoOptions, Demonstration};
 
@@ -28,30 +25,12 @@ pub struct Args {
     frames: usize,
 }
 
-/// How far a calibration puts the plate from where it is: the largest displacement of the
-/// plate's centre and corners, mm, and the rotation between the two, degrees.
-fn error(found: &Pose, truth: &Pose, size: f64) -> (f64, f64) {
-    let points = [
-        DVec3::new(size / 2.0, size / 2.0, 0.0),
-        DVec3::ZERO,
-        DVec3::new(size, 0.0, 0.0),
-        DVec3::new(0.0, size, 0.0),
-        DVec3::new(size, size, 0.0),
-    ];
-    let worst = points
-        .iter()
-        .map(|p| (found.to_plate(truth.to_camera(*p)) - *p).length())
-        .fold(0.0, f64::max);
-    (worst * 1e3, found.angle_to(truth).to_degrees())
-}
-
 /// Runs the benchmark and prints the error distribution.
 pub fn run(args: Args) -> Result<()> {
     let world = read_world(&args.world)?;
     let plan = lego::examples::find("spiral")
         .expect("the spiral is built in")
         .structure();
-    let size = f64::from(plan.plate.width) * STUD_PITCH;
     let options = CalibrateOptions {
         plate: plan.plate,
         origin: Corner::TopRight,
@@ -77,11 +56,7 @@ pub fn run(args: Args) -> Result<()> {
             &options,
         ) {
             Ok(found) => {
-                let (e_mm, e_deg) = corner_poses(&found, plan.plate)
-                    .iter()
-                    .map(|pose| error(pose, &truth, size))
-                    .min_by(|a, b| a.0.total_cmp(&b.0))
-                    .expect("four corners");
+                let (e_mm, e_deg) = misplacement_up_to_corner(&found, &truth, plan.plate);
                 println!(
                     "seed {seed}: {e_mm:.2} mm, {e_deg:.3}° (edges {}, contrast {:.2}, plane rms {:.2} mm, focal {:+.2} % found, {:+.2} % true)",
                     found.edges_seen,
