@@ -381,7 +381,7 @@ pub fn summarise(tasks: &[Task], trials: &[Trial], methods: &[Method]) -> Vec<Ro
         .collect()
 }
 
-/// The results page (`docs/results.md`): what produced it — `command`, run as written — then
+/// A results page (`docs/results/examples.md`): what produced it — `command`, run as written — then
 /// Tables I and II ([`markdown`]).
 pub fn page(rows: &[Row], trials: &[Trial], methods: &[Method], command: &str) -> String {
     let summary = overall(trials, methods);
