@@ -393,18 +393,11 @@ fn registered(
     g: &mut GBuffer,
 ) -> Camera {
     let empty = Structure::new(plate, Vec::new());
-    let observed = observe(
-        &empty,
-        room,
-        real,
-        sensor,
-        Moment {
-            index: 0,
-            time_s: 0.0,
-        },
-        renderer,
-        g,
-    );
+    let start = Moment {
+        index: 0,
+        time_s: 0.0,
+    };
+    let observed = observe(&empty, room, real, sensor, start, renderer, g);
     let twin = render_twin(&empty, calibration, renderer);
     patch::register(&observed, &twin, calibration, plate).corrected(calibration)
 }
