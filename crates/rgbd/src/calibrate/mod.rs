@@ -28,6 +28,10 @@ use lattice::Sample;
 use outline::PlaneFrame;
 use plane::Plane;
 
+/// The share of points by the plate's border that must read plate inside it and table outside
+/// it for the studs to be counted from the border.
+const SNAP_AGREEMENT: f64 = 0.7;
+
 /// The baseplate's thickness: the step from its top down to the table, metres.
 const PLATE_STEP_M: f64 = 0.0032;
 
@@ -194,7 +198,7 @@ fn fit(
         ));
     }
     let scale = lattice::pitch_scale(&samples, &grid);
-    let grid = snap_to_edges(grid, &near_top(&points, &top, &frame, reach), size);
+    let grid = snap_to_edges(grid, &near_top(&points, &top, &frame, reach), size)?;
     let pose = origin_pose(&frame, &grid, size, intrinsics, options.origin);
     let calibration = Calibration {
         camera: Camera {
@@ -359,7 +363,7 @@ fn snap_to_edges(
     mut grid: lattice::Lattice,
     near: &[(DVec2, f64)],
     size: DVec2,
-) -> lattice::Lattice {
+) -> Result<lattice::Lattice, String> {
     let (d1, d2) = outline::axes(grid.angle);
     let split = -PLATE_STEP_M / 2.0;
     for (d, across, length, width) in [(d1, d2, size.x, size.y), (d2, d1, size.y, size.x)] {
@@ -387,9 +391,17 @@ fn snap_to_edges(
         let best = (-12..=12)
             .max_by(|a, b| score(*a).total_cmp(&score(*b)).then(b.abs().cmp(&a.abs())))
             .unwrap_or(0);
+        // Half the labels agree by chance; an edge seen agrees nine in ten.
+        if score(best) < SNAP_AGREEMENT {
+            return Err(format!(
+                "the plate's border and its studs disagree along one edge ({:.0} % of the \
+                 points there agree): the studs cannot be counted from the edge",
+                score(best) * 100.0
+            ));
+        }
         grid.corner += d * (f64::from(best) * STUD_PITCH);
     }
-    grid
+    Ok(grid)
 }
 
 /// The points on the plate's top at least a stud pitch inside its outline.
