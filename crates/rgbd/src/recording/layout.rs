@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bounds;
 use super::json::{PlateJson, PoseJson, RecordingJson};
+use super::write::write_json_atomically;
 use crate::camera::{Camera, DEPTH_UNIT_M, Intrinsics, Pose};
 use crate::error::RgbdError;
 
@@ -142,18 +143,4 @@ impl RecordingInfo {
 /// Writes intrinsics as a `camera_intrinsic.json` (Open3D's layout) at `path`, atomically.
 pub fn write_intrinsics(path: &Path, k: &Intrinsics) -> Result<(), RgbdError> {
     write_json_atomically(path, &IntrinsicJson::of(k))
-}
-
-/// Writes `value` as JSON at `path`: to a temporary file beside it, then renamed over it, so a
-/// reader never sees half a file.
-pub fn write_json_atomically(path: &Path, value: &impl Serialize) -> Result<(), RgbdError> {
-    let name = path
-        .file_name()
-        .map_or_else(|| "file.json".into(), |n| n.to_string_lossy().into_owned());
-    let staging = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    super::write_json(&staging, value)?;
-    std::fs::rename(&staging, path).map_err(|e| {
-        std::fs::remove_file(&staging).ok();
-        RgbdError::io(path, e)
-    })
 }

@@ -148,7 +148,20 @@ fn staging_sibling(dir: &Path) -> PathBuf {
 
 /// Writes `value` as pretty JSON with a final newline, naming the file in any error.
 pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), RgbdError> {
+    fs::write(path, json_text(value)).map_err(|e| RgbdError::io(path, e))
+}
+
+/// [`write_json`] through [`lego::atomic::write`]: a reader never sees half a file.
+pub(super) fn write_json_atomically(
+    path: &Path,
+    value: &impl serde::Serialize,
+) -> Result<(), RgbdError> {
+    lego::atomic::write(path, json_text(value).as_bytes()).map_err(|e| RgbdError::io(path, e))
+}
+
+/// `value` as pretty JSON with a final newline.
+fn json_text(value: &impl serde::Serialize) -> String {
     let mut text = serde_json::to_string_pretty(value).expect("recording JSON serialises");
     text.push('\n');
-    fs::write(path, text).map_err(|e| RgbdError::io(path, e))
+    text
 }
