@@ -93,8 +93,8 @@ pub struct Demonstration {
     hand: Hand,
     room: Room,
     real: SimToReal,
-    /// The recording camera after the room's nudge, if it is nudged.
-    nudged: Option<Camera>,
+    /// When (fraction of the recording) the room knocks the camera, and the camera after.
+    nudged: Option<(f64, Camera)>,
     colour_map: Option<ColourMap>,
     sensor: SensorModel,
     frames: usize,
@@ -124,9 +124,15 @@ impl Demonstration {
             &room.lighting,
             options.seed,
         );
-        let nudged = room.nudge.map(|n| Camera {
-            pose: real.camera.pose.perturbed(n.offset, n.turn),
-            ..real.camera
+        let nudged = room.nudge.map(|n| {
+            let pose = real.camera.pose.perturbed(n.offset, n.turn);
+            (
+                n.at,
+                Camera {
+                    pose,
+                    ..real.camera
+                },
+            )
         });
         let colour_map = (!room.optics.is_identity())
             .then(|| ColourMap::new(&room.optics, &real.camera.intrinsics));
@@ -153,8 +159,8 @@ impl Demonstration {
 
     /// The camera that records frame `index` (the room's nudge included).
     pub fn camera_at(&self, index: usize) -> &Camera {
-        match (&self.nudged, self.room.nudge) {
-            (Some(camera), Some(n)) if self.fraction(index) >= n.at => camera,
+        match &self.nudged {
+            Some((at, camera)) if self.fraction(index) >= *at => camera,
             _ => &self.real.camera,
         }
     }

@@ -3,6 +3,7 @@
 use glam::{DVec3, Vec2, Vec3};
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
+use rand::distr::uniform::SampleUniform;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rgbd::camera::{Pose, plate_centre};
@@ -127,16 +128,8 @@ impl Room {
     }
 }
 
-/// A value drawn from `[low, high]`.
-fn span(rng: &mut ChaCha8Rng, [low, high]: [f64; 2]) -> f64 {
-    if high > low {
-        rng.random_range(low..=high)
-    } else {
-        low
-    }
-}
-
-fn count(rng: &mut ChaCha8Rng, [low, high]: [u32; 2]) -> u32 {
+/// A value drawn from `[low, high]` (`low` itself when the range is empty or one value).
+fn span<T: SampleUniform + PartialOrd + Copy>(rng: &mut ChaCha8Rng, [low, high]: [T; 2]) -> T {
     if high > low {
         rng.random_range(low..=high)
     } else {
@@ -221,8 +214,8 @@ impl World {
         });
         let motion_blur_s = span(&mut rng, capture.motion_blur_s);
         let jpeg_quality = chance(&mut rng, capture.jpeg_probability)
-            .then(|| count(&mut rng, capture.jpeg_quality).clamp(1, 100) as u8);
-        let steps = count(&mut rng, capture.exposure_steps);
+            .then(|| span(&mut rng, capture.jpeg_quality).clamp(1, 100) as u8);
+        let steps = span(&mut rng, capture.exposure_steps);
         let mut exposure_steps: Vec<(f64, f32)> = (0..steps)
             .map(|_| {
                 let size = span(&mut rng, capture.exposure_step) as f32;
@@ -261,7 +254,7 @@ impl World {
 
 /// The key light and its fills.
 fn draw_lights(lights: &Lights, rng: &mut ChaCha8Rng) -> Lighting {
-    let n = count(rng, lights.count).clamp(1, 3) as usize;
+    let n = span(rng, lights.count).clamp(1, 3) as usize;
     let key_kelvin = span(rng, lights.temperature_k);
     let balance = temperature_rgb(key_kelvin * (1.0 + span(rng, lights.white_balance_error)));
     let intensity = span(rng, lights.intensity) as f32;
