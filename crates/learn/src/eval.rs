@@ -279,17 +279,16 @@ pub fn run_trial(
     }
 }
 
-/// Still frames a self-calibrated trial is calibrated from.
-const STILL_FRAMES: usize = 10;
-
 /// The camera found from the demonstration's first frames alone ([`rgbd::calibrate`]), with
 /// the stated intrinsics as the only prior; its origin is the corner nearest the stated
 /// calibration's (a square plate looks the same from four corners: the user names the corner).
 fn self_calibrated(demo: &Demonstration) -> Result<rgbd::Camera, String> {
     let stated = demo.calibration();
     let plate = demo.structure().plate;
-    let frames: Vec<_> = (0..STILL_FRAMES.min(demo.len()))
-        .map(|i| demo.frame(i).rgbd)
+    let frames: Vec<_> = demo
+        .frames()
+        .take(rgbd::calibrate::STILL_FRAMES)
+        .map(|f| f.rgbd)
         .collect();
     let options = rgbd::calibrate::CalibrateOptions {
         plate,

@@ -18,7 +18,7 @@ fn calibrated(world: &World, seed: u64, origin: Corner) -> Option<(f64, f64, boo
             ..DemoOptions::new(Plate::STANDARD)
         },
     );
-    let frames: Vec<_> = (0..8).map(|i| demo.frame(i).rgbd).collect();
+    let frames: Vec<_> = demo.frames().take(8).map(|f| f.rgbd).collect();
     let options = CalibrateOptions {
         plate: Plate::STANDARD,
         origin,

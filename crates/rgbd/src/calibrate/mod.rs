@@ -32,6 +32,10 @@ use plane::Plane;
 /// it for the studs to be counted from the border.
 const SNAP_AGREEMENT: f64 = 0.7;
 
+/// Still frames at a recording's start calibration reads, unless told otherwise: a second at
+/// 10 frames/s, a third of one at 30 (the median of that many returns is steady).
+pub const STILL_FRAMES: usize = 10;
+
 /// The baseplate's thickness: the step from its top down to the table, metres.
 const PLATE_STEP_M: f64 = 0.0032;
 

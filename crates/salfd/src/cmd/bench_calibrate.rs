@@ -2,7 +2,9 @@
 //! the camera that really recorded them.
 
 use anyhow::Result;
-use rgbd::calibrate::{CalibrateOptions, Corner, calibrate, misplacement_up_to_corner};
+use rgbd::calibrate::{
+    CalibrateOptions, Corner, STILL_FRAMES, calibrate, misplacement_up_to_corner,
+};
 use rgbd::camera::DEPTH_UNIT_M;
 use twin::{DemoOptions, Demonstration};
 
@@ -21,7 +23,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Still frames calibrated from.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = STILL_FRAMES)]
     frames: usize,
 }
 
@@ -45,9 +47,7 @@ pub fn run(args: Args) -> Result<()> {
                 ..DemoOptions::new(plan.plate)
             },
         );
-        let frames: Vec<_> = (0..args.frames.min(demo.len()))
-            .map(|i| demo.frame(i).rgbd)
-            .collect();
+        let frames: Vec<_> = demo.frames().take(args.frames).map(|f| f.rgbd).collect();
         let truth = demo.real().camera.pose;
         match calibrate(
             &frames,

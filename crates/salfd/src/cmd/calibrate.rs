@@ -10,7 +10,7 @@ use glam::DVec3;
 use image::{Rgb, RgbImage};
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
-use rgbd::calibrate::{CalibrateOptions, Calibration, Corner, calibrate};
+use rgbd::calibrate::{CalibrateOptions, Calibration, Corner, STILL_FRAMES, calibrate};
 use rgbd::{Camera, Recording};
 
 use super::outputs::writable_parent;
@@ -36,7 +36,7 @@ pub struct Args {
     #[arg(long, default_value_t = 15.0)]
     fps: f64,
     /// Still frames at the start to calibrate from (nothing may move in them).
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = STILL_FRAMES)]
     still_frames: usize,
     /// The picture of the found studs over the first frame (default: calibration.png inside
     /// the recording).

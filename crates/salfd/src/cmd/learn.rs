@@ -20,7 +20,7 @@ use super::outputs::{writable_dir, writable_parent};
 use super::ranges::parse_delta_s;
 use super::world_arg::read_world;
 use lego::Plate;
-use rgbd::calibrate::{CalibrateOptions, Corner};
+use rgbd::calibrate::{CalibrateOptions, Corner, STILL_FRAMES};
 
 /// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
 /// enough that the whole job — demonstration, learning, checks and the robot — takes seconds.
@@ -102,9 +102,6 @@ fn open_or_calibrate(dir: &Path, fps: f64) -> Result<Result<Recording, String>> 
         }),
     )
 }
-
-/// Still frames a recording without calibration is calibrated from.
-const STILL_FRAMES: usize = 10;
 
 /// Parses a `--method` value.
 pub fn parse_method(name: &str) -> Result<Method, String> {
