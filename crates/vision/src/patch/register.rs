@@ -279,12 +279,31 @@ mod tests {
         calibration.pose.translation + ray * t
     }
 
+    /// The recording camera drawn around `calibration` with `seed` under the default profile,
+    /// and its first frame of `structure` in the default world.
+    fn observed_by(
+        structure: &Structure,
+        calibration: &Camera,
+        seed: u64,
+        renderer: &mut Renderer,
+        g: &mut GBuffer,
+    ) -> (SimToReal, RgbdFrame) {
+        let profile = SensorProfile::default();
+        let real = SimToReal::sample(&profile, calibration, &Lighting::nominal(), seed);
+        let sensor = SensorModel::new(profile, seed);
+        let room = twin::World::default().draw(structure.plate, 0);
+        let start = Moment {
+            index: 0,
+            time_s: 0.0,
+        };
+        let frame = observe(structure, &room, &real, &sensor, start, renderer, g);
+        (real, frame)
+    }
+
     #[test]
     fn a_window_registered_in_the_image_is_nearer_than_the_plate_wide_registration_leaves_it() {
         let plate = Plate::STANDARD;
         let calibration = Camera::default_for(plate);
-        let profile = SensorProfile::default();
-        let default_room = twin::World::default().draw(plate, 0);
         // A window off the plate's middle (a turn of the camera and its focal length move it
         // most there), with bricks in it.
         let origin = [8, 8];
@@ -300,22 +319,9 @@ mod tests {
         let mut renderer = Renderer::new();
         let mut g = GBuffer::default();
         let (mut plate_wide, mut in_window) = (Vec::new(), Vec::new());
-        let start = Moment {
-            index: 0,
-            time_s: 0.0,
-        };
         for seed in 0..6 {
-            let real = SimToReal::sample(&profile, &calibration, &Lighting::nominal(), seed);
-            let sensor = SensorModel::new(profile.clone(), seed);
-            let observed = observe(
-                &structure,
-                &default_room,
-                &real,
-                &sensor,
-                start,
-                &mut renderer,
-                &mut g,
-            );
+            let (real, observed) =
+                observed_by(&structure, &calibration, seed, &mut renderer, &mut g);
             let twin = render_twin(&structure, &calibration, &mut renderer);
             let registered =
                 register(&observed, &twin, &calibration, plate).corrected(&calibration);
@@ -360,8 +366,6 @@ mod tests {
     fn registration_removes_most_of_the_calibration_error() {
         let plate = Plate::STANDARD;
         let calibration = Camera::default_for(plate);
-        let profile = SensorProfile::default();
-        let default_room = twin::World::default().draw(plate, 0);
         let structure = Structure::new(
             plate,
             vec![Brick::new(
@@ -377,21 +381,8 @@ mod tests {
         let mut g = GBuffer::default();
         let (mut before, mut after) = (Vec::new(), Vec::new());
         for seed in 0..6 {
-            let real = SimToReal::sample(&profile, &calibration, &Lighting::nominal(), seed);
-            let sensor = SensorModel::new(profile.clone(), seed);
-            let start = Moment {
-                index: 0,
-                time_s: 0.0,
-            };
-            let observed = observe(
-                &structure,
-                &default_room,
-                &real,
-                &sensor,
-                start,
-                &mut renderer,
-                &mut g,
-            );
+            let (real, observed) =
+                observed_by(&structure, &calibration, seed, &mut renderer, &mut g);
             let twin = render_twin(&structure, &calibration, &mut renderer);
             let corrected = register(&observed, &twin, &calibration, plate).corrected(&calibration);
             for p in [
