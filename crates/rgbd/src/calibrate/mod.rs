@@ -168,8 +168,7 @@ fn fit(
     k: &Intrinsics,
     options: &CalibrateOptions,
 ) -> Result<(Calibration, f64), String> {
-    let intrinsics = k;
-    let points = camera_points(depth, intrinsics);
+    let points = camera_points(depth, k);
     if points.len() < 1000 {
         return Err(format!(
             "only {} pixels have depth in the still frames: is the plate in view?",
@@ -203,10 +202,10 @@ fn fit(
     }
     let scale = lattice::pitch_scale(&samples, &grid);
     let grid = snap_to_edges(grid, &near_top(&points, &top, &frame, reach), size)?;
-    let pose = origin_pose(&frame, &grid, size, intrinsics, options.origin);
+    let pose = origin_pose(&frame, &grid, size, k, options.origin);
     let calibration = Calibration {
         camera: Camera {
-            intrinsics: *intrinsics,
+            intrinsics: *k,
             pose,
         },
         plane_rms_mm,
