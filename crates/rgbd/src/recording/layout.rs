@@ -16,8 +16,10 @@ use crate::error::RgbdError;
 /// File names inside a recording directory.
 pub(super) const COLOUR_DIR: &str = "color";
 pub(super) const DEPTH_DIR: &str = "depth";
-pub(super) const INTRINSIC_FILE: &str = "camera_intrinsic.json";
-pub(super) const RECORDING_FILE: &str = "recording.json";
+/// The intrinsics' file name inside a recording directory (Open3D's).
+pub const INTRINSIC_FILE: &str = "camera_intrinsic.json";
+/// The calibration and metadata's file name inside a recording directory.
+pub const RECORDING_FILE: &str = "recording.json";
 
 /// The name of frame `index`'s image with extension `ext`.
 pub(super) fn frame_name(index: usize, ext: &str) -> String {

@@ -17,6 +17,6 @@ mod read;
 mod write;
 
 pub use json::{PlateJson, PoseJson};
-pub use layout::{RecordingInfo, write_intrinsics};
+pub use layout::{INTRINSIC_FILE, RECORDING_FILE, RecordingInfo, write_intrinsics};
 pub use read::{Recording, read_json};
 pub use write::{ColourFormat, RecordingWriter, write_json};

@@ -15,6 +15,8 @@ use rgbd::{Camera, Recording};
 
 use super::outputs::writable_parent;
 use super::plan_args::parse_plate;
+use super::ranges::parse_fps;
+use rgbd::recording::{INTRINSIC_FILE, RECORDING_FILE};
 
 /// Arguments of `salfd calibrate`.
 #[derive(clap::Args)]
@@ -32,8 +34,8 @@ pub struct Args {
     /// bottom-left or bottom-right.
     #[arg(long, default_value = "top-right", value_parser = parse_corner)]
     origin: Corner,
-    /// The recording's frames per second.
-    #[arg(long, default_value_t = 15.0)]
+    /// The recording's frames per second (1 to 120).
+    #[arg(long, default_value_t = 15.0, value_parser = parse_fps)]
     fps: f64,
     /// Still frames at the start to calibrate from (nothing may move in them).
     #[arg(long, default_value_t = STILL_FRAMES)]
@@ -50,15 +52,10 @@ fn parse_corner(text: &str) -> Result<Corner, String> {
 
 /// Runs `salfd calibrate`.
 pub fn run(args: Args) -> Result<ExitCode> {
-    anyhow::ensure!(
-        (1.0..=120.0).contains(&args.fps),
-        "--fps must be between 1 and 120, got {}",
-        args.fps
-    );
     let output = args
         .output
         .clone()
-        .unwrap_or_else(|| args.recording.join("recording.json"));
+        .unwrap_or_else(|| args.recording.join(RECORDING_FILE));
     let picture = args
         .picture
         .clone()
@@ -122,7 +119,7 @@ const FOCAL_TOLERANCE: f64 = 5e-4;
 /// stated one beside it as `camera_intrinsic.stated.json` (once: a second calibration keeps
 /// the first stated file).
 fn refine_focal(dir: &Path, calibration: &Calibration) -> Result<()> {
-    let current = dir.join("camera_intrinsic.json");
+    let current = dir.join(INTRINSIC_FILE);
     let stated = dir.join("camera_intrinsic.stated.json");
     if !stated.exists() {
         std::fs::copy(&current, &stated).with_context(|| {

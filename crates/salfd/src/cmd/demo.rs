@@ -12,7 +12,7 @@ use twin::recording::write_demonstration;
 use twin::{DemoOptions, Demonstration, SensorProfile};
 
 use super::plan_args::PlanArgs;
-use super::ranges::parse_seconds_per_brick;
+use super::ranges::{parse_fps, parse_seconds_per_brick};
 use super::render::parse_size;
 use super::verdict::objections;
 use super::world_arg::read_world;
@@ -38,8 +38,8 @@ pub struct Args {
     /// (see --print-world).
     #[arg(long, default_value = "default")]
     world: String,
-    /// Frames per second.
-    #[arg(long, default_value_t = 10.0)]
+    /// Frames per second (1 to 120).
+    #[arg(long, default_value_t = 10.0, value_parser = parse_fps)]
     fps: f64,
     /// Image size, WxH (the L515's field of view at any size).
     #[arg(long, default_value = "640x480", value_parser = parse_size)]
@@ -81,11 +81,6 @@ pub fn run(args: Args) -> Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    anyhow::ensure!(
-        (1.0..=120.0).contains(&args.fps),
-        "--fps must be between 1 and 120, got {}",
-        args.fps
-    );
     anyhow::ensure!(
         (0.0..=1.0).contains(&args.pass_over),
         "--pass-over is a probability, got {}",

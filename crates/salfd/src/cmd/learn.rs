@@ -17,10 +17,11 @@ use vision::weights::WeightsSource;
 
 use super::calibrate::calibrate_recording;
 use super::outputs::{writable_dir, writable_parent};
-use super::ranges::parse_delta_s;
+use super::ranges::{parse_delta_s, parse_fps};
 use super::world_arg::read_world;
 use lego::Plate;
 use rgbd::calibrate::{CalibrateOptions, Corner, STILL_FRAMES};
+use rgbd::recording::{INTRINSIC_FILE, RECORDING_FILE};
 
 /// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
 /// enough that the whole job — demonstration, learning, checks and the robot — takes seconds.
@@ -65,7 +66,7 @@ pub struct Args {
     robot: Option<PathBuf>,
     /// For a recording without recording.json (as Open3D's RealSense recorder writes it): its
     /// frames per second; it is calibrated from its first frames (`salfd calibrate`).
-    #[arg(long, default_value_t = 15.0, conflicts_with = "demo")]
+    #[arg(long, default_value_t = 15.0, conflicts_with = "demo", value_parser = parse_fps)]
     fps: f64,
 }
 
@@ -73,15 +74,11 @@ pub struct Args {
 /// still frames (plate 48x48, origin at the image's top-right corner), and says so. The inner
 /// error is why it could not be calibrated.
 fn open_or_calibrate(dir: &Path, fps: f64) -> Result<Result<Recording, String>> {
-    if dir.join("recording.json").exists() || !dir.join("camera_intrinsic.json").exists() {
+    if dir.join(RECORDING_FILE).exists() || !dir.join(INTRINSIC_FILE).exists() {
         return Ok(Ok(
             Recording::open(dir).context("cannot open the recording")?
         ));
     }
-    anyhow::ensure!(
-        (1.0..=120.0).contains(&fps),
-        "--fps must be between 1 and 120, got {fps}"
-    );
     let recording = Recording::open_uncalibrated(dir, fps, Plate::STANDARD)
         .context("cannot open the recording")?;
     let options = CalibrateOptions {

@@ -36,6 +36,22 @@ pub fn parse_count(text: &str) -> Result<usize, String> {
     number_in(text, |&v: &usize| v >= 1, "at least 1")
 }
 
+/// The frame rates a recording is made or read at (`--fps`): what an RGB-D camera records.
+pub const FPS: std::ops::RangeInclusive<f64> = 1.0..=120.0;
+
+/// Parses `--fps`: in [`FPS`].
+pub fn parse_fps(text: &str) -> Result<f64, String> {
+    number_in(
+        text,
+        |v: &f64| FPS.contains(v),
+        &format!(
+            "between {} and {} frames per second",
+            FPS.start(),
+            FPS.end()
+        ),
+    )
+}
+
 /// The range of `salfd demo --seconds-per-brick`: a person takes at least a second per brick,
 /// and a minute per brick already makes a recording of thousands of frames per brick.
 pub const SECONDS_PER_BRICK: std::ops::RangeInclusive<f64> = 1.0..=60.0;
