@@ -13,6 +13,7 @@
 //! the plate's top face, x and y along the stud indices, z up; camera axes are OpenCV's (x right,
 //! y down, z forward).
 
+pub mod bag;
 pub mod calibrate;
 pub mod camera;
 pub mod colour;

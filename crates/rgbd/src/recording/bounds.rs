@@ -86,7 +86,7 @@ fn within<T: PartialOrd + std::fmt::Display>(
 }
 
 /// The principal point and focal lengths of `camera_intrinsic.json`.
-pub(super) fn check_intrinsics(k: &Intrinsics) -> Result<(), String> {
+pub(crate) fn check_intrinsics(k: &Intrinsics) -> Result<(), String> {
     let (w, h) = (f64::from(k.width), f64::from(k.height));
     for (name, value, size) in [("cx", k.cx, w), ("cy", k.cy, h)] {
         if !(-0.5..=size - 0.5).contains(&value) {

@@ -9,7 +9,7 @@
 //!
 //! A synthetic recording may hold files of its own beside these (the twin's `truth.json`).
 
-mod bounds;
+pub(crate) mod bounds;
 mod check;
 mod json;
 mod layout;
@@ -18,5 +18,5 @@ mod write;
 
 pub use json::{PlateJson, PoseJson};
 pub use layout::{INTRINSIC_FILE, RECORDING_FILE, RecordingInfo, write_intrinsics};
-pub use read::{Recording, read_json};
+pub use read::{Recording, calibration_path, intrinsics_path, is_bag, read_json};
 pub use write::{ColourFormat, RecordingWriter, write_json};

@@ -1,15 +1,17 @@
 //! Reading a recording: checked when opened (files present, numbered without gaps, metadata
-//! within range, every frame image whole and of the right size and colour type by its header),
-//! then streamed frame by frame.
+//! within range, every frame image whole and of the right size and colour type by its header;
+//! a RealSense .bag's streams and index), then streamed frame by frame.
 
 use std::fs;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::check::{FrameKind, check_frame, check_size};
 use super::json::RecordingJson;
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
 };
+use crate::bag::RealSenseBag;
 use crate::camera::{Camera, Intrinsics};
 use crate::error::RgbdError;
 use crate::frame::RgbdFrame;
@@ -18,12 +20,49 @@ use lego::Plate;
 /// An opened recording.
 #[derive(Clone, Debug)]
 pub struct Recording {
-    /// The recording's directory.
-    pub dir: PathBuf,
+    /// Where it is: its directory, or its `.bag` file.
+    pub path: PathBuf,
     /// What it states about itself.
     pub info: RecordingInfo,
-    colour: Vec<PathBuf>,
-    depth: Vec<PathBuf>,
+    frames: Frames,
+}
+
+/// Where a recording's frames come from.
+#[derive(Clone, Debug)]
+enum Frames {
+    /// A directory's numbered images.
+    Files {
+        colour: Vec<PathBuf>,
+        depth: Vec<PathBuf>,
+    },
+    /// A RealSense bag's streams.
+    Bag(Arc<RealSenseBag>),
+}
+
+/// True when `path` names a RealSense `.bag` file rather than a recording directory.
+pub fn is_bag(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("bag"))
+}
+
+/// Where the calibration (`recording.json`) of the recording at `path` is: inside its directory,
+/// or beside its `.bag` as `NAME.recording.json`.
+pub fn calibration_path(path: &Path) -> PathBuf {
+    if is_bag(path) {
+        path.with_extension(RECORDING_FILE)
+    } else {
+        path.join(RECORDING_FILE)
+    }
+}
+
+/// Where corrected intrinsics of the recording at `path` are kept: its `camera_intrinsic.json`,
+/// or beside its `.bag` as `NAME.camera_intrinsic.json` (which then replaces the bag's own).
+pub fn intrinsics_path(path: &Path) -> PathBuf {
+    if is_bag(path) {
+        path.with_extension(INTRINSIC_FILE)
+    } else {
+        path.join(INTRINSIC_FILE)
+    }
 }
 
 /// Reads the JSON file at `path` as a `T`, naming the file in any error.
@@ -82,44 +121,45 @@ fn frame_files(dir: &Path, extensions: &[&str]) -> Result<Vec<PathBuf>, RgbdErro
 }
 
 impl Recording {
-    /// Opens the recording in `dir`.
-    pub fn open(dir: &Path) -> Result<Recording, RgbdError> {
-        let (intrinsics, colour, depth) = frames_of(dir)?;
-        let recording_path = dir.join(RECORDING_FILE);
+    /// Opens the recording at `path`: a directory, or a `.bag` with its calibration beside it
+    /// ([`calibration_path`]).
+    pub fn open(path: &Path) -> Result<Recording, RgbdError> {
+        let (intrinsics, frames) = frames_of(path)?;
+        let recording_path = calibration_path(path);
         let json: RecordingJson = read_json(&recording_path)?;
         let info = RecordingInfo::from_json(json, intrinsics, &recording_path)?;
-        if colour.len() != info.frames {
+        let count = frames.len();
+        if count != info.frames {
             return Err(RgbdError::malformed(
                 &recording_path,
                 format!(
-                    "states {} frames but color/ and depth/ hold {}",
-                    info.frames,
-                    colour.len()
+                    "states {} frames but the recording holds {count}",
+                    info.frames
                 ),
             ));
         }
         Ok(Recording {
-            dir: dir.to_path_buf(),
+            path: path.to_path_buf(),
             info,
-            colour,
-            depth,
+            frames,
         })
     }
 
-    /// Opens the frames and intrinsics in `dir` without its `recording.json` (a recording as
-    /// Open3D's RealSense recorder writes it), at `fps` on `plate`. Its camera pose is the
+    /// Opens the frames and intrinsics at `path` without a `recording.json` (a recording as
+    /// Open3D's RealSense recorder or the RealSense SDK writes it) on `plate`, at the frame rate
+    /// of its timestamps where it has them (a .bag) and `fps` otherwise. Its camera pose is the
     /// default set-up's until [`Recording::with_camera`] gives it a calibrated one.
-    pub fn open_uncalibrated(dir: &Path, fps: f64, plate: Plate) -> Result<Recording, RgbdError> {
-        let (intrinsics, colour, depth) = frames_of(dir)?;
+    pub fn open_uncalibrated(path: &Path, fps: f64, plate: Plate) -> Result<Recording, RgbdError> {
+        let (intrinsics, frames) = frames_of(path)?;
+        let fps = frames.fps().unwrap_or(fps);
         let camera = Camera {
             intrinsics,
             pose: Camera::default_for(plate).pose,
         };
         Ok(Recording {
-            dir: dir.to_path_buf(),
-            info: RecordingInfo::new(camera, fps, colour.len(), plate),
-            colour,
-            depth,
+            path: path.to_path_buf(),
+            info: RecordingInfo::new(camera, fps, frames.len(), plate),
+            frames,
         })
     }
 
@@ -138,12 +178,12 @@ impl Recording {
 
     /// Number of frames.
     pub fn len(&self) -> usize {
-        self.colour.len()
+        self.frames.len()
     }
 
     /// True when there are no frames (never for an opened recording).
     pub fn is_empty(&self) -> bool {
-        self.colour.is_empty()
+        self.len() == 0
     }
 
     /// Reads frame `index`.
@@ -157,7 +197,19 @@ impl Recording {
     /// readers that look at depth in a few frames only ([`Recording::read_depth`]): decoding
     /// the depth image is much of the cost of reading a frame.
     pub fn read_colour(&self, index: usize) -> Result<RgbdFrame, RgbdError> {
-        let path = &self.colour[index];
+        let path = match &self.frames {
+            Frames::Files { colour, .. } => &colour[index],
+            Frames::Bag(bag) => {
+                let k = &self.info.camera.intrinsics;
+                let depth = vec![0; k.width as usize * k.height as usize];
+                return Ok(RgbdFrame {
+                    width: k.width,
+                    height: k.height,
+                    colour: bag.read_colour(index)?,
+                    depth,
+                });
+            }
+        };
         let colour = image::open(path).map_err(|e| RgbdError::malformed(path, e.to_string()))?;
         FrameKind::Colour.check_colour_type(path, colour.color())?;
         let colour = colour.into_rgb8();
@@ -169,7 +221,10 @@ impl Recording {
 
     /// Reads frame `index`'s depth image, in depth counts row by row.
     pub fn read_depth(&self, index: usize) -> Result<Vec<u16>, RgbdError> {
-        let path = &self.depth[index];
+        let path = match &self.frames {
+            Frames::Files { depth, .. } => &depth[index],
+            Frames::Bag(bag) => return bag.read_depth(index),
+        };
         let depth = image::open(path).map_err(|e| RgbdError::malformed(path, e.to_string()))?;
         FrameKind::Depth.check_colour_type(path, depth.color())?;
         let depth = depth.into_luma16();
@@ -183,8 +238,45 @@ impl Recording {
     }
 }
 
+impl Frames {
+    fn len(&self) -> usize {
+        match self {
+            Frames::Files { colour, .. } => colour.len(),
+            Frames::Bag(bag) => bag.len(),
+        }
+    }
+
+    /// The frame rate of the frames' timestamps, where they have them.
+    fn fps(&self) -> Option<f64> {
+        match self {
+            Frames::Files { .. } => None,
+            Frames::Bag(bag) => Some(bag.fps()),
+        }
+    }
+}
+
+/// The depth intrinsics and the frames of the recording at `path`: a checked `.bag`, or a
+/// directory's checked colour and depth frame files. Corrected intrinsics beside a `.bag`
+/// ([`intrinsics_path`]) replace its own.
+fn frames_of(path: &Path) -> Result<(Intrinsics, Frames), RgbdError> {
+    if is_bag(path) {
+        let bag = RealSenseBag::open(path)?;
+        let corrected = intrinsics_path(path);
+        let intrinsics = if corrected.exists() {
+            let k = read_json::<IntrinsicJson>(&corrected)?.intrinsics(&corrected)?;
+            check_size(&corrected, (k.width, k.height), &bag.depth_intrinsics())?;
+            k
+        } else {
+            bag.depth_intrinsics()
+        };
+        return Ok((intrinsics, Frames::Bag(Arc::new(bag))));
+    }
+    let (intrinsics, colour, depth) = files_of(path)?;
+    Ok((intrinsics, Frames::Files { colour, depth }))
+}
+
 /// The intrinsics and the checked colour and depth frame files of the recording in `dir`.
-fn frames_of(dir: &Path) -> Result<(Intrinsics, Vec<PathBuf>, Vec<PathBuf>), RgbdError> {
+fn files_of(dir: &Path) -> Result<(Intrinsics, Vec<PathBuf>, Vec<PathBuf>), RgbdError> {
     if !dir.is_dir() {
         return Err(RgbdError::malformed(dir, "is not a recording directory"));
     }

@@ -34,7 +34,7 @@ fn default_world() -> String {
 
 /// The synthetic truth of `recording`, if it has a `truth.json`, checked to label every frame.
 pub fn read_truth(recording: &Recording) -> Result<Option<Truth>, RgbdError> {
-    let path = recording.dir.join(TRUTH_FILE);
+    let path = recording.path.join(TRUTH_FILE);
     if !path.exists() {
         return Ok(None);
     }

@@ -1,0 +1,113 @@
+//! RealSense bags: a recording written as a bag reads back frame for frame (uncompressed and
+//! LZ4), colour from an offset sensor at another resolution registers to depth, and damaged
+//! bags are refused with the file named.
+
+use glam::{DMat3, DVec3};
+use lego::Plate;
+use rgbd::bag::{BagStreams, ColourSensor, Compression, Distortion, RealSenseWriter, write_recording};
+use rgbd::{Camera, ColourFormat, Intrinsics, Recording, RecordingInfo, RecordingWriter, RgbdFrame};
+
+fn frame(seed: u8, k: &Intrinsics) -> RgbdFrame {
+    let mut frame = RgbdFrame::new(k.width, k.height);
+    for (i, c) in frame.colour.iter_mut().enumerate() {
+        *c = (i as u8).wrapping_mul(7).wrapping_add(seed);
+    }
+    for (i, d) in frame.depth.iter_mut().enumerate() {
+        *d = if i % 11 == 0 { 0 } else { 2000 + (i as u16 % 500) + u16::from(seed) };
+    }
+    frame
+}
+
+fn directory_recording(dir: &std::path::Path, frames: &[RgbdFrame], camera: Camera) -> Recording {
+    let writer = RecordingWriter::create(dir, ColourFormat::Png).unwrap();
+    for (i, f) in frames.iter().enumerate() {
+        writer.write_frame(i, f).unwrap();
+    }
+    writer
+        .finish(&RecordingInfo::new(camera, 15.0, frames.len(), Plate::STANDARD))
+        .unwrap();
+    Recording::open(dir).unwrap()
+}
+
+#[test]
+fn a_recording_written_as_a_bag_reads_back_frame_for_frame() {
+    let root = tempfile::tempdir().unwrap();
+    let camera = Camera::overhead(Plate::STANDARD, 64, 48);
+    let frames: Vec<RgbdFrame> = (0..5).map(|i| frame(i, &camera.intrinsics)).collect();
+    let recording = directory_recording(&root.path().join("rec"), &frames, camera);
+    for compression in [Compression::None, Compression::Lz4] {
+        let path = root.path().join(format!("rec-{compression:?}.bag"));
+        write_recording(&recording, &path, compression).unwrap();
+        let bag = Recording::open_uncalibrated(&path, 30.0, Plate::STANDARD).unwrap();
+        assert_eq!(bag.len(), frames.len(), "{compression:?}");
+        assert!((bag.info.fps - 15.0).abs() < 1e-6, "fps from the timestamps: {}", bag.info.fps);
+        assert_eq!(bag.info.camera.intrinsics, camera.intrinsics);
+        for (i, f) in frames.iter().enumerate() {
+            assert_eq!(&bag.read_frame(i).unwrap(), f, "{compression:?} frame {i}");
+        }
+    }
+}
+
+#[test]
+fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
+    let root = tempfile::tempdir().unwrap();
+    let depth_k = Intrinsics::l515(64, 48);
+    let colour_k = Intrinsics::l515(128, 72);
+    let baseline = DVec3::new(0.015, 0.0, 0.0);
+    let sensor = ColourSensor {
+        intrinsics: colour_k,
+        distortion: Distortion::None,
+        rotation: DMat3::IDENTITY,
+        translation: baseline,
+    };
+    // A flat wall 0.5 m away, its colour a function of the wall's x coordinate.
+    let z = 0.5;
+    let wall = |x: f64| (128.0 + x * 1000.0).clamp(0.0, 255.0);
+    let depth = vec![(z / rgbd::camera::DEPTH_UNIT_M) as u16; 64 * 48];
+    let colour: Vec<u8> = (0..72 * 128)
+        .flat_map(|i| {
+            let u = f64::from(i % 128);
+            let x = (u - colour_k.cx) / colour_k.fx * z - baseline.x;
+            [wall(x) as u8, 10, 20]
+        })
+        .collect();
+    let path = root.path().join("offset.bag");
+    let streams = BagStreams { depth: depth_k, colour: sensor, fps: 30.0 };
+    let mut writer = RealSenseWriter::create(&path, streams, Compression::Lz4).unwrap();
+    writer.push(&depth, &colour).unwrap();
+    writer.push(&depth, &colour).unwrap();
+    writer.finish().unwrap();
+    let bag = Recording::open_uncalibrated(&path, 15.0, Plate::STANDARD).unwrap();
+    assert_eq!(bag.info.camera.intrinsics, depth_k);
+    let read = bag.read_frame(1).unwrap();
+    for v in 0..48u32 {
+        for u in 8..56u32 {
+            let x = (f64::from(u) - depth_k.cx) / depth_k.fx * z;
+            let got = f64::from(read.colour_at(u, v)[0]);
+            assert!((got - wall(x)).abs() <= 1.5, "pixel ({u}, {v}): {got} vs {}", wall(x));
+        }
+    }
+}
+
+#[test]
+fn a_damaged_bag_is_refused_naming_the_file() {
+    let root = tempfile::tempdir().unwrap();
+    let camera = Camera::overhead(Plate::STANDARD, 32, 24);
+    let frames: Vec<RgbdFrame> = (0..3).map(|i| frame(i, &camera.intrinsics)).collect();
+    let recording = directory_recording(&root.path().join("rec"), &frames, camera);
+    let path = root.path().join("whole.bag");
+    write_recording(&recording, &path, Compression::None).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = root.path().join("cut.bag");
+    for len in [0, 10, 13, 4109, bytes.len() / 2, bytes.len() - 1] {
+        std::fs::write(&cut, &bytes[..len]).unwrap();
+        let error = Recording::open_uncalibrated(&cut, 15.0, Plate::STANDARD)
+            .err()
+            .unwrap_or_else(|| panic!("a bag cut to {len} bytes opened"));
+        assert!(error.to_string().contains("cut.bag"), "{error}");
+    }
+    let not_bag = root.path().join("text.bag");
+    std::fs::write(&not_bag, "hello").unwrap();
+    let error = Recording::open_uncalibrated(&not_bag, 15.0, Plate::STANDARD).unwrap_err();
+    assert!(error.to_string().contains("not a ROS bag"), "{error}");
+}
