@@ -4,8 +4,12 @@
 
 use glam::{DMat3, DVec3};
 use lego::Plate;
-use rgbd::bag::{BagStreams, ColourSensor, Compression, Distortion, RealSenseWriter, write_recording};
-use rgbd::{Camera, ColourFormat, Intrinsics, Recording, RecordingInfo, RecordingWriter, RgbdFrame};
+use rgbd::bag::{
+    BagStreams, ColourSensor, Compression, Distortion, RealSenseWriter, write_recording,
+};
+use rgbd::{
+    Camera, ColourFormat, Intrinsics, Recording, RecordingInfo, RecordingWriter, RgbdFrame,
+};
 
 fn frame(seed: u8, k: &Intrinsics) -> RgbdFrame {
     let mut frame = RgbdFrame::new(k.width, k.height);
@@ -13,7 +17,11 @@ fn frame(seed: u8, k: &Intrinsics) -> RgbdFrame {
         *c = (i as u8).wrapping_mul(7).wrapping_add(seed);
     }
     for (i, d) in frame.depth.iter_mut().enumerate() {
-        *d = if i % 11 == 0 { 0 } else { 2000 + (i as u16 % 500) + u16::from(seed) };
+        *d = if i % 11 == 0 {
+            0
+        } else {
+            2000 + (i as u16 % 500) + u16::from(seed)
+        };
     }
     frame
 }
@@ -24,7 +32,12 @@ fn directory_recording(dir: &std::path::Path, frames: &[RgbdFrame], camera: Came
         writer.write_frame(i, f).unwrap();
     }
     writer
-        .finish(&RecordingInfo::new(camera, 15.0, frames.len(), Plate::STANDARD))
+        .finish(&RecordingInfo::new(
+            camera,
+            15.0,
+            frames.len(),
+            Plate::STANDARD,
+        ))
         .unwrap();
     Recording::open(dir).unwrap()
 }
@@ -40,7 +53,11 @@ fn a_recording_written_as_a_bag_reads_back_frame_for_frame() {
         write_recording(&recording, &path, compression).unwrap();
         let bag = Recording::open_uncalibrated(&path, 30.0, Plate::STANDARD).unwrap();
         assert_eq!(bag.len(), frames.len(), "{compression:?}");
-        assert!((bag.info.fps - 15.0).abs() < 1e-6, "fps from the timestamps: {}", bag.info.fps);
+        assert!(
+            (bag.info.fps - 15.0).abs() < 1e-6,
+            "fps from the timestamps: {}",
+            bag.info.fps
+        );
         assert_eq!(bag.info.camera.intrinsics, camera.intrinsics);
         for (i, f) in frames.iter().enumerate() {
             assert_eq!(&bag.read_frame(i).unwrap(), f, "{compression:?} frame {i}");
@@ -72,7 +89,11 @@ fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
         })
         .collect();
     let path = root.path().join("offset.bag");
-    let streams = BagStreams { depth: depth_k, colour: sensor, fps: 30.0 };
+    let streams = BagStreams {
+        depth: depth_k,
+        colour: sensor,
+        fps: 30.0,
+    };
     let mut writer = RealSenseWriter::create(&path, streams, Compression::Lz4).unwrap();
     writer.push(&depth, &colour).unwrap();
     writer.push(&depth, &colour).unwrap();
@@ -84,7 +105,11 @@ fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
         for u in 8..56u32 {
             let x = (f64::from(u) - depth_k.cx) / depth_k.fx * z;
             let got = f64::from(read.colour_at(u, v)[0]);
-            assert!((got - wall(x)).abs() <= 1.5, "pixel ({u}, {v}): {got} vs {}", wall(x));
+            assert!(
+                (got - wall(x)).abs() <= 1.5,
+                "pixel ({u}, {v}): {got} vs {}",
+                wall(x)
+            );
         }
     }
 }
@@ -110,4 +135,40 @@ fn a_damaged_bag_is_refused_naming_the_file() {
     std::fs::write(&not_bag, "hello").unwrap();
     let error = Recording::open_uncalibrated(&not_bag, 15.0, Plate::STANDARD).unwrap_err();
     assert!(error.to_string().contains("not a ROS bag"), "{error}");
+}
+
+/// A bag the RealSense SDK's recorder wrote (tests/realsense/record_sdk.py): D400 layout,
+/// depth in 1 mm units, colour 1280x720 on another sensor, LZ4 chunks.
+#[test]
+fn a_bag_the_realsense_sdk_recorded_reads_with_its_units_and_registration() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/sdk-2.56.5.bag");
+    let bag = Recording::open_uncalibrated(&path, 15.0, Plate::STANDARD).unwrap();
+    let k = bag.info.camera.intrinsics;
+    assert_eq!((k.width, k.height, k.fx, k.fy), (640, 480, 380.5, 381.25));
+    assert!((bag.info.fps - 30.0).abs() < 3.0, "fps {}", bag.info.fps);
+    assert!(bag.len() >= 4, "{} frames", bag.len());
+    let mut values = Vec::new();
+    for i in 0..bag.len() {
+        let frame = bag.read_frame(i).unwrap();
+        let counts = frame.depth[0];
+        assert!(
+            frame.depth.iter().all(|&d| d == counts),
+            "frame {i}: uniform depth"
+        );
+        // 1 mm counts become the L515's quarter-millimetre counts.
+        let sdk = (counts / 4 - 1000) / 10;
+        assert_eq!(counts, 4 * (1000 + 10 * sdk), "frame {i}");
+        let centre = frame.colour_at(320, 240);
+        let sdk = u32::from(sdk);
+        assert_eq!(
+            centre,
+            [(40 * sdk) as u8, (255 - 40 * sdk) as u8, 100],
+            "frame {i}"
+        );
+        values.push(sdk);
+    }
+    assert!(
+        values.windows(2).all(|w| w[1] == w[0] + 1),
+        "frames in order: {values:?}"
+    );
 }

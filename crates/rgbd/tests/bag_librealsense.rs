@@ -26,7 +26,9 @@ fn has_pyrealsense2() -> bool {
 }
 
 fn pixels(seed: usize, n: usize, f: impl Fn(usize) -> u8) -> Vec<u8> {
-    (0..n).map(|i| f(i.wrapping_mul(31).wrapping_add(seed))).collect()
+    (0..n)
+        .map(|i| f(i.wrapping_mul(31).wrapping_add(seed)))
+        .collect()
 }
 
 #[test]
@@ -62,7 +64,13 @@ fn librealsense_plays_a_written_bag_frame_for_frame() {
     let frames: Vec<(Vec<u16>, Vec<u8>)> = (0..6)
         .map(|seed| {
             let depth = (0..320 * 240)
-                .map(|i: usize| if i % 13 == seed { 0 } else { 2000 + ((i * 7 + seed) % 900) as u16 })
+                .map(|i: usize| {
+                    if i % 13 == seed {
+                        0
+                    } else {
+                        2000 + ((i * 7 + seed) % 900) as u16
+                    }
+                })
                 .collect();
             (depth, pixels(seed, 3 * 640 * 360, |v| (v % 251) as u8))
         })
@@ -96,19 +104,39 @@ fn librealsense_plays_a_written_bag_frame_for_frame() {
     }
     let close = |a: &serde_json::Value, b: f64, what: &str| {
         let a = a.as_f64().unwrap();
-        assert!((a - b).abs() < 1e-4 * b.abs().max(1.0), "{what}: played {a}, written {b}");
+        assert!(
+            (a - b).abs() < 1e-4 * b.abs().max(1.0),
+            "{what}: played {a}, written {b}"
+        );
     };
-    close(&report["depth_scale"], rgbd::camera::DEPTH_UNIT_M, "depth scale");
+    close(
+        &report["depth_scale"],
+        rgbd::camera::DEPTH_UNIT_M,
+        "depth scale",
+    );
     for (name, k) in [("depth", depth_k), ("colour", colour_k)] {
         let played = &report[name];
-        assert_eq!(played["width"].as_u64(), Some(u64::from(k.width)), "{name} width");
-        assert_eq!(played["height"].as_u64(), Some(u64::from(k.height)), "{name} height");
+        assert_eq!(
+            played["width"].as_u64(),
+            Some(u64::from(k.width)),
+            "{name} width"
+        );
+        assert_eq!(
+            played["height"].as_u64(),
+            Some(u64::from(k.height)),
+            "{name} height"
+        );
         close(&played["fx"], k.fx, "fx");
         close(&played["fy"], k.fy, "fy");
         close(&played["ppx"], k.cx, "ppx");
         close(&played["ppy"], k.cy, "ppy");
     }
-    assert!(report["colour"]["model"].as_str().unwrap().contains("brown_conrady"));
+    assert!(
+        report["colour"]["model"]
+            .as_str()
+            .unwrap()
+            .contains("brown_conrady")
+    );
     for (c, &v) in coefficients.iter().enumerate() {
         close(&report["colour"]["coeffs"][c], v, "distortion coefficient");
     }

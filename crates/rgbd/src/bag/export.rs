@@ -7,6 +7,7 @@ use std::path::Path;
 
 use glam::{DMat3, DVec3};
 
+use super::BagTime;
 use super::messages::{
     CAMERA_INFO, CameraInfo, FLOAT32, IMAGE, Image, KEY_VALUE, STREAM_INFO, STRING, TRANSFORM,
     UINT32, encode_key_value, encode_stream_info, encode_transform,
@@ -14,7 +15,6 @@ use super::messages::{
 use super::register::{ColourSensor, Distortion};
 use super::topics::{DEVICE_INFO, FILE_VERSION, StreamTopics};
 use super::writer::{BagWriter, Compression, MessageType};
-use super::BagTime;
 use crate::camera::{DEPTH_UNIT_M, Intrinsics};
 use crate::error::RgbdError;
 
@@ -61,7 +61,11 @@ impl RealSenseWriter {
             let conn = bag.connect(topic, kind);
             bag.write(conn, STATIC_TIME, &message)
         };
-        put(FILE_VERSION, &UINT32, FILE_VERSION_WRITTEN.to_le_bytes().to_vec())?;
+        put(
+            FILE_VERSION,
+            &UINT32,
+            FILE_VERSION_WRITTEN.to_le_bytes().to_vec(),
+        )?;
         for (key, value) in [
             ("Name", "salfd digital twin (RealSense L515 layout)"),
             ("Serial Number", "00000000"),
@@ -69,16 +73,40 @@ impl RealSenseWriter {
         ] {
             put(DEVICE_INFO, &KEY_VALUE, encode_key_value(key, value))?;
         }
-        put(&depth.sensor_info(), &KEY_VALUE, encode_key_value("Name", "L500 Depth Sensor"))?;
-        put(&colour.sensor_info(), &KEY_VALUE, encode_key_value("Name", "RGB Camera"))?;
+        put(
+            &depth.sensor_info(),
+            &KEY_VALUE,
+            encode_key_value("Name", "L500 Depth Sensor"),
+        )?;
+        put(
+            &colour.sensor_info(),
+            &KEY_VALUE,
+            encode_key_value("Name", "RGB Camera"),
+        )?;
         let fps = streams.fps.round().max(1.0) as u32;
-        put(&depth.stream_info, &STREAM_INFO, encode_stream_info(fps, "mono16"))?;
-        put(&depth.camera_info, &CAMERA_INFO, camera_info(streams.depth, Distortion::None))?;
-        put(&colour.stream_info, &STREAM_INFO, encode_stream_info(fps, "rgb8"))?;
+        put(
+            &depth.stream_info,
+            &STREAM_INFO,
+            encode_stream_info(fps, "mono16"),
+        )?;
+        put(
+            &depth.camera_info,
+            &CAMERA_INFO,
+            camera_info(streams.depth, Distortion::None),
+        )?;
+        put(
+            &colour.stream_info,
+            &STREAM_INFO,
+            encode_stream_info(fps, "rgb8"),
+        )?;
         let colour_info = camera_info(streams.colour.intrinsics, streams.colour.distortion);
         put(&colour.camera_info, &CAMERA_INFO, colour_info)?;
         let [unit_topic, _] = depth.depth_unit_options();
-        put(&unit_topic, &FLOAT32, (DEPTH_UNIT_M as f32).to_le_bytes().to_vec())?;
+        put(
+            &unit_topic,
+            &FLOAT32,
+            (DEPTH_UNIT_M as f32).to_le_bytes().to_vec(),
+        )?;
         let description = "Number of meters represented by a single depth unit";
         let mut text = (description.len() as u32).to_le_bytes().to_vec();
         text.extend_from_slice(description.as_bytes());
@@ -102,8 +130,16 @@ impl RealSenseWriter {
     /// colour as RGB8 at the colour sensor's size.
     pub fn push(&mut self, depth: &[u16], colour: &[u8]) -> Result<(), RgbdError> {
         let (dk, ck) = (self.streams.depth, self.streams.colour.intrinsics);
-        assert_eq!(depth.len(), dk.width as usize * dk.height as usize, "depth size");
-        assert_eq!(colour.len(), 3 * ck.width as usize * ck.height as usize, "colour size");
+        assert_eq!(
+            depth.len(),
+            dk.width as usize * dk.height as usize,
+            "depth size"
+        );
+        assert_eq!(
+            colour.len(),
+            3 * ck.width as usize * ck.height as usize,
+            "colour size"
+        );
         let time = BagTime::from_seconds(FIRST_FRAME_S + f64::from(self.frames) / self.streams.fps);
         let depth_bytes: Vec<u8> = depth.iter().flat_map(|d| d.to_le_bytes()).collect();
         let seq = self.frames + 1;
@@ -118,7 +154,8 @@ impl RealSenseWriter {
             data: &depth_bytes,
             depth_units: Some(DEPTH_UNIT_M as f32),
         };
-        self.bag.write(self.depth_conn, time, &depth_image.encode())?;
+        self.bag
+            .write(self.depth_conn, time, &depth_image.encode())?;
         let colour_image = Image {
             seq,
             stamp: time,
@@ -130,7 +167,8 @@ impl RealSenseWriter {
             data: colour,
             depth_units: None,
         };
-        self.bag.write(self.colour_conn, time, &colour_image.encode())?;
+        self.bag
+            .write(self.colour_conn, time, &colour_image.encode())?;
         self.frames += 1;
         Ok(())
     }

@@ -208,7 +208,7 @@ pub(super) fn decode_transform(bytes: &[u8]) -> Result<(DMat3, DVec3), String> {
     let t = d.f64s::<3>()?;
     let q = d.f64s::<4>()?;
     let q = DQuat::from_xyzw(q[0], q[1], q[2], q[3]);
-    if !(q.length() > 0.5) {
+    if q.length().is_nan() || q.length() <= 0.5 {
         return Err("its rotation is not a unit quaternion".into());
     }
     Ok((DMat3::from_quat(q.normalize()), DVec3::from_array(t)))
@@ -260,8 +260,14 @@ mod tests {
         };
         let bytes = image.encode();
         let read = Image::decode(&bytes).unwrap();
-        assert_eq!((read.seq, read.stamp, read.width, read.height), (3, image.stamp, 2, 1));
-        assert_eq!((read.encoding.as_str(), read.step, read.data), ("mono16", 4, &data[..]));
+        assert_eq!(
+            (read.seq, read.stamp, read.width, read.height),
+            (3, image.stamp, 2, 1)
+        );
+        assert_eq!(
+            (read.encoding.as_str(), read.step, read.data),
+            ("mono16", 4, &data[..])
+        );
         assert_eq!(read.depth_units, Some(0.00025));
     }
 

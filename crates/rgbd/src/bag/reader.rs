@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::io::{self, BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use super::record::{BagTime, Fields, MAGIC, Op, Record, take_u32};
@@ -112,8 +112,18 @@ impl BagReader {
         refs
     }
 
-    /// The serialized message at `at` (reading its chunk; safe from several threads at once).
+    /// The serialized message at `at` (safe from several threads at once).
     pub fn read(&self, at: &MessageRef) -> Result<Vec<u8>, RgbdError> {
+        self.read_message(at, usize::MAX)
+    }
+
+    /// The first `n` bytes (or fewer, if shorter) of the serialized message at `at`: a chunk is
+    /// decompressed only up to them.
+    pub fn read_head(&self, at: &MessageRef, n: usize) -> Result<Vec<u8>, RgbdError> {
+        self.read_message(at, n)
+    }
+
+    fn read_message(&self, at: &MessageRef, limit: usize) -> Result<Vec<u8>, RgbdError> {
         let bad = |m: String| {
             RgbdError::malformed(
                 &self.path,
@@ -123,18 +133,24 @@ impl BagReader {
         let file = File::open(&self.path).map_err(|e| RgbdError::io(&self.path, e))?;
         let mut file = BufReader::new(file);
         seek(&mut file, at.chunk_pos, &self.path)?;
-        let chunk = read_kind(&mut file, Op::Chunk).map_err(&bad)?;
-        let records = unpack_chunk(&chunk).map_err(&bad)?;
-        let mut rest = records
-            .get(at.offset as usize..)
-            .ok_or_else(|| bad(format!("holds no record at offset {}", at.offset)))?;
-        let message = Record::take(&mut rest).map_err(&bad)?;
-        match message.fields.kind().map_err(&bad)? {
-            Op::Message => Ok(message.data),
-            other => Err(bad(format!(
-                "the index points at a {other:?} record, not a message"
-            ))),
+        let mut records = chunk_records(&mut file).map_err(&bad)?;
+        io::copy(
+            &mut (&mut records).take(u64::from(at.offset)),
+            &mut io::sink(),
+        )
+        .map_err(|e| bad(format!("cannot reach offset {}: {e}", at.offset)))?;
+        let (fields, data_len) = read_record_header(&mut records).map_err(&bad)?;
+        if fields.kind().map_err(&bad)? != Op::Message {
+            return Err(bad(format!(
+                "the index points at a {:?} record, not a message",
+                fields.kind().map_err(&bad)?
+            )));
         }
+        let mut data = vec![0; (data_len as usize).min(limit)];
+        records
+            .read_exact(&mut data)
+            .map_err(|e| bad(format!("a message is cut off: {e}")))?;
+        Ok(data)
     }
 }
 
@@ -195,10 +211,7 @@ fn read_chunk_positions(file: &mut impl Read, count: u32) -> Result<Vec<(u64, u3
     (0..count)
         .map(|_| {
             let record = read_kind(file, Op::ChunkInfo)?;
-            Ok((
-                record.fields.u64("chunk_pos")?,
-                record.fields.u32("count")?,
-            ))
+            Ok((record.fields.u64("chunk_pos")?, record.fields.u32("count")?))
         })
         .collect()
 }
@@ -229,30 +242,42 @@ fn index_entries(index: &Record, chunk_pos: u64) -> Result<(u32, Vec<MessageRef>
     Ok((conn, refs))
 }
 
-/// A chunk's records, decompressed.
-fn unpack_chunk(chunk: &Record) -> Result<Vec<u8>, String> {
-    let size = chunk.fields.u32("size")? as usize;
-    let records = match chunk.fields.text("compression")?.as_str() {
-        "none" => chunk.data.clone(),
-        "lz4" => {
-            let mut out = Vec::with_capacity(size);
-            lz4_flex::frame::FrameDecoder::new(chunk.data.as_slice())
-                .read_to_end(&mut out)
-                .map_err(|e| format!("its LZ4 data is damaged: {e}"))?;
-            out
-        }
-        other => {
-            return Err(format!(
-                "is compressed with '{other}'; salfd reads bags uncompressed or LZ4-compressed \
-                 (the RealSense SDK's choices). Convert it with `rosbag compress --lz4`"
-            ));
-        }
-    };
-    if records.len() != size {
+/// The records of the chunk at the reader's position, decompressed as they are read.
+fn chunk_records<'a>(file: &'a mut BufReader<File>) -> Result<Box<dyn Read + 'a>, String> {
+    let (fields, data_len) = read_record_header(file)?;
+    if fields.kind()? != Op::Chunk {
         return Err(format!(
-            "holds {} bytes of records, not the {size} it states",
-            records.len()
+            "a {:?} record stands where a chunk should be",
+            fields.kind()?
         ));
     }
-    Ok(records)
+    let data = file.take(u64::from(data_len));
+    match fields.text("compression")?.as_str() {
+        "none" => Ok(Box::new(data)),
+        "lz4" => Ok(Box::new(lz4_flex::frame::FrameDecoder::new(data))),
+        other => Err(format!(
+            "is compressed with '{other}'; salfd reads bags uncompressed or LZ4-compressed (the \
+             RealSense SDK's choices). Convert it with `rosbag compress --lz4`"
+        )),
+    }
+}
+
+/// A record's header fields and its data's length, leaving the reader at its data.
+fn read_record_header(reader: &mut impl Read) -> Result<(Fields, u32), String> {
+    let mut len = [0; 4];
+    reader
+        .read_exact(&mut len)
+        .map_err(|e| format!("a record is cut off: {e}"))?;
+    let header_len = u32::from_le_bytes(len);
+    if header_len > 1 << 20 {
+        return Err(format!("a record header claims {header_len} bytes"));
+    }
+    let mut header = vec![0; header_len as usize];
+    reader
+        .read_exact(&mut header)
+        .map_err(|e| format!("a record is cut off: {e}"))?;
+    reader
+        .read_exact(&mut len)
+        .map_err(|e| format!("a record is cut off: {e}"))?;
+    Ok((Fields::parse(&header)?, u32::from_le_bytes(len)))
 }

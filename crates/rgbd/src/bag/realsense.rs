@@ -1,8 +1,8 @@
 //! A RealSense SDK recording (`.bag`, file versions 2–4) as a recording's frames: the depth
 //! stream and the colour stream found by their topics, each depth frame paired with the colour
-//! frame nearest it in capture time (the bag time the SDK records each frame at, read from the
-//! index without opening the frames), depth converted to the L515's unit and colour registered
-//! to depth with the bag's intrinsics, distortion and extrinsics.
+//! frame nearest it in capture time (its header's stamp, the camera's clock, as librealsense
+//! pairs them), depth converted to the L515's unit and colour registered to depth with the
+//! bag's intrinsics, distortion and extrinsics.
 
 use std::path::Path;
 
@@ -55,7 +55,8 @@ impl RealSenseBag {
         let colour_topics = topics::find_stream(&reader, "Color").map_err(bad)?;
         let depth = stream(&reader, &depth_topics)?;
         let colour = stream(&reader, &colour_topics)?;
-        let (rotation, translation) = extrinsics(&reader, &depth_topics, &colour_topics, &depth, &colour)?;
+        let (rotation, translation) =
+            extrinsics(&reader, &depth_topics, &colour_topics, &depth, &colour)?;
         let colour_sensor = ColourSensor {
             intrinsics: colour.info.intrinsics,
             distortion: colour.info.distortion,
@@ -63,8 +64,10 @@ impl RealSenseBag {
             translation,
         };
         let depth_unit_m = depth_unit(&reader, &depth_topics)?;
-        let stamps = |s: &Stream| -> Vec<f64> { s.frames.iter().map(|m| m.time.seconds()).collect() };
-        let (depth_stamps, colour_stamps) = (stamps(&depth), stamps(&colour));
+        let stamps = |s: &Stream| -> Result<Vec<f64>, RgbdError> {
+            s.frames.iter().map(|m| frame_stamp(&reader, m)).collect()
+        };
+        let (depth_stamps, colour_stamps) = (stamps(&depth)?, stamps(&colour)?);
         let fps = frame_rate(&depth_stamps)
             .or(stream_fps(&reader, &depth_topics))
             .ok_or_else(|| bad("its depth stream states no frame rate".into()))?;
@@ -89,7 +92,7 @@ impl RealSenseBag {
         self.depth.info.intrinsics
     }
 
-    /// The frame rate of the depth frames' capture times.
+    /// The frame rate of the depth frames' stamps.
     pub fn fps(&self) -> f64 {
         self.fps
     }
@@ -133,9 +136,9 @@ impl RealSenseBag {
 
 fn file_version(reader: &BagReader) -> Result<u32, String> {
     let refs = reader.messages_on(topics::FILE_VERSION);
-    let first = refs.first().ok_or(
-        "has no /file_version: it is a ROS bag but not one the RealSense SDK wrote",
-    )?;
+    let first = refs
+        .first()
+        .ok_or("has no /file_version: it is a ROS bag but not one the RealSense SDK wrote")?;
     let version = decode_u32(&reader.read(first).map_err(|e| e.to_string())?)?;
     if !(2..=4).contains(&version) {
         return Err(format!(
@@ -241,6 +244,16 @@ fn depth_unit(reader: &BagReader, topics: &topics::StreamTopics) -> Result<f64, 
     Ok(0.0)
 }
 
+/// A frame's capture time in seconds: its header's stamp (the camera's clock), read from the
+/// message's first bytes.
+fn frame_stamp(reader: &BagReader, m: &MessageRef) -> Result<f64, RgbdError> {
+    let head = reader.read_head(m, 12)?;
+    let stamp = super::ros::Decoder::new(&head, "sensor_msgs/Image")
+        .header_stamp()
+        .map_err(|e| RgbdError::malformed(reader.path(), e))?;
+    Ok(stamp.seconds())
+}
+
 fn stream_fps(reader: &BagReader, topics: &topics::StreamTopics) -> Option<f64> {
     let m = reader.messages_on(&topics.stream_info).into_iter().next()?;
     let fps = decode_stream_fps(&reader.read(&m).ok()?).ok()?;
@@ -295,7 +308,7 @@ fn depth_pixels(image: &Image, k: &Intrinsics, unit_m: f64) -> Result<Vec<u16>, 
             image.encoding
         ));
     }
-    if !(unit_m > 0.0) {
+    if unit_m.is_nan() || unit_m <= 0.0 {
         return Err("the bag states no depth unit (the Depth Units option)".into());
     }
     let rows = rows(image, k, 2)?;

@@ -201,14 +201,6 @@ impl Record {
         let data = read_block(reader, data_len)?;
         Ok(Some(Record { fields, data }))
     }
-
-    /// Reads the record off the front of `bytes` (a chunk's records), advancing past it.
-    pub(super) fn take(bytes: &mut &[u8]) -> Result<Record, String> {
-        let mut reader = *bytes;
-        let record = Record::read(&mut reader)?.ok_or("a chunk ends where a record should be")?;
-        *bytes = reader;
-        Ok(record)
-    }
 }
 
 fn read_len(reader: &mut impl Read, may_end: bool) -> Result<Option<u32>, String> {
@@ -262,7 +254,7 @@ mod tests {
         let mut bytes = Vec::new();
         let n = write_record(&mut bytes, &fields, b"payload").unwrap();
         assert_eq!(n as usize, bytes.len());
-        let record = Record::take(&mut bytes.as_slice()).unwrap();
+        let record = Record::read(&mut bytes.as_slice()).unwrap().unwrap();
         assert_eq!(record.fields.kind().unwrap(), Op::Chunk);
         assert_eq!(record.fields.text("compression").unwrap(), "none");
         assert_eq!(record.fields.u32("size").unwrap(), 7);
@@ -275,7 +267,7 @@ mod tests {
         let mut bytes = Vec::new();
         write_record(&mut bytes, &Fields::op(Op::Message), b"payload").unwrap();
         for cut in 1..bytes.len() {
-            assert!(Record::take(&mut &bytes[..cut]).is_err(), "cut at {cut}");
+            assert!(Record::read(&mut &bytes[..cut]).is_err(), "cut at {cut}");
         }
     }
 }

@@ -83,15 +83,21 @@ impl<'a> Decoder<'a> {
     }
 
     pub(super) fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
     }
 
     pub(super) fn f32(&mut self) -> Result<f32, String> {
-        Ok(f32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+        Ok(f32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
     }
 
     pub(super) fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
     }
 
     /// A fixed-size float64 array.
@@ -122,13 +128,18 @@ impl<'a> Decoder<'a> {
         Ok(String::from_utf8_lossy(self.bytes()?).into_owned())
     }
 
-    /// A std_msgs/Header: its stamp (seq and frame_id skipped).
-    pub(super) fn header(&mut self) -> Result<super::BagTime, String> {
+    /// A std_msgs/Header's seq and stamp, leaving its frame_id to read.
+    pub(super) fn header_stamp(&mut self) -> Result<super::BagTime, String> {
         self.u32()?;
-        let stamp = super::BagTime {
+        Ok(super::BagTime {
             secs: self.u32()?,
             nsecs: self.u32()?,
-        };
+        })
+    }
+
+    /// A std_msgs/Header: its stamp (seq and frame_id skipped).
+    pub(super) fn header(&mut self) -> Result<super::BagTime, String> {
+        let stamp = self.header_stamp()?;
         self.string()?;
         Ok(stamp)
     }

@@ -145,7 +145,10 @@ impl BagWriter {
         Ok(())
     }
 
-    fn io(&mut self, f: impl FnOnce(&mut BagWriter) -> std::io::Result<()>) -> Result<(), RgbdError> {
+    fn io(
+        &mut self,
+        f: impl FnOnce(&mut BagWriter) -> std::io::Result<()>,
+    ) -> Result<(), RgbdError> {
         f(self).map_err(|e| RgbdError::io(&self.staging, e))
     }
 
