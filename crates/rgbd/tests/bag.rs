@@ -50,7 +50,7 @@ fn a_recording_written_as_a_bag_reads_back_frame_for_frame() {
     let recording = directory_recording(&root.path().join("rec"), &frames, camera);
     for compression in [Compression::None, Compression::Lz4] {
         let path = root.path().join(format!("rec-{compression:?}.bag"));
-        write_recording(&recording, &path, compression).unwrap();
+        write_recording(&recording, &path, compression, &|_| ()).unwrap();
         let bag = Recording::open_uncalibrated(&path, 30.0, Plate::STANDARD).unwrap();
         assert_eq!(bag.len(), frames.len(), "{compression:?}");
         assert!(
@@ -121,7 +121,7 @@ fn a_damaged_bag_is_refused_naming_the_file() {
     let frames: Vec<RgbdFrame> = (0..3).map(|i| frame(i, &camera.intrinsics)).collect();
     let recording = directory_recording(&root.path().join("rec"), &frames, camera);
     let path = root.path().join("whole.bag");
-    write_recording(&recording, &path, Compression::None).unwrap();
+    write_recording(&recording, &path, Compression::None, &|_| ()).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     let cut = root.path().join("cut.bag");
     for len in [0, 10, 13, 4109, bytes.len() / 2, bytes.len() - 1] {

@@ -194,11 +194,13 @@ fn camera_info(intrinsics: Intrinsics, distortion: Distortion) -> Vec<u8> {
 }
 
 /// Writes `recording`'s frames as a RealSense bag at `path`: its depth intrinsics for both
-/// streams (its colour is aligned to depth) and its frame rate.
+/// streams (its colour is aligned to depth) and its frame rate; `progress` hears of every
+/// frame written.
 pub fn write_recording(
     recording: &crate::Recording,
     path: &Path,
     compression: Compression,
+    progress: &dyn Fn(usize),
 ) -> Result<(), RgbdError> {
     let k = recording.info.camera.intrinsics;
     let streams = BagStreams {
@@ -212,9 +214,10 @@ pub fn write_recording(
         fps: recording.info.fps,
     };
     let mut writer = RealSenseWriter::create(path, streams, compression)?;
-    for frame in recording.frames() {
+    for (index, frame) in recording.frames().enumerate() {
         let frame = frame?;
         writer.push(&frame.depth, &frame.colour)?;
+        progress(index + 1);
     }
     writer.finish()
 }

@@ -16,15 +16,16 @@ use rgbd::{Camera, Recording};
 use super::outputs::writable_parent;
 use super::plan_args::parse_plate;
 use super::ranges::parse_fps;
-use rgbd::recording::{INTRINSIC_FILE, RECORDING_FILE};
+use rgbd::recording::{calibration_path, intrinsics_path, is_bag};
 
 /// Arguments of `salfd calibrate`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The recording directory (color/, depth/, camera_intrinsic.json; any recording.json is
-    /// ignored and replaced).
+    /// The recording: a directory (color/, depth/, camera_intrinsic.json; any recording.json is
+    /// ignored and replaced) or a RealSense .bag.
     recording: PathBuf,
-    /// Where to write the calibrated recording.json (default: inside the recording).
+    /// Where to write the calibrated recording.json (default: inside the recording's
+    /// directory, or beside its .bag as NAME.recording.json).
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// The plate's size in studs, WxD.
@@ -34,14 +35,14 @@ pub struct Args {
     /// bottom-left or bottom-right.
     #[arg(long, default_value = "top-right", value_parser = parse_corner)]
     origin: Corner,
-    /// The recording's frames per second (1 to 120).
+    /// The recording's frames per second (1 to 120; a .bag's come from its timestamps).
     #[arg(long, default_value_t = 15.0, value_parser = parse_fps)]
     fps: f64,
     /// Still frames at the start to calibrate from (nothing may move in them).
     #[arg(long, default_value_t = STILL_FRAMES)]
     still_frames: usize,
     /// The picture of the found studs over the first frame (default: calibration.png inside
-    /// the recording).
+    /// the recording's directory, or NAME.calibration.png beside its .bag).
     #[arg(long)]
     picture: Option<PathBuf>,
 }
@@ -55,11 +56,14 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let output = args
         .output
         .clone()
-        .unwrap_or_else(|| args.recording.join(RECORDING_FILE));
-    let picture = args
-        .picture
-        .clone()
-        .unwrap_or_else(|| args.recording.join("calibration.png"));
+        .unwrap_or_else(|| calibration_path(&args.recording));
+    let picture = args.picture.clone().unwrap_or_else(|| {
+        if is_bag(&args.recording) {
+            args.recording.with_extension("calibration.png")
+        } else {
+            args.recording.join("calibration.png")
+        }
+    });
     writable_parent(&output, "calibration")?;
     writable_parent(&picture, "picture")?;
     let recording = Recording::open_uncalibrated(&args.recording, args.fps, args.plate)?;
@@ -117,10 +121,15 @@ const FOCAL_TOLERANCE: f64 = 5e-4;
 
 /// Writes the found focal length into the recording's `camera_intrinsic.json`, keeping the
 /// stated one beside it as `camera_intrinsic.stated.json` (once: a second calibration keeps
-/// the first stated file).
+/// the first stated file); a .bag keeps its stated intrinsics inside and gets the found ones
+/// beside it as NAME.camera_intrinsic.json.
 fn refine_focal(dir: &Path, calibration: &Calibration) -> Result<()> {
-    let current = dir.join(INTRINSIC_FILE);
-    let stated = dir.join("camera_intrinsic.stated.json");
+    let current = intrinsics_path(dir);
+    let stated = if is_bag(dir) {
+        dir.to_path_buf()
+    } else {
+        dir.join("camera_intrinsic.stated.json")
+    };
     if !stated.exists() {
         std::fs::copy(&current, &stated).with_context(|| {
             format!("cannot keep the stated intrinsics as {}", stated.display())

@@ -6,11 +6,12 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use rgbd::Camera;
-use rgbd::ColourFormat;
+use rgbd::bag::Compression;
+use rgbd::{Camera, ColourFormat, Recording};
 use twin::recording::write_demonstration;
 use twin::{DemoOptions, Demonstration, SensorProfile};
 
+use super::outputs::writable_parent;
 use super::plan_args::PlanArgs;
 use super::ranges::{parse_fps, parse_seconds_per_brick};
 use super::render::parse_size;
@@ -56,6 +57,11 @@ pub struct Args {
     /// Store colour as JPEG (quality 95) instead of PNG.
     #[arg(long)]
     jpeg: bool,
+    /// Also write the demonstration as a RealSense .bag (the SDK's layout, LZ4-compressed) at
+    /// this file: the directory's frames as written, without its calibration (learning the bag
+    /// calibrates it, as a real camera's recording).
+    #[arg(long)]
+    bag: Option<PathBuf>,
     /// Print the sensor profile (the default, or --profile's) with every key documented, and
     /// exit.
     #[arg(long)]
@@ -89,6 +95,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let (Some(plan), Some(output)) = (&args.plan, &args.output) else {
         anyhow::bail!("salfd demo needs a PLAN and -o DIR (or --print-profile, --print-world)");
     };
+    if let Some(bag) = &args.bag {
+        writable_parent(bag, "bag")?;
+    }
     let structure = plan.read()?;
     if let Some(lines) = objections(&structure, &plan.plan.display().to_string())? {
         if !args.allow_unbuildable {
@@ -130,6 +139,21 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let info = write_demonstration(&demo, output, format, &|n| bar.set_position(n as u64))
         .context("cannot write the demonstration")?;
     bar.finish_and_clear();
+    if let Some(bag) = &args.bag {
+        let recording = Recording::open(output).context("cannot read the demonstration back")?;
+        bar.reset();
+        bar.set_message("writing the .bag");
+        rgbd::bag::write_recording(&recording, bag, Compression::Lz4, &|n| {
+            bar.set_position(n as u64)
+        })
+        .context("cannot write the .bag")?;
+        bar.finish_and_clear();
+        println!(
+            "wrote {} (RealSense .bag, {} frames)",
+            bag.display(),
+            info.frames
+        );
+    }
     let real = demo.real().camera;
     let calibration = demo.calibration();
     println!(

@@ -21,7 +21,7 @@ use super::ranges::{parse_delta_s, parse_fps};
 use super::world_arg::read_world;
 use lego::Plate;
 use rgbd::calibrate::{CalibrateOptions, Corner, STILL_FRAMES};
-use rgbd::recording::{INTRINSIC_FILE, RECORDING_FILE};
+use rgbd::recording::{INTRINSIC_FILE, calibration_path, is_bag};
 
 /// The example `--demo` demonstrates when given no plan: the spiral (5 bricks, 5 layers), small
 /// enough that the whole job — demonstration, learning, checks and the robot — takes seconds.
@@ -30,7 +30,8 @@ const DEFAULT_DEMO: &str = "spiral";
 /// Arguments of `salfd learn`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The recording directory (color/, depth/, camera_intrinsic.json, recording.json).
+    /// The recording: a directory (color/, depth/, camera_intrinsic.json, recording.json) or a
+    /// RealSense .bag (its calibration beside it as NAME.recording.json).
     #[arg(required_unless_present = "demo")]
     dir: Option<PathBuf>,
     /// Instead of a recording: let the twin demonstrate this plan (the embedded spiral when no
@@ -65,16 +66,18 @@ pub struct Args {
     #[arg(long)]
     robot: Option<PathBuf>,
     /// For a recording without recording.json (as Open3D's RealSense recorder writes it): its
-    /// frames per second; it is calibrated from its first frames (`salfd calibrate`).
+    /// frames per second (a .bag's come from its timestamps); it is calibrated from its first
+    /// frames (`salfd calibrate`).
     #[arg(long, default_value_t = 15.0, conflicts_with = "demo", value_parser = parse_fps)]
     fps: f64,
 }
 
-/// The recording in `dir`; one without a `recording.json` is calibrated from its first,
-/// still frames (plate 48x48, origin at the image's top-right corner), and says so. The inner
-/// error is why it could not be calibrated.
+/// The recording at `dir` (a directory or a .bag); one without a `recording.json` is
+/// calibrated from its first, still frames (plate 48x48, origin at the image's top-right
+/// corner), and says so. The inner error is why it could not be calibrated.
 fn open_or_calibrate(dir: &Path, fps: f64) -> Result<Result<Recording, String>> {
-    if dir.join(RECORDING_FILE).exists() || !dir.join(INTRINSIC_FILE).exists() {
+    let frames_without_calibration = is_bag(dir) || dir.join(INTRINSIC_FILE).exists();
+    if calibration_path(dir).exists() || !frames_without_calibration {
         return Ok(Ok(
             Recording::open(dir).context("cannot open the recording")?
         ));
@@ -88,10 +91,11 @@ fn open_or_calibrate(dir: &Path, fps: f64) -> Result<Result<Recording, String>> 
     Ok(
         calibrate_recording(&recording, STILL_FRAMES, &options)?.map(|calibration| {
             println!(
-                "{}: no recording.json: calibrated from the first {STILL_FRAMES} frames ({} of 4 \
-                 plate edges in view, stud contrast {:.2}); `salfd calibrate` writes it with a \
-                 picture to check",
+                "{}: no {}: calibrated from the first {STILL_FRAMES} frames ({} of 4 plate edges \
+                 in view, stud contrast {:.2}); `salfd calibrate` writes it with a picture to \
+                 check",
                 dir.display(),
+                calibration_path(dir).display(),
                 calibration.edges_seen,
                 calibration.lattice_contrast
             );
