@@ -18,8 +18,8 @@ fn text(out: &std::process::Output) -> String {
     )
 }
 
-/// A flat two-brick plan and its recording made by `salfd demo`.
-fn recording(dir: &Path) -> (String, String) {
+/// A flat two-brick plan and its recording made by `salfd demo` (with `extra` arguments).
+fn recording_with(dir: &Path, extra: &[&str]) -> (String, String) {
     let plan = dir.join("truth.json");
     std::fs::write(
         &plan,
@@ -28,21 +28,31 @@ fn recording(dir: &Path) -> (String, String) {
     )
     .unwrap();
     let rec = dir.join("rec");
-    let run = salfd(&[
-        "demo",
-        plan.to_str().unwrap(),
-        "-o",
-        rec.to_str().unwrap(),
-        "--seed",
-        "3",
-        "--pass-over",
-        "0",
-    ]);
+    let run = salfd(
+        &[
+            "demo",
+            plan.to_str().unwrap(),
+            "-o",
+            rec.to_str().unwrap(),
+            "--seed",
+            "3",
+            "--pass-over",
+            "0",
+        ]
+        .into_iter()
+        .chain(extra.iter().copied())
+        .collect::<Vec<_>>(),
+    );
     assert!(run.status.success(), "{}", text(&run));
     (
         plan.to_string_lossy().into_owned(),
         rec.to_string_lossy().into_owned(),
     )
+}
+
+/// A flat two-brick plan and its recording made by `salfd demo`.
+fn recording(dir: &Path) -> (String, String) {
+    recording_with(dir, &[])
 }
 
 #[test]
@@ -108,12 +118,72 @@ fn a_recording_without_its_calibration_is_calibrated_and_learned_the_same() {
     let run = learn(&without);
     assert!(run.status.success(), "{}", text(&run));
     assert!(
-        text(&run).contains("no recording.json: calibrated from the first 10 frames"),
+        text(&run).contains("recording.json: calibrated from the first 10 frames"),
         "{}",
         text(&run)
     );
     let compare = salfd(&["compare", without.to_str().unwrap(), with.to_str().unwrap()]);
     assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
+}
+
+#[test]
+fn a_demonstrations_bag_learns_the_plan_its_directory_does() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bag = tmp.path().join("rec.bag");
+    let (_, rec) = recording_with(tmp.path(), &["--bag", bag.to_str().unwrap()]);
+    std::fs::remove_file(Path::new(&rec).join("recording.json")).unwrap();
+    let learn = |input: &str, out: &Path| {
+        let run = salfd(&[
+            "learn",
+            input,
+            "-o",
+            out.to_str().unwrap(),
+            "--method",
+            "baseline",
+        ]);
+        assert!(run.status.success(), "{}", text(&run));
+        run
+    };
+    let from_dir = tmp.path().join("dir.json");
+    learn(&rec, &from_dir);
+    let from_bag = tmp.path().join("bag.json");
+    let run = learn(bag.to_str().unwrap(), &from_bag);
+    assert!(
+        text(&run).contains("rec.recording.json: calibrated from the first 10 frames"),
+        "{}",
+        text(&run)
+    );
+    let compare = salfd(&[
+        "compare",
+        from_bag.to_str().unwrap(),
+        from_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
+
+    // Calibrated beside the bag, it is learned from that calibration.
+    let run = salfd(&["calibrate", bag.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert!(tmp.path().join("rec.recording.json").exists());
+    assert!(tmp.path().join("rec.calibration.png").exists());
+    let again = tmp.path().join("again.json");
+    let run = learn(bag.to_str().unwrap(), &again);
+    assert!(!text(&run).contains("calibrated from"), "{}", text(&run));
+    let compare = salfd(&[
+        "compare",
+        again.to_str().unwrap(),
+        from_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
+
+    // A bag cut short is refused naming it, and no plan written.
+    let bytes = std::fs::read(&bag).unwrap();
+    let cut = tmp.path().join("cut.bag");
+    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    let out = tmp.path().join("cut.json");
+    let run = salfd(&["learn", cut.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("cut.bag"), "{}", text(&run));
+    assert!(!out.exists());
 }
 
 #[test]

@@ -6,6 +6,7 @@
 //! Frames are made on demand — [`Demonstration::frames`] streams them in order with bounded
 //! memory, [`Demonstration::frame`] makes any one — and the same seed gives the same frames.
 
+mod colour_sensor;
 mod hand;
 mod script;
 
@@ -330,6 +331,15 @@ impl Demonstration {
     /// The colour camera's own effects on a render of frame `index`: exposure steps, the
     /// moving hand's blur, the lens and registration left in colour.
     fn capture(&self, index: usize, camera: &Camera, g: &mut GBuffer) {
+        let mut scratch = self.expose_and_blur(index, camera, g);
+        if let Some(map) = &self.colour_map {
+            map.apply(g, &mut scratch);
+        }
+    }
+
+    /// Exposure steps and the moving hand's blur on a render of frame `index` from `camera`;
+    /// returns the scratch buffer used.
+    fn expose_and_blur(&self, index: usize, camera: &Camera, g: &mut GBuffer) -> Vec<[f32; 3]> {
         let gain = self.exposure_step(index);
         if gain != 1.0 {
             expose(g, gain);
@@ -338,8 +348,6 @@ impl Demonstration {
         if self.room.motion_blur_s > 0.0 {
             blur_hand(g, self.hand_motion(index, camera), &mut scratch);
         }
-        if let Some(map) = &self.colour_map {
-            map.apply(g, &mut scratch);
-        }
+        scratch
     }
 }
