@@ -16,8 +16,12 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use rgbd::RecordingInfo;
+use rgbd::bag::ColourSensor;
+use rgbd::bag::register::register_colour;
 use serde::Serialize;
-use twin::{DemoOptions, Demonstration, SensorProfile, World};
+use twin::{
+    DemoFrame, DemoOptions, Demonstration, GBuffer, RenderOptions, Renderer, SensorProfile, World,
+};
 
 use crate::learner::Learner;
 use crate::options::{LearnOptions, Method};
@@ -112,6 +116,10 @@ pub struct EvalOptions {
     /// Calibrate each demonstration from its own first frames ([`rgbd::calibrate`]) instead
     /// of using the calibration stated with it.
     pub calibrate: bool,
+    /// Record colour with this colour sensor of its own (another resolution, beside the depth
+    /// sensor) and register it to depth as a RealSense bag's colour is, instead of the twin's
+    /// colour aligned to depth.
+    pub colour_sensor: Option<ColourSensor>,
     /// The seed every trial's seed is drawn from.
     pub seed: u64,
     /// Learning options besides the method.
@@ -192,8 +200,9 @@ pub fn run_trial(
             ..DemoOptions::new(plate)
         },
     );
+    let frames = recorded_frames(&demo, options.colour_sensor);
     let camera = match options.calibrate {
-        true => self_calibrated(&demo),
+        true => self_calibrated(&demo, recorded_frames(&demo, options.colour_sensor)),
         false => Ok(*demo.calibration()),
     };
     let mut learners: Vec<(Method, Result<Learner, String>, f64)> = options
@@ -217,7 +226,7 @@ pub fn run_trial(
             (method, learner, 0.0)
         })
         .collect();
-    for frame in demo.frames() {
+    for frame in frames {
         for (_, learner, seconds) in &mut learners {
             if let Ok(l) = learner {
                 let start = Instant::now();
@@ -279,14 +288,37 @@ pub fn run_trial(
     }
 }
 
+/// The demonstration's frames as its recording holds them: the twin's colour aligned to depth,
+/// or with `sensor`, colour from that sensor registered to each frame's depth through the
+/// stated intrinsics (as a RealSense bag's colour is read).
+fn recorded_frames(
+    demo: &Demonstration,
+    sensor: Option<ColourSensor>,
+) -> Box<dyn Iterator<Item = DemoFrame> + '_> {
+    let Some(sensor) = sensor else {
+        return Box::new(demo.frames());
+    };
+    let depth_k = demo.calibration().intrinsics;
+    let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
+    Box::new(demo.frames().map(move |mut frame| {
+        let index = frame.label.index;
+        let options = RenderOptions::default();
+        let colour = demo.colour_with(index, &sensor, &mut renderer, &mut g, options);
+        frame.rgbd.colour = register_colour(&colour, &sensor, &frame.rgbd.depth, &depth_k);
+        frame
+    }))
+}
+
 /// The camera found from the demonstration's first frames alone ([`rgbd::calibrate`]), with
 /// the stated intrinsics as the only prior; its origin is the corner nearest the stated
 /// calibration's (a square plate looks the same from four corners: the user names the corner).
-fn self_calibrated(demo: &Demonstration) -> Result<rgbd::Camera, String> {
+fn self_calibrated(
+    demo: &Demonstration,
+    frames: impl Iterator<Item = DemoFrame>,
+) -> Result<rgbd::Camera, String> {
     let stated = demo.calibration();
     let plate = demo.structure().plate;
-    let frames: Vec<_> = demo
-        .frames()
+    let frames: Vec<_> = frames
         .take(rgbd::calibrate::STILL_FRAMES)
         .map(|f| f.rgbd)
         .collect();

@@ -82,9 +82,12 @@ impl ColourSensor {
 }
 
 /// The colour image `colour` (the sensor's size, RGB8) registered to a depth image of `depth`
-/// intrinsics: RGB8 at the depth image's size. Pixels that see no colour are black; a pixel
-/// without a depth return takes the depth of the nearest return to its left in its row (or the
-/// frame's mean depth), so the plate's colour stays where depth drops out.
+/// intrinsics: RGB8 at the depth image's size. A pixel outside the colour sensor's view takes
+/// the colour at the nearest point of the sensor's image border (a colour sensor's view is
+/// narrower than the depth sensor's, and a band of repeated table reads as table to the
+/// learner where a black band would read as something in view); a pixel without a depth
+/// return takes the depth of the nearest return to its left in its row (or the frame's mean
+/// depth), so the plate's colour stays where depth drops out.
 pub fn register_colour(
     colour: &[u8],
     sensor: &ColourSensor,
@@ -132,12 +135,10 @@ fn mean_return(depth: &[u16]) -> f64 {
     }
 }
 
-/// Bilinear sample of an RGB8 image at `(x, y)`; black outside it.
+/// Bilinear sample of an RGB8 image at `(x, y)`, clamped to the image.
 fn sample(colour: &[u8], k: &Intrinsics, x: f64, y: f64) -> [u8; 3] {
     let (w, h) = (k.width as usize, k.height as usize);
-    if !(x >= 0.0 && y >= 0.0 && x <= (w - 1) as f64 && y <= (h - 1) as f64) {
-        return [0; 3];
-    }
+    let (x, y) = (x.clamp(0.0, (w - 1) as f64), y.clamp(0.0, (h - 1) as f64));
     let (x0, y0) = (x.floor() as usize, y.floor() as usize);
     let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
     let (fx, fy) = (x - x0 as f64, y - y0 as f64);

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rgbd::bag::Compression;
 use rgbd::{Camera, ColourFormat, Recording};
-use twin::recording::write_demonstration;
+use twin::recording::{offset_colour_sensor, write_demonstration, write_demonstration_bag};
 use twin::{DemoOptions, Demonstration, SensorProfile};
 
 use super::outputs::writable_parent;
@@ -62,6 +62,11 @@ pub struct Args {
     /// calibrates it, as a real camera's recording).
     #[arg(long)]
     bag: Option<PathBuf>,
+    /// The .bag's colour from a colour sensor of its own at this size, WxH (an L515's: 70° x
+    /// 43°, 15 mm beside the depth sensor), rendered at every frame, instead of the directory's
+    /// colour aligned to depth.
+    #[arg(long, requires = "bag", value_parser = parse_size)]
+    bag_colour: Option<(u32, u32)>,
     /// Print the sensor profile (the default, or --profile's) with every key documented, and
     /// exit.
     #[arg(long)]
@@ -143,9 +148,14 @@ pub fn run(args: Args) -> Result<ExitCode> {
         let recording = Recording::open(output).context("cannot read the demonstration back")?;
         bar.reset();
         bar.set_message("writing the .bag");
-        rgbd::bag::write_recording(&recording, bag, Compression::Lz4, &|n| {
-            bar.set_position(n as u64)
-        })
+        let progress = |n: usize| bar.set_position(n as u64);
+        match args.bag_colour {
+            None => rgbd::bag::write_recording(&recording, bag, Compression::Lz4, &progress),
+            Some((w, h)) => {
+                let sensor = offset_colour_sensor(w, h);
+                write_demonstration_bag(&demo, &recording, sensor, bag, &progress)
+            }
+        }
         .context("cannot write the .bag")?;
         bar.finish_and_clear();
         println!(

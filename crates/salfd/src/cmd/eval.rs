@@ -15,6 +15,7 @@ use vision::Networks;
 use super::learn::{load_networks, parse_method};
 use super::outputs::writable_parent;
 use super::ranges::{parse_count, parse_delta_s};
+use super::render::parse_size;
 use super::world_arg::read_world;
 
 /// Arguments of `salfd eval`.
@@ -51,6 +52,11 @@ pub struct Args {
     /// of giving the methods the calibration recorded with it.
     #[arg(long)]
     calibrate: bool,
+    /// Record colour with a colour sensor of its own at this size, WxH (an L515's: 70° x 43°,
+    /// 15 mm beside the depth sensor) and register it to depth as a RealSense .bag's colour is
+    /// read, instead of the twin's colour aligned to depth.
+    #[arg(long, value_parser = parse_size)]
+    colour_sensor: Option<(u32, u32)>,
     /// The seed every trial's seed is drawn from.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -135,6 +141,9 @@ pub fn run(args: Args) -> Result<ExitCode> {
         profile,
         world,
         calibrate: args.calibrate,
+        colour_sensor: args
+            .colour_sensor
+            .map(|(w, h)| twin::recording::offset_colour_sensor(w, h)),
         seed: args.seed,
         learn: LearnOptions {
             delta_s: args.delta_s,

@@ -6,8 +6,10 @@
 //!                           per-frame labels
 //! ```
 
+mod bag;
 mod truth;
 mod write;
 
+pub use bag::{offset_colour_sensor, write_demonstration_bag};
 pub use truth::{TRUTH_FILE, Truth, read_truth};
 pub use write::write_demonstration;
