@@ -2,6 +2,9 @@
 //! LZ4), colour from an offset sensor at another resolution registers to depth, and damaged
 //! bags are refused with the file named.
 
+mod frames;
+
+use frames::patterned_frame;
 use glam::{DMat3, DVec3};
 use lego::Plate;
 use rgbd::bag::{
@@ -10,21 +13,6 @@ use rgbd::bag::{
 use rgbd::{
     Camera, ColourFormat, Intrinsics, Recording, RecordingInfo, RecordingWriter, RgbdFrame,
 };
-
-fn frame(seed: u8, k: &Intrinsics) -> RgbdFrame {
-    let mut frame = RgbdFrame::new(k.width, k.height);
-    for (i, c) in frame.colour.iter_mut().enumerate() {
-        *c = (i as u8).wrapping_mul(7).wrapping_add(seed);
-    }
-    for (i, d) in frame.depth.iter_mut().enumerate() {
-        *d = if i % 11 == 0 {
-            0
-        } else {
-            2000 + (i as u16 % 500) + u16::from(seed)
-        };
-    }
-    frame
-}
 
 fn directory_recording(dir: &std::path::Path, frames: &[RgbdFrame], camera: Camera) -> Recording {
     let writer = RecordingWriter::create(dir, ColourFormat::Png).unwrap();
@@ -46,7 +34,9 @@ fn directory_recording(dir: &std::path::Path, frames: &[RgbdFrame], camera: Came
 fn a_recording_written_as_a_bag_reads_back_frame_for_frame() {
     let root = tempfile::tempdir().unwrap();
     let camera = Camera::overhead(Plate::STANDARD, 64, 48);
-    let frames: Vec<RgbdFrame> = (0..5).map(|i| frame(i, &camera.intrinsics)).collect();
+    let frames: Vec<RgbdFrame> = (0..5)
+        .map(|i| patterned_frame(i, &camera.intrinsics))
+        .collect();
     let recording = directory_recording(&root.path().join("rec"), &frames, camera);
     for compression in [Compression::None, Compression::Lz4] {
         let path = root.path().join(format!("rec-{compression:?}.bag"));
@@ -118,7 +108,9 @@ fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
 fn a_damaged_bag_is_refused_naming_the_file() {
     let root = tempfile::tempdir().unwrap();
     let camera = Camera::overhead(Plate::STANDARD, 32, 24);
-    let frames: Vec<RgbdFrame> = (0..3).map(|i| frame(i, &camera.intrinsics)).collect();
+    let frames: Vec<RgbdFrame> = (0..3)
+        .map(|i| patterned_frame(i, &camera.intrinsics))
+        .collect();
     let recording = directory_recording(&root.path().join("rec"), &frames, camera);
     let path = root.path().join("whole.bag");
     write_recording(&recording, &path, Compression::None, &|_| ()).unwrap();

@@ -1,31 +1,20 @@
 //! Recordings written with the writer read back frame for frame, and a writer that does not
 //! finish leaves nothing behind.
 
+mod frames;
+
+use frames::patterned_frame;
 use lego::Plate;
 use rgbd::{Camera, ColourFormat, Recording, RecordingInfo, RecordingWriter, RgbdFrame};
-
-fn frame(seed: u8, camera: &Camera) -> RgbdFrame {
-    let k = camera.intrinsics;
-    let mut frame = RgbdFrame::new(k.width, k.height);
-    for (i, c) in frame.colour.iter_mut().enumerate() {
-        *c = (i as u8).wrapping_mul(7).wrapping_add(seed);
-    }
-    for (i, d) in frame.depth.iter_mut().enumerate() {
-        *d = if i % 11 == 0 {
-            0
-        } else {
-            2000 + (i as u16 % 500) + u16::from(seed)
-        };
-    }
-    frame
-}
 
 #[test]
 fn a_written_recording_reads_back_frame_for_frame() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("rec");
     let camera = Camera::overhead(Plate::STANDARD, 64, 48);
-    let frames: Vec<RgbdFrame> = (0..3).map(|i| frame(i, &camera)).collect();
+    let frames: Vec<RgbdFrame> = (0..3)
+        .map(|i| patterned_frame(i, &camera.intrinsics))
+        .collect();
     let writer = RecordingWriter::create(&dir, ColourFormat::Png).unwrap();
     for (i, f) in frames.iter().enumerate() {
         writer.write_frame(i, f).unwrap();
@@ -55,7 +44,9 @@ fn a_writer_dropped_unfinished_leaves_nothing_and_a_full_directory_is_refused() 
     let camera = Camera::overhead(Plate::STANDARD, 32, 24);
     {
         let writer = RecordingWriter::create(&dir, ColourFormat::Jpeg).unwrap();
-        writer.write_frame(0, &frame(1, &camera)).unwrap();
+        writer
+            .write_frame(0, &patterned_frame(1, &camera.intrinsics))
+            .unwrap();
     }
     assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 0);
     std::fs::create_dir(&dir).unwrap();

@@ -264,7 +264,20 @@ fn frames_of(path: &Path) -> Result<(Intrinsics, Frames), RgbdError> {
         let corrected = intrinsics_path(path);
         let intrinsics = if corrected.exists() {
             let k = read_json::<IntrinsicJson>(&corrected)?.intrinsics(&corrected)?;
-            check_size(&corrected, (k.width, k.height), &bag.depth_intrinsics())?;
+            let stated = bag.depth_intrinsics();
+            if (k.width, k.height) != (stated.width, stated.height) {
+                return Err(RgbdError::malformed(
+                    &corrected,
+                    format!(
+                        "is for {}x{} images but {}'s depth is {}x{}",
+                        k.width,
+                        k.height,
+                        path.display(),
+                        stated.width,
+                        stated.height
+                    ),
+                ));
+            }
             k
         } else {
             bag.depth_intrinsics()
