@@ -65,7 +65,11 @@ impl RealSenseBag {
         };
         let depth_unit_m = depth_unit(&reader, &depth_topics)?;
         let stamps = |s: &Stream| -> Result<Vec<f64>, RgbdError> {
-            s.frames.iter().map(|m| frame_stamp(&reader, m)).collect()
+            use rayon::prelude::*;
+            s.frames
+                .par_iter()
+                .map(|m| frame_stamp(&reader, m))
+                .collect()
         };
         let (depth_stamps, colour_stamps) = (stamps(&depth)?, stamps(&colour)?);
         let fps = frame_rate(&depth_stamps)
@@ -316,17 +320,17 @@ fn depth_pixels(image: &Image, k: &Intrinsics, unit_m: f64) -> Result<Vec<u16>, 
     let same_unit = (scale - 1.0).abs() < 1e-6;
     let mut out = Vec::with_capacity(k.width as usize * k.height as usize);
     for row in rows {
-        for px in row.chunks_exact(2) {
-            let raw = if image.big_endian {
-                u16::from_be_bytes([px[0], px[1]])
-            } else {
-                u16::from_le_bytes([px[0], px[1]])
-            };
-            out.push(if same_unit || raw == 0 {
-                raw
-            } else {
-                depth_counts((f64::from(raw) * unit_m) as f32)
-            });
+        let raw = row.chunks_exact(2).map(|px| match image.big_endian {
+            true => u16::from_be_bytes([px[0], px[1]]),
+            false => u16::from_le_bytes([px[0], px[1]]),
+        });
+        if same_unit {
+            out.extend(raw);
+        } else {
+            out.extend(raw.map(|d| match d {
+                0 => 0,
+                d => depth_counts((f64::from(d) * unit_m) as f32),
+            }));
         }
     }
     Ok(out)
@@ -348,8 +352,12 @@ fn colour_pixels(image: &Image, k: &Intrinsics) -> Result<Vec<u8>, String> {
     };
     let mut out = Vec::with_capacity(3 * k.width as usize * k.height as usize);
     for row in rows(image, k, channels)? {
-        for px in row.chunks_exact(channels) {
-            out.extend(order.map(|c| px[c]));
+        if channels == 3 && order == [0, 1, 2] {
+            out.extend_from_slice(row);
+        } else {
+            for px in row.chunks_exact(channels) {
+                out.extend(order.map(|c| px[c]));
+            }
         }
     }
     Ok(out)

@@ -25,6 +25,7 @@ impl Distortion {
     fn distort(self, x: f64, y: f64) -> (f64, f64) {
         match self {
             Distortion::None => (x, y),
+            _ if self.is_none() => (x, y),
             Distortion::BrownConrady(k) => brown_conrady(k, x, y),
             Distortion::InverseBrownConrady(k) => {
                 let (mut xd, mut yd) = (x, y);
@@ -96,28 +97,35 @@ pub fn register_colour(
 ) -> Vec<u8> {
     let (w, h) = (depth_k.width as usize, depth_k.height as usize);
     let mean = mean_return(depth);
+    let k = &sensor.intrinsics;
+    // A depth pixel's point is z (x_n, y_n, 1), so in the colour sensor it is
+    // z (x_n R₀ + y_n R₁ + R₂) + t: per row y_n R₁ + R₂, per column x_n R₀.
+    let columns: Vec<DVec3> = (0..w)
+        .map(|u| sensor.rotation.x_axis * ((u as f64 - depth_k.cx) / depth_k.fx))
+        .collect();
     let mut out = vec![0; 3 * w * h];
-    for v in 0..h {
+    for (v, (depth_row, out_row)) in depth
+        .chunks_exact(w)
+        .zip(out.chunks_exact_mut(3 * w))
+        .enumerate()
+    {
+        let row = sensor.rotation.y_axis * ((v as f64 - depth_k.cy) / depth_k.fy)
+            + sensor.rotation.z_axis;
         let mut last = mean;
-        for u in 0..w {
-            let counts = depth[v * w + u];
+        for ((&counts, column), pixel) in depth_row
+            .iter()
+            .zip(&columns)
+            .zip(out_row.chunks_exact_mut(3))
+        {
             if counts > 0 {
                 last = f64::from(counts) * DEPTH_UNIT_M;
             }
-            let z = last;
-            let p = DVec3::new(
-                (u as f64 - depth_k.cx) / depth_k.fx * z,
-                (v as f64 - depth_k.cy) / depth_k.fy * z,
-                z,
-            );
-            let q = sensor.rotation * p + sensor.translation;
+            let q = (row + *column) * last + sensor.translation;
             if q.z <= 0.0 {
                 continue;
             }
             let (xd, yd) = sensor.distortion.distort(q.x / q.z, q.y / q.z);
-            let k = &sensor.intrinsics;
-            let pixel = sample(colour, k, xd * k.fx + k.cx, yd * k.fy + k.cy);
-            out[3 * (v * w + u)..3 * (v * w + u) + 3].copy_from_slice(&pixel);
+            pixel.copy_from_slice(&sample(colour, k, xd * k.fx + k.cx, yd * k.fy + k.cy));
         }
     }
     out
@@ -136,17 +144,19 @@ fn mean_return(depth: &[u16]) -> f64 {
 }
 
 /// Bilinear sample of an RGB8 image at `(x, y)`, clamped to the image.
+#[inline]
 fn sample(colour: &[u8], k: &Intrinsics, x: f64, y: f64) -> [u8; 3] {
     let (w, h) = (k.width as usize, k.height as usize);
     let (x, y) = (x.clamp(0.0, (w - 1) as f64), y.clamp(0.0, (h - 1) as f64));
-    let (x0, y0) = (x.floor() as usize, y.floor() as usize);
-    let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
-    let (fx, fy) = (x - x0 as f64, y - y0 as f64);
-    let at = |x: usize, y: usize, c: usize| f64::from(colour[3 * (y * w + x) + c]);
+    let (x0, y0) = (x as usize, y as usize);
+    let (dx, dy) = (3 * usize::from(x0 + 1 < w), 3 * w * usize::from(y0 + 1 < h));
+    let (fx, fy) = ((x - x0 as f64) as f32, (y - y0 as f64) as f32);
+    let i = 3 * (y0 * w + x0);
+    let (top, bottom) = (&colour[i..i + dx + 3], &colour[i + dy..i + dy + dx + 3]);
     [0, 1, 2].map(|c| {
-        let top = at(x0, y0, c) * (1.0 - fx) + at(x1, y0, c) * fx;
-        let bottom = at(x0, y1, c) * (1.0 - fx) + at(x1, y1, c) * fx;
-        (top * (1.0 - fy) + bottom * fy).round() as u8
+        let t = f32::from(top[c]) + (f32::from(top[dx + c]) - f32::from(top[c])) * fx;
+        let b = f32::from(bottom[c]) + (f32::from(bottom[dx + c]) - f32::from(bottom[c])) * fx;
+        (t + (b - t) * fy + 0.5) as u8
     })
 }
 

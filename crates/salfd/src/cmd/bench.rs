@@ -57,6 +57,9 @@ enum Topic {
     Learn(super::bench_learn::Args),
     /// Calibration from the still frames of twin demonstrations, against the true camera.
     Calibrate(super::bench_calibrate::Args),
+    /// Writing and reading RealSense .bag recordings, colour aligned and from a sensor beside
+    /// depth.
+    Bag(super::bench_bag::Args),
     /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
     Render {
         /// Frames at 640x480 per configuration (twenty times as many at 96x96).
@@ -81,6 +84,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Topic::Render { frames } => super::bench_render::run(frames),
         Topic::Learn(args) => super::bench_learn::run(args)?,
         Topic::Calibrate(args) => super::bench_calibrate::run(args)?,
+        Topic::Bag(args) => super::bench_bag::run(args)?,
     }
     Ok(ExitCode::SUCCESS)
 }

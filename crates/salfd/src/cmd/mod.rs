@@ -1,6 +1,7 @@
 //! One module per subcommand; each has `Args` (clap) and `run(args) -> anyhow::Result<ExitCode>`.
 
 pub mod bench;
+pub mod bench_bag;
 pub mod bench_calibrate;
 pub mod bench_learn;
 pub mod bench_render;
