@@ -205,12 +205,7 @@ pub fn write_recording(
     let k = recording.info.camera.intrinsics;
     let streams = BagStreams {
         depth: k,
-        colour: ColourSensor {
-            intrinsics: k,
-            distortion: Distortion::None,
-            rotation: DMat3::IDENTITY,
-            translation: DVec3::ZERO,
-        },
+        colour: ColourSensor::aligned(k),
         fps: recording.info.fps,
     };
     let mut writer = RealSenseWriter::create(path, streams, compression)?;

@@ -73,6 +73,16 @@ pub struct ColourSensor {
 }
 
 impl ColourSensor {
+    /// A colour sensor whose colour is already aligned to a depth image of `depth` intrinsics.
+    pub fn aligned(depth: Intrinsics) -> ColourSensor {
+        ColourSensor {
+            intrinsics: depth,
+            distortion: Distortion::None,
+            rotation: DMat3::IDENTITY,
+            translation: DVec3::ZERO,
+        }
+    }
+
     /// True when its colour is already pixel-aligned to a depth image with `depth` intrinsics.
     pub fn is_aligned_to(&self, depth: &Intrinsics) -> bool {
         self.intrinsics == *depth

@@ -34,12 +34,7 @@ pub fn run(args: Args) -> Result<()> {
             Some(offset_colour_sensor(1280, 720)),
         ),
     ] {
-        let colour_sensor = sensor.unwrap_or(rgbd::bag::ColourSensor {
-            intrinsics: depth_k,
-            distortion: rgbd::bag::Distortion::None,
-            rotation: glam::DMat3::IDENTITY,
-            translation: glam::DVec3::ZERO,
-        });
+        let colour_sensor = sensor.unwrap_or(rgbd::bag::ColourSensor::aligned(depth_k));
         let ck = colour_sensor.intrinsics;
         let colour = vec![128u8; 3 * ck.width as usize * ck.height as usize];
         let path = dir.path().join("bench.bag");
