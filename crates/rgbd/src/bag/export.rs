@@ -10,7 +10,7 @@ use glam::{DMat3, DVec3};
 use super::BagTime;
 use super::messages::{
     CAMERA_INFO, CameraInfo, FLOAT32, IMAGE, Image, KEY_VALUE, STREAM_INFO, STRING, TRANSFORM,
-    UINT32, encode_key_value, encode_stream_info, encode_transform,
+    UINT32, encode_key_value, encode_stream_info, encode_string, encode_transform,
 };
 use super::register::{ColourSensor, Distortion};
 use super::topics::{DEVICE_INFO, FILE_VERSION, StreamTopics};
@@ -108,9 +108,11 @@ impl RealSenseWriter {
             (DEPTH_UNIT_M as f32).to_le_bytes().to_vec(),
         )?;
         let description = "Number of meters represented by a single depth unit";
-        let mut text = (description.len() as u32).to_le_bytes().to_vec();
-        text.extend_from_slice(description.as_bytes());
-        put(&depth.depth_unit_description(), &STRING, text)?;
+        put(
+            &depth.depth_unit_description(),
+            &STRING,
+            encode_string(description),
+        )?;
         let identity = encode_transform(DMat3::IDENTITY, DVec3::ZERO);
         put(&depth.extrinsics(EXTRINSICS_GROUP), &TRANSFORM, identity)?;
         let colour_tf = encode_transform(streams.colour.rotation, streams.colour.translation);

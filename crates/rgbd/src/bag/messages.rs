@@ -227,6 +227,10 @@ pub(super) fn encode_key_value(key: &str, value: &str) -> Vec<u8> {
     Encoder::default().string(key).string(value).0
 }
 
+pub(super) fn encode_string(text: &str) -> Vec<u8> {
+    Encoder::default().string(text).0
+}
+
 pub(super) fn decode_key_value(bytes: &[u8]) -> Result<(String, String), String> {
     let mut d = Decoder::new(bytes, "diagnostic_msgs/KeyValue");
     Ok((d.string()?, d.string()?))

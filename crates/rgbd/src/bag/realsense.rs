@@ -122,6 +122,18 @@ impl RealSenseBag {
 
     /// Frame `index`'s colour registered to its depth: RGB8 at the depth image's size.
     pub fn read_colour(&self, index: usize) -> Result<Vec<u8>, RgbdError> {
+        self.read_colour_with(index, None)
+    }
+
+    /// Frame `index`'s registered colour and its depth, each read once.
+    pub fn read_frame(&self, index: usize) -> Result<(Vec<u8>, Vec<u16>), RgbdError> {
+        let depth = self.read_depth(index)?;
+        Ok((self.read_colour_with(index, Some(&depth))?, depth))
+    }
+
+    /// Frame `index`'s registered colour, registered through `depth` where the caller has
+    /// read it already.
+    fn read_colour_with(&self, index: usize, depth: Option<&[u16]>) -> Result<Vec<u8>, RgbdError> {
         let bytes = self.reader.read(&self.pairs[index].1)?;
         let image = Image::decode(&bytes).map_err(|m| self.bad(index, m))?;
         let rgb = colour_pixels(&image, &self.colour.intrinsics).map_err(|m| self.bad(index, m))?;
@@ -129,8 +141,15 @@ impl RealSenseBag {
         if self.colour.is_aligned_to(&depth_k) {
             return Ok(rgb);
         }
-        let depth = self.read_depth(index)?;
-        Ok(register_colour(&rgb, &self.colour, &depth, &depth_k))
+        let read;
+        let depth = match depth {
+            Some(depth) => depth,
+            None => {
+                read = self.read_depth(index)?;
+                &read
+            }
+        };
+        Ok(register_colour(&rgb, &self.colour, depth, &depth_k))
     }
 
     fn bad(&self, index: usize, message: String) -> RgbdError {

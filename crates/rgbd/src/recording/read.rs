@@ -188,6 +188,16 @@ impl Recording {
 
     /// Reads frame `index`.
     pub fn read_frame(&self, index: usize) -> Result<RgbdFrame, RgbdError> {
+        if let Frames::Bag(bag) = &self.frames {
+            let k = &self.info.camera.intrinsics;
+            let (colour, depth) = bag.read_frame(index)?;
+            return Ok(RgbdFrame {
+                width: k.width,
+                height: k.height,
+                colour,
+                depth,
+            });
+        }
         let mut frame = self.read_colour(index)?;
         frame.depth = self.read_depth(index)?;
         Ok(frame)
