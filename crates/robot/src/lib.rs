@@ -23,6 +23,8 @@
 
 #[cfg(feature = "bench")]
 pub mod bench;
+#[cfg(feature = "bench")]
+pub mod bench_programs;
 mod built;
 pub mod check;
 pub mod dh;

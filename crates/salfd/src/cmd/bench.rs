@@ -60,6 +60,9 @@ enum Topic {
     /// Writing and reading RealSense .bag recordings, colour aligned and from a sensor beside
     /// depth.
     Bag(super::bench_bag::Args),
+    /// The robot's programs for random plans and the examples: seconds a brick, path errors,
+    /// refusals.
+    Robot(super::bench_robot::Args),
     /// RGB-D rendering of a fifty-brick scene at 640x480 and 96x96.
     Render {
         /// Frames at 640x480 per configuration (twenty times as many at 96x96).
@@ -85,6 +88,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
         Topic::Learn(args) => super::bench_learn::run(args)?,
         Topic::Calibrate(args) => super::bench_calibrate::run(args)?,
         Topic::Bag(args) => super::bench_bag::run(args)?,
+        Topic::Robot(args) => super::bench_robot::run(args)?,
     }
     Ok(ExitCode::SUCCESS)
 }

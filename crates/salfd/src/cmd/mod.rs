@@ -5,6 +5,7 @@ pub mod bench_bag;
 pub mod bench_calibrate;
 pub mod bench_learn;
 pub mod bench_render;
+pub mod bench_robot;
 mod bench_stability;
 pub mod calibrate;
 pub mod card;
