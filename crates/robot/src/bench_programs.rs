@@ -115,9 +115,12 @@ fn plan_figures(name: &str, plan: &Structure, built: &Built) -> PlanFigures {
     }
 }
 
-/// Adds each segment's duration to the stage of the waypoint it moves to.
+/// Adds the time from reaching each waypoint to reaching the next to the next one's stage.
 fn add_stage_seconds(totals: &mut BTreeMap<&'static str, f64>, program: &Program) {
-    for (segment, target) in program.segments.iter().zip(&program.waypoints[1..]) {
-        *totals.entry(target.stage.name()).or_insert(0.0) += segment.duration();
+    let mut reached = 0.0;
+    for (i, target) in program.waypoints.iter().enumerate().skip(1) {
+        let arrival = program.arrival(i).expect("a waypoint of the program");
+        *totals.entry(target.stage.name()).or_insert(0.0) += arrival - reached;
+        reached = arrival;
     }
 }

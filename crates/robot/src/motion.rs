@@ -8,12 +8,18 @@
 //! below the tool tip), levering the brick off its studs; the place twist turns back about the
 //! assembly pivot (7.8 mm along the tool's x axis), releasing the tool. Every pose is solved with
 //! the closed-form IK, choosing the solution nearest the previous waypoint.
+//!
+//! The moves on a brick (press, twists, lift), and the approach and the rise where the wrist
+//! allows, are straight Cartesian moves of the frame they are planned in ([`Motion::Linear`],
+//! [`crate::cartesian`]); the crossings are joint moves. A transfer whose move on a brick the
+//! wrist cannot follow (near its singularity) is refused, so that the caller presses another side.
 
 use lego::{Brick, PressSide};
 use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
 
+use crate::cartesian::CartesianPath;
 use crate::dh::ToolFrame;
-use crate::ik::{solve_nearest, wrap};
+use crate::ik::solve_nearest;
 use crate::kinematics::{Joints, LIMITS_DEG, angle_between, forward};
 use crate::tool::grab_pose;
 use crate::workcell::PlatePose;
@@ -71,6 +77,21 @@ impl Stage {
         }
     }
 
+    /// True for the moves on a brick: the press, the twists and the lift.
+    pub const fn touches_brick(self) -> bool {
+        matches!(self, Stage::Press | Stage::Twist | Stage::Lift)
+    }
+
+    /// True for the waypoints the arm passes without stopping when the next move allows: those of
+    /// free travel (rise, cross), the approach into the press straight below it, the lift into the
+    /// rise straight above it, and a twist step into the next about the same pivot.
+    pub const fn blends(self) -> bool {
+        matches!(
+            self,
+            Stage::Rise | Stage::Cross | Stage::Approach | Stage::Lift | Stage::Twist
+        )
+    }
+
     /// The stage a program names.
     pub fn from_name(name: &str) -> Option<Stage> {
         Stage::ALL.into_iter().find(|s| s.name() == name)
@@ -86,6 +107,17 @@ pub struct Waypoint {
     pub stage: Stage,
     /// Joint angles, radians (DH convention).
     pub q: Joints,
+    /// How the arm moves to it.
+    pub motion: Motion,
+}
+
+/// How the arm moves to a waypoint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// Straight in joint space (the controller's `J`).
+    Joint,
+    /// The tool frame along a straight Cartesian path (the controller's `L` in that tool frame).
+    Linear(ToolFrame),
 }
 
 /// Where a brick is picked or placed.
@@ -111,31 +143,33 @@ pub fn transfer(
     let mut out = Vec::with_capacity(16);
     let mut q = *current;
     let mut go = |stage: Stage, pose: IsometryMatrix3<f64>, tool: ToolFrame, what: &str| {
-        let mut next = solve_nearest(&pose, tool, &q).ok_or_else(|| what.to_string())?;
-        // Crossing is free travel: where J4 or J6 has wound close to its limit, unwind it
-        // towards its middle there, so that the twists never run into the limit (which would
-        // flip the wrist over the brick).
-        if stage == Stage::Cross && near_wrist_limit(&next) {
-            let mut unwound = q;
-            unwound[3] = wrap(unwound[3]);
-            unwound[5] = wrap(unwound[5]);
-            next = solve_nearest(&pose, tool, &unwound).ok_or_else(|| what.to_string())?;
-        }
-        if matches!(stage, Stage::Press | Stage::Twist | Stage::Lift) {
-            // The tool is on the brick: follow the straight Cartesian path where the wrist allows.
-            let start = forward(&q, tool);
-            let mut path = Vec::new();
-            if engaged_path(&q, &next, &start, &pose, tool, MAX_SPLITS, &mut path).is_none() {
-                path = vec![next];
+        let nearest =
+            |from: &Joints| solve_nearest(&pose, tool, from).ok_or_else(|| what.to_string());
+        // Crossing is free travel: where J4 or J6 has wound close to its limit, take the wrist
+        // configuration nearest their middles there, so that the twists never run into a limit
+        // (where the tool could not follow its path).
+        let (next, motion) = match stage {
+            Stage::Cross | Stage::Home => {
+                let mut next = nearest(&q)?;
+                if near_wrist_limit(&next) {
+                    next = nearest(&[q[0], q[1], q[2], 0.0, q[4], 0.0])?;
+                }
+                (next, Motion::Joint)
             }
-            out.extend(path.into_iter().map(|q| Waypoint { step, stage, q }));
-        } else {
-            out.push(Waypoint {
-                step,
-                stage,
-                q: next,
-            });
-        }
+            // On a brick the tool must follow its straight path; up and down above one it
+            // does where the wrist allows, else the check sees the joint move.
+            _ => match CartesianPath::to_pose(&q, &pose, tool) {
+                Ok(path) => (*path.end(), Motion::Linear(tool)),
+                Err(why) if stage.touches_brick() => return Err(format!("{what}: {why}")),
+                Err(_) => (nearest(&q)?, Motion::Joint),
+            },
+        };
+        out.push(Waypoint {
+            step,
+            stage,
+            q: next,
+            motion,
+        });
         q = next;
         Ok::<Joints, String>(next)
     };
@@ -192,64 +226,13 @@ pub fn transfer(
     Ok(out)
 }
 
-/// How far the tool frame may drift from the straight Cartesian path (positions on the line
-/// between the ends, rotations on the slerp between them) while the tool is on a brick (press,
-/// twist, lift), metres; a rotation counts at a 0.1 m lever.
+/// How far the streamed tool may stray from its straight Cartesian path while it is on a brick
+/// (press, twist, lift), metres.
 pub const PATH_TOLERANCE: f64 = 0.0005;
-
-/// How many times a move on a brick may be halved to keep within [`PATH_TOLERANCE`].
-const MAX_SPLITS: u32 = 6;
-
-/// Appends to `out` the joint targets that take `tool` from `start` (at `from`) to `end` (at `to`)
-/// within [`PATH_TOLERANCE`] of the straight Cartesian path: `to` alone where the joint-space line
-/// already keeps to it, otherwise the path halved (by IK of the midpoint, nearest `from`) until
-/// it does. `None` when `splits` halvings do not suffice: near the wrist singularity (J5 = 0),
-/// where J4 and J6 must spin round, the caller keeps the plain joint-space move.
-fn engaged_path(
-    from: &Joints,
-    to: &Joints,
-    start: &IsometryMatrix3<f64>,
-    end: &IsometryMatrix3<f64>,
-    tool: ToolFrame,
-    splits: u32,
-    out: &mut Vec<Joints>,
-) -> Option<()> {
-    let strays = (1..8).any(|k| {
-        let s = f64::from(k) / 8.0;
-        let q: Joints = std::array::from_fn(|j| from[j] + s * (to[j] - from[j]));
-        distance_from_path(&forward(&q, tool), start, end) > PATH_TOLERANCE
-    });
-    if !strays {
-        out.push(*to);
-        return Some(());
-    }
-    if splits == 0 {
-        return None;
-    }
-    let middle = IsometryMatrix3::from_parts(
-        Translation3::from(start.translation.vector.lerp(&end.translation.vector, 0.5)),
-        start.rotation.slerp(&end.rotation, 0.5),
-    );
-    let q_middle = solve_nearest(&middle, tool, from)?;
-    engaged_path(from, &q_middle, start, &middle, tool, splits - 1, out)?;
-    engaged_path(&q_middle, to, &middle, end, tool, splits - 1, out)
-}
-
-/// How far `pose` is from the straight path between `start` and `end`: its distance from the line
-/// between their positions plus, at a 0.1 m lever, its angle from the nearest rotation on the
-/// slerp between theirs, metres.
-fn distance_from_path(
-    pose: &IsometryMatrix3<f64>,
-    start: &IsometryMatrix3<f64>,
-    end: &IsometryMatrix3<f64>,
-) -> f64 {
-    let (off_line, off_turn) = off_path(pose, start, end);
-    off_line + 0.1 * off_turn
-}
 
 /// How far `pose` is from the straight path between `start` and `end`: its distance from the line
 /// between their positions (metres) and its angle from the nearest rotation on the slerp between
-/// theirs, sampled every 1/64 of the way (radians).
+/// theirs (radians).
 pub fn off_path(
     pose: &IsometryMatrix3<f64>,
     start: &IsometryMatrix3<f64>,
@@ -267,13 +250,25 @@ pub fn off_path(
         0.0
     };
     let off_line = (p - (a + t * d)).norm();
-    let off_turn = (0..=64)
-        .map(|k| {
-            let on_path = start.rotation.slerp(&end.rotation, f64::from(k) / 64.0);
-            angle_between(&pose.rotation, &on_path)
-        })
-        .fold(f64::INFINITY, f64::min);
-    (off_line, off_turn)
+    let turn_at = |s: f64| angle_between(&pose.rotation, &start.rotation.slerp(&end.rotation, s));
+    // The nearest of 65 rotations along the slerp, then refined by ternary search around it (the
+    // angle is unimodal there).
+    let coarse = (0..=64)
+        .min_by(|&a, &b| turn_at(f64::from(a) / 64.0).total_cmp(&turn_at(f64::from(b) / 64.0)))
+        .expect("65 points");
+    let (mut lo, mut hi) = (
+        (f64::from(coarse) - 1.0).max(0.0) / 64.0,
+        (f64::from(coarse) + 1.0).min(64.0) / 64.0,
+    );
+    for _ in 0..30 {
+        let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if turn_at(m1) < turn_at(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    (off_line, turn_at(0.5 * (lo + hi)))
 }
 
 /// How close to its limit J4 or J6 may come at a crossing, degrees (the twists and presses that
@@ -304,8 +299,8 @@ mod tests {
     use crate::kinematics::home;
     use crate::storage::paper_plates;
 
-    /// The largest distance the twist pivot moves from where it pressed, over every move of the
-    /// twists (sampled along the joint-space lines), metres.
+    /// The largest distance the twist pivot moves from where it pressed, along the straight paths
+    /// of the twists that follow the press at `press`, metres.
     fn pivot_drift(waypoints: &[Waypoint], press: usize, pivot: ToolFrame) -> f64 {
         let at = forward(&waypoints[press].q, pivot).translation.vector;
         let mut drift: f64 = 0.0;
@@ -314,10 +309,10 @@ mod tests {
             .take_while(|w| w.stage == Stage::Twist)
             .count();
         for pair in waypoints[press..=press + twists].windows(2) {
-            for k in 0..=20 {
-                let s = f64::from(k) / 20.0;
-                let q: Joints =
-                    std::array::from_fn(|j| pair[0].q[j] + s * (pair[1].q[j] - pair[0].q[j]));
+            assert_eq!(pair[1].motion, Motion::Linear(pivot));
+            let path = CartesianPath::new(&pair[0].q, &pair[1].q, pivot).unwrap();
+            for k in 0..=50 {
+                let (q, _) = path.at(f64::from(k) / 50.0);
                 drift = drift.max((forward(&q, pivot).translation.vector - at).norm());
             }
         }
@@ -325,10 +320,10 @@ mod tests {
     }
 
     #[test]
-    fn twists_away_from_the_wrist_singularity_keep_their_pivot() {
+    fn every_twist_keeps_its_pivot_where_it_pressed() {
         let (assembly, storage) = paper_plates();
         let stored = Brick::new(BrickKind::B2x4, Colour::Red, 2, 20, 1, Orientation::AlongY);
-        for (x, y) in [(4, 4), (40, 6), (6, 40), (40, 40)] {
+        for (x, y) in [(4, 4), (40, 6), (6, 40), (40, 40), (22, 22)] {
             let target = Brick::new(BrickKind::B2x4, Colour::Red, x, y, 1, Orientation::AlongX);
             let from = Site {
                 plate: &storage,
@@ -338,28 +333,23 @@ mod tests {
                 plate: &assembly,
                 brick: &target,
             };
-            let w = transfer(1, from, to, PressSide::MinusY, 0.08, &home()).unwrap();
-            let presses: Vec<usize> = (0..w.len())
-                .filter(|&i| w[i].stage == Stage::Press)
-                .collect();
-            let last_press = |before: usize| presses.iter().rev().find(|&&p| p < before).copied();
-            let twists: Vec<usize> = (1..w.len())
-                .filter(|&i| w[i].stage == Stage::Twist && w[i - 1].stage == Stage::Press)
-                .collect();
-            assert_eq!(twists.len(), 2);
-            for (k, pivot) in [ToolFrame::Disassemble, ToolFrame::Assemble]
+            let transfers: Vec<Vec<Waypoint>> = PressSide::ALL
                 .into_iter()
-                .enumerate()
-            {
-                let press = last_press(twists[k]).unwrap();
-                if w[press].q[4].abs() < 10f64.to_radians() {
-                    continue; // near the singularity the plain joint move is kept
+                .filter_map(|side| transfer(1, from, to, side, 0.08, &home()).ok())
+                .collect();
+            assert!(!transfers.is_empty(), "({x}, {y}): some side is reachable");
+            for w in &transfers {
+                let presses: Vec<usize> = (0..w.len())
+                    .filter(|&i| w[i].stage == Stage::Press)
+                    .collect();
+                assert_eq!(presses.len(), 2);
+                for (press, pivot) in presses
+                    .into_iter()
+                    .zip([ToolFrame::Disassemble, ToolFrame::Assemble])
+                {
+                    let drift = pivot_drift(w, press, pivot);
+                    assert!(drift <= 1e-4, "({x}, {y}) {pivot:?}: {drift} m");
                 }
-                let drift = pivot_drift(&w, press, pivot);
-                assert!(
-                    drift <= PATH_TOLERANCE + 1e-4,
-                    "({x}, {y}) {pivot:?}: {drift} m"
-                );
             }
         }
     }

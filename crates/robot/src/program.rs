@@ -6,21 +6,18 @@ use lego::{Brick, PressSide, Structure};
 use crate::check::check;
 use crate::error::RobotError;
 use crate::kinematics::{Joints, home};
-use crate::motion::{PATH_TOLERANCE, Site, Stage, Waypoint, transfer};
-use crate::path_error;
+use crate::motion::{Motion, Site, Stage, Waypoint, transfer};
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
-use crate::timed::timed;
+use crate::timed::{blendable, segment, timed};
 use crate::tool::{PREFERENCE, obstruction};
 use crate::trajectory::Limits;
 use crate::workcell::{PlatePose, Workcell};
 
 pub use crate::timed::Program;
 
-/// A press side whose moves on a brick stray less than this from their path (metres) is taken
-/// without trying the others: the halving of those moves keeps within [`PATH_TOLERANCE`] at the
-/// points it checks and a little more between them; a drift near the wrist singularity is
-/// millimetres.
-const KEEPS_TO_PATH: f64 = 2.0 * PATH_TOLERANCE;
+/// How many press sides the disassembly may drop, one step at a time, for motions the check
+/// refuses, before it falls back to the assembly's sides.
+const MAX_DROPPED: usize = 8;
 
 /// How far above the highest brick (built or stored) the tool tip crosses, metres.
 pub const CLEARANCE: f64 = 0.04;
@@ -100,6 +97,7 @@ pub fn build(
     let mut plan = with_brick_seq(plan, workcell, &slots);
     let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);
     let clearance_z = clearance_height(workcell, &plan, &stored);
+    let limits = Limits::scaled(options.speed_scale);
 
     // Assembly: choose each step's press side and its waypoints.
     let start = home();
@@ -107,6 +105,7 @@ pub fn build(
         step: 1,
         stage: Stage::Home,
         q: start,
+        motion: Motion::Joint,
     }];
     let mut sides = Vec::with_capacity(plan.bricks.len());
     let mut free_sides = Vec::with_capacity(plan.bricks.len());
@@ -143,7 +142,7 @@ pub fn build(
             plate: &workcell.assembly,
             brick: target,
         };
-        let found = steadiest(&free, &q, &mut unreachable, |side| {
+        let found = quickest(&free, given, &q, &limits, &mut unreachable, |side| {
             transfer(step, from, to, side, clearance_z, &q)
         });
         free_sides.push(free);
@@ -173,17 +172,22 @@ pub fn build(
         step: last_step,
         stage: Stage::Home,
         q: start,
+        motion: Motion::Joint,
     });
     for (brick, side) in plan.bricks.iter_mut().zip(&sides) {
         brick.meta.press_side = Some(*side);
     }
 
     // Disassembly: the same steps in reverse, each brick back to its slot; pressing where its
-    // moves keep to their path best, unless that carries a brick into another (the checks say),
-    // then on the assembly's sides.
-    let limits = Limits::scaled(options.speed_scale);
-    let assembly = timed(waypoints, &limits, plan.bricks.len());
-    check(&assembly, &limits, &plan, workcell, &stored, &slots)?;
+    // transfer is quickest, unless that carries a brick into another (the checks say), then on
+    // the assembly's sides.
+    let checked = Checked {
+        limits: &limits,
+        workcell,
+        stored: &stored,
+        slots: &slots,
+    };
+    let assembly = checked.program(waypoints, &plan)?;
     let layout = Layout {
         plan: &plan,
         workcell,
@@ -193,15 +197,29 @@ pub fn build(
     };
     // The check places the carried brick by the side each step presses, so it is given the plan
     // as the disassembly presses it.
-    let checked = |free: Option<&[Vec<PressSide>]>| {
-        let (back, pressed) = layout.disassembly(&sides, free)?;
-        let program = timed(back, &limits, plan.bricks.len());
-        check(&program, &limits, &pressed, workcell, &stored, &slots)?;
-        Ok::<Program, RobotError>(program)
+    // A side whose motion the check refuses (the carried brick swung into a neighbour) is
+    // dropped for its step and the disassembly laid out again.
+    let taken_apart = |free: Option<&[Vec<PressSide>]>| {
+        let mut dropped: Vec<(usize, PressSide)> = Vec::new();
+        loop {
+            let (back, pressed) = layout.disassembly(&sides, free, &dropped, &limits)?;
+            let refused = match checked.program(back, &pressed) {
+                Ok(program) => return Ok(program),
+                Err(e) => e,
+            };
+            let RobotError::UnsafeSample { step, .. } = refused else {
+                return Err(refused);
+            };
+            let side = pressed.bricks[step - 1].meta.press_side.expect("pressed");
+            if free.is_none() || dropped.len() >= MAX_DROPPED || dropped.contains(&(step, side)) {
+                return Err(refused);
+            }
+            dropped.push((step, side));
+        }
     };
-    let disassembly = match checked(Some(&free_sides)) {
+    let disassembly = match taken_apart(Some(&free_sides)) {
         Ok(program) => program,
-        Err(_) => checked(None)?,
+        Err(_) => taken_apart(None)?,
     };
     Ok(Programs {
         plan,
@@ -222,12 +240,14 @@ struct Layout<'a> {
 
 impl Layout<'_> {
     /// The disassembly's waypoints: the plan's steps in reverse, each brick back to its slot,
-    /// pressed on the assembly's side or, given each step's free sides, on the one among them
-    /// whose moves keep to their path best; and the plan with the sides it presses.
+    /// pressed on the assembly's side or, given each step's free sides, on the quickest among
+    /// them but those `dropped` for its step; and the plan with the sides it presses.
     fn disassembly(
         &self,
         sides: &[PressSide],
         free_sides: Option<&[Vec<PressSide>]>,
+        dropped: &[(usize, PressSide)],
+        limits: &Limits,
     ) -> Result<(Vec<Waypoint>, Structure), RobotError> {
         let (plan, workcell) = (self.plan, self.workcell);
         let mut pressed = plan.clone();
@@ -236,6 +256,7 @@ impl Layout<'_> {
             step: plan.bricks.len().max(1),
             stage: Stage::Home,
             q: start,
+            motion: Motion::Joint,
         }];
         for i in (0..plan.bricks.len()).rev() {
             let q = back.last().expect("starts at home").q;
@@ -250,9 +271,10 @@ impl Layout<'_> {
             let others = free_sides.map_or(&[][..], |free| &free[i][..]);
             let order: Vec<PressSide> = std::iter::once(sides[i])
                 .chain(others.iter().copied().filter(|&s| s != sides[i]))
+                .filter(|&s| !dropped.contains(&(i + 1, s)))
                 .collect();
             let mut unreachable = Vec::new();
-            let found = steadiest(&order, &q, &mut unreachable, |side| {
+            let found = quickest(&order, None, &q, limits, &mut unreachable, |side| {
                 transfer(i + 1, from, to, side, self.clearance_z, &q)
             });
             let Some((side, w)) = found else {
@@ -272,18 +294,22 @@ impl Layout<'_> {
             step: 1,
             stage: Stage::Home,
             q: start,
+            motion: Motion::Joint,
         });
         Ok((back, pressed))
     }
 }
 
-/// Of the `sides` (in order of preference), the first whose transfer keeps to its path while the
-/// tool is on a brick, or else the reachable one that strays least (near the wrist singularity,
-/// where halving a move does not help); `None` when none is reachable, with each reason in
-/// `unreachable`. `start` is where the transfer begins.
-fn steadiest(
+/// Of the `sides`, `given` where it is among them and reachable (the plan's own choice), else
+/// the one whose transfer from `start` takes least time; `None` when none is reachable, with each
+/// reason in `unreachable`. The moves on a brick follow their straight paths on every side, so
+/// the time tells the sides apart: near the wrist singularity J4 and J6 turn far for a little
+/// tool motion, and that side is slow.
+fn quickest(
     sides: &[PressSide],
+    given: Option<PressSide>,
     start: &Joints,
+    limits: &Limits,
     unreachable: &mut Vec<String>,
     mut transfer_by: impl FnMut(PressSide) -> Result<Vec<Waypoint>, String>,
 ) -> Option<(PressSide, Vec<Waypoint>)> {
@@ -291,18 +317,80 @@ fn steadiest(
     for &side in sides {
         match transfer_by(side) {
             Ok(w) => {
-                let strays = path_error::along_moves(start, &w);
-                if best.as_ref().is_none_or(|(_, _, least)| strays < *least) {
-                    best = Some((side, w, strays));
+                let seconds = rest_to_rest_seconds(start, &w, limits);
+                if Some(side) == given {
+                    return Some((side, w));
                 }
-                if strays <= KEEPS_TO_PATH {
-                    break;
+                if best.as_ref().is_none_or(|(_, _, least)| seconds < *least) {
+                    best = Some((side, w, seconds));
                 }
             }
             Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
         }
     }
     best.map(|(side, w, _)| (side, w))
+}
+
+/// The seconds the moves through `waypoints` from `start` take, stopping at each.
+fn rest_to_rest_seconds(start: &Joints, waypoints: &[Waypoint], limits: &Limits) -> f64 {
+    let mut from = Waypoint {
+        step: 0,
+        stage: Stage::Home,
+        q: *start,
+        motion: Motion::Joint,
+    };
+    let mut seconds = 0.0;
+    for to in waypoints {
+        seconds += segment(&from, to, limits).map_or(f64::INFINITY, |s| s.duration());
+        from = to.clone();
+    }
+    seconds
+}
+
+/// What a program is checked against.
+struct Checked<'a> {
+    limits: &'a Limits,
+    workcell: &'a Workcell,
+    stored: &'a [Brick],
+    slots: &'a [usize],
+}
+
+impl Checked<'_> {
+    /// The program through `waypoints`, timed and checked against `plan` (pressed as it says),
+    /// blended where the check allows: a step whose blended motion the check refuses stops at its
+    /// waypoints instead.
+    fn program(&self, waypoints: Vec<Waypoint>, plan: &Structure) -> Result<Program, RobotError> {
+        let mut blend = blendable(&waypoints);
+        loop {
+            let program = timed(waypoints.clone(), &blend, self.limits, plan.bricks.len())?;
+            let refused = match check(
+                &program,
+                self.limits,
+                plan,
+                self.workcell,
+                self.stored,
+                self.slots,
+            ) {
+                Ok(()) => return Ok(program),
+                Err(e) => e,
+            };
+            let RobotError::UnsafeSample { step, .. } = refused else {
+                return Err(refused);
+            };
+            // The step's own waypoints and the one it starts from.
+            let first = waypoints.iter().position(|w| w.step == step).unwrap_or(0);
+            let mut changed = false;
+            for (i, b) in blend.iter_mut().enumerate() {
+                if *b && (waypoints[i].step == step || i + 1 == first) {
+                    *b = false;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return Err(refused);
+            }
+        }
+    }
 }
 
 /// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.
@@ -367,8 +455,17 @@ mod tests {
             let first = waypoints.iter().position(|w| w.step == 2);
             (first.unwrap(), Stage::Cross)
         };
-        waypoints.insert(at, Waypoint { step: 2, stage, q });
-        let program = timed(waypoints, &Limits::scaled(0.5), 2);
+        waypoints.insert(
+            at,
+            Waypoint {
+                step: 2,
+                stage,
+                q,
+                motion: Motion::Joint,
+            },
+        );
+        let blend = vec![false; waypoints.len()];
+        let program = timed(waypoints, &blend, &Limits::scaled(0.5), 2).unwrap();
         let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
         check(
             &program,

@@ -1,10 +1,13 @@
-//! One timed program (assembly or disassembly): the waypoints, the moves between them, the
-//! 125 Hz stream, the seconds spent on each plan step and how far each step's stream strays from
-//! its planned path.
+//! One timed program (assembly or disassembly): the waypoints, the moves between them and when
+//! each starts (blended through the waypoints of free travel), the 125 Hz stream, the seconds
+//! spent on each plan step and how far each step's stream strays from its planned path.
 
-use crate::motion::Waypoint;
+use crate::blend::schedule;
+use crate::cartesian::CartesianPath;
+use crate::error::RobotError;
+use crate::motion::{Motion, Stage, Waypoint};
 use crate::path_error::{PathError, per_step};
-use crate::trajectory::{Limits, Sample, Segment, sample};
+use crate::trajectory::{Limits, Sample, Segment, end_time, sample};
 
 /// One timed program (assembly or disassembly).
 #[derive(Clone, Debug)]
@@ -13,6 +16,10 @@ pub struct Program {
     pub waypoints: Vec<Waypoint>,
     /// The moves between consecutive waypoints.
     pub segments: Vec<Segment>,
+    /// When each move starts, seconds.
+    pub starts: Vec<f64>,
+    /// Per waypoint, the share of the shorter ramp blended there (0: the arm stops).
+    pub blends: Vec<f64>,
     /// The 125 Hz stream.
     pub samples: Vec<Sample>,
     /// Seconds spent on each plan step, indexed by step − 1 (the opening and closing moves home
@@ -26,7 +33,15 @@ pub struct Program {
 impl Program {
     /// Total duration, seconds.
     pub fn duration(&self) -> f64 {
-        self.segments.iter().map(Segment::duration).sum()
+        end_time(&self.segments, &self.starts)
+    }
+
+    /// When waypoint `index` is reached, seconds.
+    pub fn arrival(&self, index: usize) -> Option<f64> {
+        match index {
+            0 => Some(0.0),
+            i => Some(self.starts.get(i - 1)? + self.segments[i - 1].duration()),
+        }
     }
 
     /// The step (1-based) whose stream strays furthest from its path while on a brick (by
@@ -41,29 +56,77 @@ impl Program {
     }
 }
 
-/// Times the waypoints and splits the duration by step.
-pub(crate) fn timed(waypoints: Vec<Waypoint>, limits: &Limits, steps: usize) -> Program {
-    let segments: Vec<Segment> = waypoints
+/// Times the waypoints, blending where `blendable` (per waypoint) allows, and splits the
+/// duration by step; the step and the reason when a straight move cannot be followed.
+pub(crate) fn timed(
+    waypoints: Vec<Waypoint>,
+    blendable: &[bool],
+    limits: &Limits,
+    steps: usize,
+) -> Result<Program, RobotError> {
+    let segments = waypoints
         .windows(2)
-        .map(|w| Segment::new(w[0].q, w[1].q, limits))
-        .collect();
+        .map(|w| segment(&w[0], &w[1], limits))
+        .collect::<Result<Vec<Segment>, RobotError>>()?;
+    let (starts, blends) = schedule(&segments, blendable, limits);
     let mut step_seconds = vec![0.0; steps];
-    for (segment, target) in segments.iter().zip(&waypoints[1..]) {
+    let mut previous_end = 0.0;
+    for (i, target) in waypoints[1..].iter().enumerate() {
+        let end = starts[i] + segments[i].duration();
         if let Some(t) = target
             .step
             .checked_sub(1)
-            .and_then(|i| step_seconds.get_mut(i))
+            .and_then(|k| step_seconds.get_mut(k))
         {
-            *t += segment.duration();
+            *t += end - previous_end;
         }
+        previous_end = end;
     }
-    let samples = sample(&segments);
-    let path_errors = per_step(&waypoints, &samples, steps);
-    Program {
+    let samples = sample(&segments, &starts);
+    let path_errors = per_step(&waypoints, &segments, &starts, &samples, steps);
+    Ok(Program {
         waypoints,
         segments,
+        starts,
+        blends,
         samples,
         step_seconds,
         path_errors,
-    }
+    })
+}
+
+/// The move from `from` to `to` as `to` asks.
+pub(crate) fn segment(
+    from: &Waypoint,
+    to: &Waypoint,
+    limits: &Limits,
+) -> Result<Segment, RobotError> {
+    Ok(match to.motion {
+        Motion::Joint => Segment::new(from.q, to.q, limits),
+        Motion::Linear(frame) => {
+            let path = CartesianPath::new(&from.q, &to.q, frame).map_err(|why| {
+                RobotError::Unreachable {
+                    step: to.step,
+                    what: format!("the {} move: {why}", to.stage.name().to_lowercase()),
+                }
+            })?;
+            Segment::along(from.q, path, limits)
+        }
+    })
+}
+
+/// Per waypoint, whether the arm may pass it without stopping ([`crate::motion::Stage::blends`]):
+/// never at the press, where the tool must be down before it twists, nor at the last twist step,
+/// where it must have turned before it lifts.
+pub(crate) fn blendable(waypoints: &[Waypoint]) -> Vec<bool> {
+    (0..waypoints.len())
+        .map(|i| {
+            let (this, next) = (&waypoints[i], waypoints.get(i + 1));
+            i > 0
+                && next.is_some_and(|next| {
+                    this.stage.blends()
+                        && (this.stage != Stage::Twist || next.stage == Stage::Twist)
+                })
+        })
+        .collect()
 }

@@ -11,6 +11,7 @@ use crate::motion::Stage;
 use crate::scene::Arm;
 use crate::simulate::{Event, World, run};
 use crate::timed::Program;
+use crate::trajectory::Cursor;
 use crate::workcell::Workcell;
 
 /// The workcell at one moment.
@@ -43,11 +44,8 @@ impl<'a> Timeline<'a> {
         start: World,
     ) -> Result<Timeline<'a>, RobotError> {
         let events = run(&program.waypoints, workcell, &mut start.clone())?;
-        let arrivals = std::iter::once(0.0)
-            .chain(program.segments.iter().scan(0.0, |t, s| {
-                *t += s.duration();
-                Some(*t)
-            }))
+        let arrivals = (0..program.waypoints.len())
+            .map(|i| program.arrival(i).expect("a waypoint of the program"))
             .collect();
         Ok(Timeline {
             program,
@@ -59,7 +57,7 @@ impl<'a> Timeline<'a> {
 
     /// The program's duration, seconds.
     pub fn duration(&self) -> f64 {
-        *self.arrivals.last().expect("the first waypoint")
+        self.program.duration()
     }
 
     /// When waypoint `index` is reached, seconds.
@@ -98,9 +96,12 @@ impl<'a> Timeline<'a> {
             .arrivals
             .partition_point(|&t| t <= time)
             .saturating_sub(1);
-        let q = match self.program.segments.get(reached) {
-            Some(segment) => segment.at(time - self.arrivals[reached])[0],
-            None => waypoints[reached].q,
+        let q = if self.program.segments.is_empty() {
+            waypoints[reached].q
+        } else {
+            Cursor::new(&self.program.segments, &self.program.starts)
+                .at(time)
+                .positions
         };
         let (world, held) = match self.events.iter().rev().find(|e| e.press <= reached) {
             Some(e) => (e.world.clone(), e.holding),

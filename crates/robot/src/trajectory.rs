@@ -1,11 +1,16 @@
-//! Joint-space trajectories: rest-to-rest jerk-limited ("double S") profiles along straight
-//! joint-space segments, all joints in step, sampled at the controller's 125 Hz.
+//! Trajectories: jerk-limited ("double S") profiles along straight joint-space segments or
+//! straight Cartesian paths of a tool frame, all joints in step, sampled at the controller's
+//! 125 Hz; a segment may start while the one before decelerates (a blend, [`crate::blend`]).
 //!
 //! Limits per joint: speed = the data sheet's maximum times a speed scale; acceleration =
 //! [`ACCEL_PER_SPEED`] × that speed per second; jerk = [`JERK_PER_ACCEL`] × that acceleration
-//! per second. A segment's path parameter s ∈ [0, 1] gets the tightest of `limit_j / |Δq_j|`
-//! over the joints, so that no joint exceeds its own limit.
+//! per second. A segment's path parameter s ∈ [0, 1] gets the tightest of `limit_j / rate_j`
+//! over the joints, `rate_j` being `|Δq_j|` for a joint move and the largest `|dq_j/ds|` along a
+//! Cartesian path, so that no joint exceeds its own limit (a Cartesian path's curvature term
+//! `q''·ṡ²` is left out of the acceleration: its knots lie 1 mm apart on nearly straight joint
+//! paths).
 
+use crate::cartesian::CartesianPath;
 use crate::kinematics::{Joints, MAX_SPEED_DEG};
 
 /// The controller's streaming rate, Hz.
@@ -158,34 +163,40 @@ impl DoubleS {
     }
 }
 
-/// One straight joint-space move from rest to rest.
+/// One move from rest to rest: straight in joint space, or along a straight Cartesian path of a
+/// tool frame ([`CartesianPath`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Segment {
     /// Start configuration.
     pub from: Joints,
     /// End configuration.
     pub to: Joints,
+    /// The Cartesian path, for a straight move of a tool frame; `None` for a joint move.
+    pub path: Option<CartesianPath>,
     /// The profile of the path parameter s from 0 to 1.
     pub profile: DoubleS,
 }
 
 impl Segment {
-    /// The fastest move from `from` to `to` within `limits`.
+    /// The fastest straight joint-space move from `from` to `to` within `limits`.
     pub fn new(from: Joints, to: Joints, limits: &Limits) -> Segment {
-        let mut tightest = [f64::INFINITY; 3];
-        for i in 0..6 {
-            let d = (to[i] - from[i]).abs();
-            if d > 0.0 {
-                tightest[0] = tightest[0].min(limits.velocity[i] / d);
-                tightest[1] = tightest[1].min(limits.acceleration[i] / d);
-                tightest[2] = tightest[2].min(limits.jerk[i] / d);
-            }
-        }
-        let length = if tightest[0].is_finite() { 1.0 } else { 0.0 };
+        let rates: Joints = std::array::from_fn(|i| (to[i] - from[i]).abs());
         Segment {
             from,
             to,
-            profile: DoubleS::new(length, tightest[0], tightest[1], tightest[2]),
+            path: None,
+            profile: profile_for(&rates, limits),
+        }
+    }
+
+    /// The fastest move along `path` from `from` within `limits`: the path parameter's speed,
+    /// acceleration and jerk bounded by each joint's limit over its largest rate along the path.
+    pub fn along(from: Joints, path: CartesianPath, limits: &Limits) -> Segment {
+        Segment {
+            from,
+            to: *path.end(),
+            profile: profile_for(&path.rates(), limits),
+            path: Some(path),
         }
     }
 
@@ -194,16 +205,37 @@ impl Segment {
         self.profile.duration()
     }
 
+    /// How long the segment accelerates (and decelerates), seconds.
+    pub fn ramp(&self) -> f64 {
+        self.profile.t_accel
+    }
+
     /// Joint positions, velocities and accelerations at time `t` into the segment.
     pub fn at(&self, t: f64) -> [Joints; 3] {
         let [s, v, a, _] = self.profile.at(t);
-        let delta: Joints = std::array::from_fn(|i| self.to[i] - self.from[i]);
-        [
-            std::array::from_fn(|i| self.from[i] + s * delta[i]),
-            delta.map(|d| v * d),
-            delta.map(|d| a * d),
-        ]
+        let (q, rate) = match &self.path {
+            Some(path) => path.at(s),
+            None => {
+                let delta: Joints = std::array::from_fn(|i| self.to[i] - self.from[i]);
+                (std::array::from_fn(|i| self.from[i] + s * delta[i]), delta)
+            }
+        };
+        [q, rate.map(|d| v * d), rate.map(|d| a * d)]
     }
+}
+
+/// The profile of a path parameter from 0 to 1 whose joints move at `rates` per unit of it.
+fn profile_for(rates: &Joints, limits: &Limits) -> DoubleS {
+    let mut tightest = [f64::INFINITY; 3];
+    for (i, &rate) in rates.iter().enumerate() {
+        if rate > 0.0 {
+            tightest[0] = tightest[0].min(limits.velocity[i] / rate);
+            tightest[1] = tightest[1].min(limits.acceleration[i] / rate);
+            tightest[2] = tightest[2].min(limits.jerk[i] / rate);
+        }
+    }
+    let length = if tightest[0].is_finite() { 1.0 } else { 0.0 };
+    DoubleS::new(length, tightest[0], tightest[1], tightest[2])
 }
 
 /// One streamed point.
@@ -211,7 +243,7 @@ impl Segment {
 pub struct Sample {
     /// Time from the program start, seconds.
     pub time: f64,
-    /// Index of the segment it lies in.
+    /// Index of the segment it lies in (the later one where two blend).
     pub segment: usize,
     /// Joint positions, rad.
     pub positions: Joints,
@@ -221,34 +253,21 @@ pub struct Sample {
     pub accelerations: Joints,
 }
 
-/// The segments played one after the other, sampled every 1/[`RATE_HZ`] s from 0, plus the
+/// The segments played from `starts` (seconds; a segment may start while the one before still
+/// decelerates, and the two motions then add), sampled every 1/[`RATE_HZ`] s from 0, plus the
 /// final point.
-pub fn sample(segments: &[Segment]) -> Vec<Sample> {
+pub fn sample(segments: &[Segment], starts: &[f64]) -> Vec<Sample> {
+    let total = end_time(segments, starts);
     let dt = 1.0 / RATE_HZ;
-    let total: f64 = segments.iter().map(Segment::duration).sum();
     let mut out = Vec::with_capacity((total * RATE_HZ) as usize + 2);
-    let (mut index, mut start) = (0, 0.0);
+    let mut cursor = Cursor::new(segments, starts);
     let mut k = 0u64;
     loop {
         let time = k as f64 * dt;
-        if time > total {
+        if time > total || segments.is_empty() {
             break;
         }
-        while index + 1 < segments.len() && time > start + segments[index].duration() {
-            start += segments[index].duration();
-            index += 1;
-        }
-        let Some(segment) = segments.get(index) else {
-            break;
-        };
-        let [positions, velocities, accelerations] = segment.at(time - start);
-        out.push(Sample {
-            time,
-            segment: index,
-            positions,
-            velocities,
-            accelerations,
-        });
+        out.push(cursor.at(time));
         k += 1;
     }
     if let Some(last) = segments.last()
@@ -263,6 +282,71 @@ pub fn sample(segments: &[Segment]) -> Vec<Sample> {
         });
     }
     out
+}
+
+/// When the last of the segments ends, seconds.
+pub fn end_time(segments: &[Segment], starts: &[f64]) -> f64 {
+    segments
+        .iter()
+        .zip(starts)
+        .map(|(s, t)| t + s.duration())
+        .fold(0.0, f64::max)
+}
+
+/// Plays blended segments forwards in time: the configuration at a moment is the first
+/// segment's start plus every segment's displacement so far.
+pub struct Cursor<'a> {
+    segments: &'a [Segment],
+    starts: &'a [f64],
+    /// Segments before this one have ended.
+    first_running: usize,
+    /// The configuration where segment `first_running` starts.
+    base: Joints,
+}
+
+impl<'a> Cursor<'a> {
+    /// A cursor at the start of `segments` played from `starts`.
+    pub fn new(segments: &'a [Segment], starts: &'a [f64]) -> Cursor<'a> {
+        Cursor {
+            segments,
+            starts,
+            first_running: 0,
+            base: segments.first().map_or([0.0; 6], |s| s.from),
+        }
+    }
+
+    /// The stream at `time` (not earlier than the last call's).
+    pub fn at(&mut self, time: f64) -> Sample {
+        let (segments, starts) = (self.segments, self.starts);
+        while self.first_running + 1 < segments.len()
+            && time >= starts[self.first_running] + segments[self.first_running].duration()
+        {
+            let s = &segments[self.first_running];
+            self.base = std::array::from_fn(|j| self.base[j] + s.to[j] - s.from[j]);
+            self.first_running += 1;
+        }
+        let (mut q, mut v, mut a) = (self.base, [0.0; 6], [0.0; 6]);
+        let mut segment = self.first_running;
+        for (i, s) in segments.iter().enumerate().skip(self.first_running) {
+            if starts[i] > time {
+                break;
+            }
+            segment = i;
+            let [qs, vs, as_] = s.at(time - starts[i]);
+            for j in 0..6 {
+                q[j] += qs[j] - s.from[j];
+                v[j] += vs[j];
+                a[j] += as_[j];
+            }
+        }
+        Sample {
+            time,
+            segment,
+            positions: q,
+            velocities: v,
+            accelerations: a,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -317,7 +401,7 @@ mod tests {
     fn a_segment_moves_every_joint_within_its_own_limits() {
         let limits = Limits::scaled(0.5);
         let seg = Segment::new([0.0; 6], [1.0, -0.5, 0.2, 3.0, 0.0, 6.0], &limits);
-        let samples = sample(std::slice::from_ref(&seg));
+        let samples = sample(std::slice::from_ref(&seg), &[0.0]);
         assert!(samples.len() > 10);
         for s in &samples {
             for i in 0..6 {

@@ -1,6 +1,7 @@
 //! Every example plan in `examples/` yields programs on the default workcell that pass every
 //! check, read back from the written `.LS` files and simulate to the plan and back to storage,
-//! and whose programs keep the tool on its planned path while it is on a brick.
+//! and whose programs keep the tool on its planned path while it is on a brick, within 4 s a
+//! brick.
 
 use lego::formats::{self, ReadOptions};
 use robot::export::{fanuc_ls, files, write_all};
@@ -53,20 +54,34 @@ fn every_example_builds_simulates_and_comes_apart() {
             report.storage_restored,
             "{name}: the storage is not as it was"
         );
-        // The press side is chosen so that the moves on a brick keep to their path (0.5 mm at
-        // the points the halving checks, the stream a little more between them).
+        // On a brick the stream keeps to the straight path (0.5 mm, 0.2°); a brick takes at most
+        // 4 s on average and no step over 5 s at the default speed.
+        let n = plan.bricks.len() as f64;
         for (program, which) in [
             (&programs.assembly, "assembly"),
             (&programs.disassembly, "disassembly"),
         ] {
             let (step, strays) = program.worst_path_error().unwrap();
             assert!(
-                strays.mm <= 0.6,
+                strays.mm <= 0.5,
                 "{name}: {which} step {step} strays {:.2} mm from its path",
                 strays.mm
             );
+            assert!(
+                program.path_errors.iter().all(|e| e.deg <= 0.2),
+                "{name}: {which} turns off its path"
+            );
+            assert!(
+                program.duration() / n <= 4.0,
+                "{name}: {which} takes {:.2} s a brick",
+                program.duration() / n
+            );
+            let slowest = program.step_seconds.iter().copied().fold(0.0, f64::max);
+            assert!(
+                slowest <= 5.0,
+                "{name}: a {which} step takes {slowest:.2} s"
+            );
         }
-        let n = plan.bricks.len() as f64;
         let worst = programs
             .assembly
             .step_seconds

@@ -70,6 +70,10 @@ fn plans_yield_checked_programs_within_the_paper_time() {
                 .iter()
                 .all(|b| b.meta.press_side.is_some() && b.meta.brick_seq.is_some())
         );
+        for program in [asm, dis] {
+            let slowest = program.step_seconds.iter().copied().fold(0.0, f64::max);
+            assert!(slowest <= 5.0, "{name}: a step takes {slowest:.2} s");
+        }
         simulate_written_programs(&programs, &plan, &workcell, name);
     }
 }
@@ -251,9 +255,12 @@ fn each_step_reports_how_far_the_stream_strays_from_its_path() {
             assert!(error.mm > 0.0, "{error:?}");
         }
     }
-    // Away from the wrist singularity the halved moves keep to the path.
-    let (_, worst) = programs.disassembly.worst_path_error().unwrap();
-    assert!(worst.mm <= 0.6, "{worst:?}");
+    // The moves on a brick follow their straight paths.
+    for program in [&programs.assembly, &programs.disassembly] {
+        let (_, worst) = program.worst_path_error().unwrap();
+        assert!(worst.mm <= 0.5, "{worst:?}");
+        assert!(program.path_errors.iter().all(|e| e.deg <= 0.2));
+    }
     let timing: serde_json::Value = serde_json::from_str(
         &files(&programs, 0.5)
             .into_iter()
@@ -262,11 +269,18 @@ fn each_step_reports_how_far_the_stream_strays_from_its_path() {
             .1,
     )
     .unwrap();
-    assert_eq!(
-        timing["assembly_max_path_error_mm_per_step"]
-            .as_array()
-            .unwrap()
-            .len(),
-        8
-    );
+    let steps = timing["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 8);
+    for (step, program) in [
+        ("assembly", &programs.assembly),
+        ("disassembly", &programs.disassembly),
+    ] {
+        for (k, s) in steps.iter().enumerate() {
+            assert_eq!(
+                s[step]["max_path_error_mm"].as_f64(),
+                Some(program.path_errors[k].mm)
+            );
+            assert_eq!(s[step]["seconds"].as_f64(), Some(program.step_seconds[k]));
+        }
+    }
 }

@@ -1,18 +1,81 @@
-//! FANUC ASCII programs (`.LS`): `/PROG`, `/ATTR`, `/MN` with one `J P[n] v% FINE ;` line per
-//! waypoint (each preceded by a `!S<step> <STAGE>` comment), `/POS` with the joint angles in
-//! degrees as the controller measures them (J3 from the horizontal), and `/END`. No dates are
-//! written, so the same plan gives the same file. [`parse`] reads such a program back.
+//! FANUC ASCII programs (`.LS`): `/PROG`, `/ATTR`, `/MN` with one motion line per waypoint (each
+//! preceded by a `!S<step> <STAGE>` comment), `/POS` with the joint angles in degrees as the
+//! controller measures them (J3 from the horizontal), and `/END`. No dates are written, so the
+//! same plan gives the same file. [`parse`] reads such a program back.
+//!
+//! A joint move is `J P[n] v% FINE` (or `CNTk` where the plan blends through the waypoint, `k`
+//! the share of the ramp blended, in percent); a straight move of a tool frame is `L P[n] v
+//! mm/sec FINE` (`deg/sec` for a twist about its pivot, at the speed the plan gives it) after
+//! `UTOOL_NUM=` selects that frame ([`TOOL_FRAMES`]), so that the controller, not the stream,
+//! keeps the tool on its path. The controller rounds a `CNT` corner by its own rule; the stream
+//! ([`crate::trajectory`]) is what the checks verify.
 
+use crate::dh::ToolFrame;
 use crate::error::RobotError;
-use crate::kinematics::to_controller_degrees;
-use crate::motion::{Stage, Waypoint};
+use crate::kinematics::{angle_between, forward, to_controller_degrees};
+use crate::motion::{Motion, Stage, Waypoint};
+use crate::timed::Program;
+use crate::trajectory::Segment;
 
-/// The program text.
-pub fn program(name: &str, comment: &str, waypoints: &[Waypoint], speed_percent: u32) -> String {
-    let mut mn = Vec::with_capacity(2 * waypoints.len());
+/// The user tool frame numbers the programs use: 1 the tool tip, 2 the assembly pivot, 3 the
+/// disassembly pivot (set them on the controller as [`TOOL_FRAMES`] gives them).
+pub fn utool(frame: ToolFrame) -> u32 {
+    match frame {
+        ToolFrame::Flange => 0,
+        ToolFrame::Tool => 1,
+        ToolFrame::Assemble => 2,
+        ToolFrame::Disassemble => 3,
+    }
+}
+
+/// The user tool frames as offsets from the faceplate (millimetres along its x and z axes, as
+/// the authors' tool rows give them), with the name each is set under.
+pub const TOOL_FRAMES: [(u32, &str, f64, f64); 3] = [
+    (1, "LEGO TIP", 0.0, 114.2),
+    (2, "ASSEMBLE PIVOT", 7.8, 114.2),
+    (3, "DISASSEMBLE PIVOT", 0.0, 123.8),
+];
+
+/// The frame a user tool number names.
+fn frame_of(number: u32) -> Option<ToolFrame> {
+    [ToolFrame::Tool, ToolFrame::Assemble, ToolFrame::Disassemble]
+        .into_iter()
+        .find(|&f| utool(f) == number)
+}
+
+/// The program text of `program`: joint moves at `speed_percent` of the joint speeds, straight
+/// moves at the speed planned for them, blended (`CNT`) where the plan blends.
+pub fn program(name: &str, comment: &str, program: &Program, speed_percent: u32) -> String {
+    let waypoints = &program.waypoints;
+    let mut mn: Vec<String> = TOOL_FRAMES
+        .iter()
+        .map(|(n, what, x, z)| format!("!UTOOL {n} {what}: X {x} mm, Z {z} mm ;"))
+        .collect();
+    let mut tools = Vec::with_capacity(waypoints.len());
+    let mut active = utool(ToolFrame::Tool);
+    mn.push(format!("UTOOL_NUM={active} ;"));
     for (i, w) in waypoints.iter().enumerate() {
         mn.push(format!("!S{} {} ;", w.step, w.stage.name()));
-        mn.push(format!("J P[{}] {speed_percent}% FINE ;", i + 1));
+        let termination = match program.blends.get(i).copied().unwrap_or(0.0) {
+            share if share > 0.0 => format!("CNT{}", (share * 100.0).round() as u32),
+            _ => "FINE".to_string(),
+        };
+        let line = match (w.motion, i.checked_sub(1).map(|k| &program.segments[k])) {
+            (Motion::Linear(frame), Some(segment)) => {
+                if utool(frame) != active {
+                    active = utool(frame);
+                    mn.push(format!("UTOOL_NUM={active} ;"));
+                }
+                format!(
+                    "L P[{}] {} {termination} ;",
+                    i + 1,
+                    linear_speed(&waypoints[i - 1], w, frame, segment)
+                )
+            }
+            _ => format!("J P[{}] {speed_percent}% {termination} ;", i + 1),
+        };
+        mn.push(line);
+        tools.push(active);
     }
     let mut out = format!(
         "/PROG  {name}\n/ATTR\nOWNER\t\t= MNEDITOR;\nCOMMENT\t\t= \"{comment}\";\nPROG_SIZE\t= 0;\n\
@@ -26,10 +89,10 @@ pub fn program(name: &str, comment: &str, waypoints: &[Waypoint], speed_percent:
         out += &format!("{:4}:  {line}\n", i + 1);
     }
     out += "/POS\n";
-    for (i, w) in waypoints.iter().enumerate() {
+    for (i, (w, tool)) in waypoints.iter().zip(tools).enumerate() {
         let j = to_controller_degrees(&w.q);
         out += &format!(
-            "P[{}]{{\n   GP1:\n\tUF : 0, UT : 1,\n\tJ1= {:.4} deg,\tJ2= {:.4} deg,\tJ3= {:.4} deg,\n\
+            "P[{}]{{\n   GP1:\n\tUF : 0, UT : {tool},\n\tJ1= {:.4} deg,\tJ2= {:.4} deg,\tJ3= {:.4} deg,\n\
              \tJ4= {:.4} deg,\tJ5= {:.4} deg,\tJ6= {:.4} deg\n}};\n",
             i + 1,
             j[0],
@@ -42,6 +105,20 @@ pub fn program(name: &str, comment: &str, waypoints: &[Waypoint], speed_percent:
     }
     out += "/END\n";
     out
+}
+
+/// The speed of a straight move of `frame` from `from` to `to` taking `segment`'s time: in mm/sec
+/// where the frame travels a millimetre or more, else (a twist about its pivot) in deg/sec.
+fn linear_speed(from: &Waypoint, to: &Waypoint, frame: ToolFrame, segment: &Segment) -> String {
+    let (a, b) = (forward(&from.q, frame), forward(&to.q, frame));
+    let mm = (b.translation.vector - a.translation.vector).norm() * 1e3;
+    let deg = angle_between(&a.rotation, &b.rotation).to_degrees();
+    let seconds = segment.duration().max(1e-3);
+    if mm >= 1.0 {
+        format!("{:.0}mm/sec", (mm / seconds).max(1.0))
+    } else {
+        format!("{:.0}deg/sec", (deg / seconds).max(1.0))
+    }
 }
 
 /// Reads the waypoints back from a program written by [`program`]; `source` names it in errors.
@@ -58,6 +135,7 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
     // /MN: (step, stage, position index) per motion line.
     let mut moves = Vec::new();
     let mut tag: Option<(usize, Stage)> = None;
+    let mut active = utool(ToolFrame::Tool);
     for (n, line) in lines.iter().enumerate().take(pos).skip(mn + 1) {
         let body = line.split_once(':').map_or(*line, |(_, b)| b).trim();
         if let Some(comment) = body.strip_prefix("!S") {
@@ -71,7 +149,21 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
             let stage = Stage::from_name(stage.trim())
                 .ok_or_else(|| fail(n, format!("unknown stage in {body:?}")))?;
             tag = Some((step, stage));
-        } else if let Some(rest) = body.strip_prefix("J P[") {
+        } else if let Some(number) = body.strip_prefix("UTOOL_NUM=") {
+            active = number
+                .trim_end_matches(';')
+                .trim()
+                .parse()
+                .map_err(|_| fail(n, format!("bad tool number in {body:?}")))?;
+        } else if let Some((kind, rest)) = body.split_once(" P[") {
+            let motion = match kind {
+                "J" => Motion::Joint,
+                "L" => Motion::Linear(
+                    frame_of(active)
+                        .ok_or_else(|| fail(n, format!("a straight move in user tool {active}")))?,
+                ),
+                _ => return Err(fail(n, format!("unknown motion {kind:?}"))),
+            };
             let index: usize = rest
                 .split_once(']')
                 .and_then(|(i, _)| i.parse().ok())
@@ -79,7 +171,7 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
             let (step, stage) = tag
                 .take()
                 .ok_or_else(|| fail(n, "a motion line without its !S comment".into()))?;
-            moves.push((n, step, stage, index));
+            moves.push((n, step, stage, index, motion));
         }
     }
     // /POS: joint angles per position index.
@@ -122,7 +214,7 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
     }
     moves
         .into_iter()
-        .map(|(n, step, stage, index)| {
+        .map(|(n, step, stage, index, motion)| {
             let mut deg = *positions
                 .get(&index)
                 .ok_or_else(|| fail(n, format!("P[{index}] is not in /POS")))?;
@@ -131,6 +223,7 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
                 step,
                 stage,
                 q: deg.map(f64::to_radians),
+                motion,
             })
         })
         .collect()
@@ -138,37 +231,43 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
 
 #[cfg(test)]
 mod tests {
+    use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+
     use super::*;
-    use crate::kinematics::home;
+    use crate::program::{Options, build};
+    use crate::storage::paper_workcell;
 
     #[test]
-    fn a_program_reads_back_to_its_waypoints() {
-        let mut q = home();
-        q[2] = 3.5;
-        let waypoints = vec![
-            Waypoint {
-                step: 1,
-                stage: Stage::Home,
-                q: home(),
-            },
-            Waypoint {
-                step: 1,
-                stage: Stage::Press,
-                q,
-            },
-        ];
-        let text = program("TEST", "test", &waypoints, 50);
+    fn a_program_reads_back_to_its_waypoints_and_moves() {
+        let plan = Structure::new(
+            Plate::STANDARD,
+            vec![Brick::new(
+                BrickKind::B2x4,
+                Colour::Red,
+                20,
+                20,
+                1,
+                Orientation::AlongX,
+            )],
+        );
+        let programs = build(&plan, &paper_workcell(), &Options::default()).unwrap();
+        let text = program("TEST", "test", &programs.assembly, 50);
         assert!(text.starts_with("/PROG  TEST\n/ATTR\n"));
-        assert!(text.contains("   2:  J P[1] 50% FINE ;\n"));
+        assert!(text.contains("J P[1] 50% FINE ;\n"), "home, a joint move");
         assert!(
             text.contains("J3= -44.1810 deg"),
             "the home J3 as the controller shows it"
         );
+        // The press straight down in the tip's frame, the pick's twist about the disassembly
+        // pivot, crossings blended.
+        assert!(text.contains("UTOOL_NUM=3 ;"), "{text}");
+        assert!(text.contains("mm/sec FINE ;") && text.contains("deg/sec FINE ;"));
+        assert!(text.contains("% CNT"));
         assert!(text.ends_with("/END\n"));
         let back = parse(&text, "test").unwrap();
-        assert_eq!(back.len(), 2);
-        for (a, b) in back.iter().zip(&waypoints) {
-            assert_eq!((a.step, a.stage), (b.step, b.stage));
+        assert_eq!(back.len(), programs.assembly.waypoints.len());
+        for (a, b) in back.iter().zip(&programs.assembly.waypoints) {
+            assert_eq!((a.step, a.stage, a.motion), (b.step, b.stage, b.motion));
             for (x, y) in a.q.iter().zip(b.q) {
                 assert!((x - y).abs() < 1e-5);
             }

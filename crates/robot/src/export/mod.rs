@@ -27,24 +27,35 @@ pub const FILE_NAMES: [&str; 7] = [
 /// Every output file's name and contents.
 pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
     let percent = (speed_scale * 100.0).round().clamp(1.0, 100.0) as u32;
+    let (assembly, disassembly) = (&programs.assembly, &programs.disassembly);
+    let program_step = |program: &crate::program::Program, i: usize| {
+        let error = program.path_errors.get(i).copied().unwrap_or_default();
+        serde_json::json!({
+            "seconds": program.step_seconds.get(i).copied().unwrap_or(0.0),
+            "max_path_error_mm": error.mm,
+            "max_path_error_deg": error.deg,
+        })
+    };
+    let steps: Vec<serde_json::Value> = programs
+        .plan
+        .bricks
+        .iter()
+        .enumerate()
+        .map(|(i, brick)| {
+            serde_json::json!({
+                "step": i + 1,
+                "press_side": brick.meta.press_side.map(|s| s.code()),
+                "brick_seq": brick.meta.brick_seq,
+                "assembly": program_step(assembly, i),
+                "disassembly": program_step(disassembly, i),
+            })
+        })
+        .collect();
     let timing = serde_json::json!({
         "speed_scale": speed_scale,
-        "assembly_seconds": programs.assembly.duration(),
-        "disassembly_seconds": programs.disassembly.duration(),
-        "assembly_seconds_per_step": programs.assembly.step_seconds,
-        "disassembly_seconds_per_step": programs.disassembly.step_seconds,
-        "assembly_max_path_error_mm_per_step": programs.assembly.path_errors.iter()
-            .map(|e| e.mm).collect::<Vec<_>>(),
-        "assembly_max_path_error_deg_per_step": programs.assembly.path_errors.iter()
-            .map(|e| e.deg).collect::<Vec<_>>(),
-        "disassembly_max_path_error_mm_per_step": programs.disassembly.path_errors.iter()
-            .map(|e| e.mm).collect::<Vec<_>>(),
-        "disassembly_max_path_error_deg_per_step": programs.disassembly.path_errors.iter()
-            .map(|e| e.deg).collect::<Vec<_>>(),
-        "press_side_per_step": programs.plan.bricks.iter()
-            .map(|b| b.meta.press_side.map(|s| s.code())).collect::<Vec<_>>(),
-        "brick_seq_per_step": programs.plan.bricks.iter()
-            .map(|b| b.meta.brick_seq).collect::<Vec<_>>(),
+        "assembly_seconds": assembly.duration(),
+        "disassembly_seconds": disassembly.duration(),
+        "steps": steps,
     });
     let plan = lego::formats::write_string(
         &programs.plan,
@@ -59,16 +70,11 @@ pub fn files(programs: &Programs, speed_scale: f64) -> Vec<(String, String)> {
             ("assembly", &programs.assembly.waypoints),
             ("disassembly", &programs.disassembly.waypoints),
         ]),
-        fanuc_ls::program(
-            "ASSEMBLY",
-            "salfd assembly",
-            &programs.assembly.waypoints,
-            percent,
-        ),
+        fanuc_ls::program("ASSEMBLY", "salfd assembly", &programs.assembly, percent),
         fanuc_ls::program(
             "DISASSEMBLY",
             "salfd disassembly",
-            &programs.disassembly.waypoints,
+            &programs.disassembly,
             percent,
         ),
         serde_json::to_string_pretty(&timing).expect("plain JSON") + "\n",

@@ -236,10 +236,25 @@ fn print_written(name: &str, built: &Built, speed_scale: f64, dir: &Path) {
         disassembly.duration(),
         disassembly.duration() / n,
     );
+    for i in 0..bricks {
+        let of = |p: &robot::program::Program| {
+            let e = p.path_errors[i];
+            format!(
+                "{:.2} s, off path {:.3} mm {:.3}°",
+                p.step_seconds[i], e.mm, e.deg
+            )
+        };
+        println!(
+            "{name}: step {}: assembly {}; disassembly {}",
+            i + 1,
+            of(assembly),
+            of(disassembly)
+        );
+    }
     for (program, which) in [(assembly, "assembly"), (disassembly, "disassembly")] {
         if let Some((step, error)) = program.worst_path_error() {
             println!(
-                "{name}: {which}: on a brick the tool strays at most {:.2} mm and {:.2}° from its \
+                "{name}: {which}: on a brick the tool strays at most {:.3} mm and {:.3}° from its \
                  planned path (at step {step}; each step's in timing.json)",
                 error.mm, error.deg
             );
