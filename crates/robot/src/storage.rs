@@ -119,14 +119,31 @@ pub fn allocate(plan: &Structure, workcell: &Workcell) -> Result<Vec<usize>, Rob
                 }
                 index
             }
-            None => (0..workcell.slots.len())
-                .find(|&s| !taken[s] && fits(&workcell.slots[s]) && !covered(workcell, &taken, s))
+            None => nearest_free_slot(workcell, &taken, brick, fits)
                 .ok_or_else(|| missing(step, brick, "all used by earlier steps".to_string()))?,
         };
         taken[chosen] = true;
         out.push(chosen);
     }
     Ok(out)
+}
+
+/// Of the free slots that fit `brick` and have nothing stored on them, the one nearest where it
+/// goes on the build plate (the shortest crossing); the first such slot on a tie.
+fn nearest_free_slot(
+    workcell: &Workcell,
+    taken: &[bool],
+    brick: &Brick,
+    fits: impl Fn(&Slot) -> bool,
+) -> Option<usize> {
+    let target = workcell.assembly.brick_frame(brick).translation.vector;
+    let distance = |s: usize| {
+        let stored = workcell.slots[s].brick(brick.colour);
+        (workcell.storage.brick_frame(&stored).translation.vector - target).norm()
+    };
+    (0..workcell.slots.len())
+        .filter(|&s| !taken[s] && fits(&workcell.slots[s]) && !covered(workcell, taken, s))
+        .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
 }
 
 /// True when a slot still in storage sits on slot `index`.
