@@ -50,4 +50,26 @@ pub mod trajectory;
 pub mod workcell;
 
 pub use built::{Built, build_and_simulate};
+
 pub use error::RobotError;
+
+/// Plans the unit tests share.
+#[cfg(test)]
+pub(crate) mod fixtures {
+    use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+
+    /// One red 2x4 at (20, 20), across the build plate's x.
+    pub fn one_brick() -> Structure {
+        Structure::new(
+            Plate::STANDARD,
+            vec![Brick::new(
+                BrickKind::B2x4,
+                Colour::Red,
+                20,
+                20,
+                1,
+                Orientation::AlongX,
+            )],
+        )
+    }
+}

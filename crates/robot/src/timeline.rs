@@ -117,7 +117,7 @@ impl<'a> Timeline<'a> {
 
 #[cfg(test)]
 mod tests {
-    use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
+    use lego::{BrickKind, Colour};
 
     use super::*;
     use crate::dh::ToolFrame;
@@ -127,17 +127,7 @@ mod tests {
 
     #[test]
     fn a_picked_brick_leaves_storage_and_moves_with_the_tool_until_placed() {
-        let plan = Structure::new(
-            Plate::STANDARD,
-            vec![Brick::new(
-                BrickKind::B2x4,
-                Colour::Red,
-                20,
-                20,
-                1,
-                Orientation::AlongX,
-            )],
-        );
+        let plan = crate::fixtures::one_brick();
         let workcell = paper_workcell();
         let programs = build(&plan, &workcell, &Options::default()).unwrap();
         let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);

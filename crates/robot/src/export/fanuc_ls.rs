@@ -231,25 +231,13 @@ pub fn parse(text: &str, source: &str) -> Result<Vec<Waypoint>, RobotError> {
 
 #[cfg(test)]
 mod tests {
-    use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
-
     use super::*;
     use crate::program::{Options, build};
     use crate::storage::paper_workcell;
 
     #[test]
     fn a_program_reads_back_to_its_waypoints_and_moves() {
-        let plan = Structure::new(
-            Plate::STANDARD,
-            vec![Brick::new(
-                BrickKind::B2x4,
-                Colour::Red,
-                20,
-                20,
-                1,
-                Orientation::AlongX,
-            )],
-        );
+        let plan = crate::fixtures::one_brick();
         let programs = build(&plan, &paper_workcell(), &Options::default()).unwrap();
         let text = program("TEST", "test", &programs.assembly, 50);
         assert!(text.starts_with("/PROG  TEST\n/ATTR\n"));
