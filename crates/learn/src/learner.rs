@@ -249,21 +249,29 @@ const READ_AHEAD: usize = 16;
 
 /// Learns a recording on disk; `progress` hears of every frame. Colour images are decoded
 /// [`READ_AHEAD`] at a time on rayon's pool while the learner works through the previous ones,
-/// so memory stays bounded by two such chunks; depth images are decoded for keyframes only.
+/// so memory stays bounded by two such chunks; depth images are decoded for keyframes only,
+/// unless reading the colour needs the depth anyway ([`Recording::colour_needs_depth`]): then
+/// each frame is read whole, once.
 pub fn learn_recording(
     recording: &Recording,
     mut learner: Learner,
     mut progress: impl FnMut(usize) + Send,
 ) -> Result<Learned, LearnError> {
     use rayon::prelude::*;
+    let whole = recording.colour_needs_depth();
     let read = |start: usize| -> Vec<Result<RgbdFrame, rgbd::RgbdError>> {
         (start..(start + READ_AHEAD).min(recording.len()))
             .into_par_iter()
-            .map(|i| recording.read_colour(i))
+            .map(|i| match whole {
+                true => recording.read_frame(i),
+                false => recording.read_colour(i),
+            })
             .collect()
     };
     let mut depth = |i: usize, frame: &mut RgbdFrame| -> Result<(), LearnError> {
-        frame.depth = recording.read_depth(i)?;
+        if !whole {
+            frame.depth = recording.read_depth(i)?;
+        }
         Ok(())
     };
     let mut chunk = read(0);

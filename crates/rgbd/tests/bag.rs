@@ -43,6 +43,7 @@ fn a_recording_written_as_a_bag_reads_back_frame_for_frame() {
         write_recording(&recording, &path, compression, &|_| ()).unwrap();
         let bag = Recording::open_uncalibrated(&path, 30.0, Plate::STANDARD).unwrap();
         assert_eq!(bag.len(), frames.len(), "{compression:?}");
+        assert!(!bag.colour_needs_depth(), "colour aligned to depth");
         assert!(
             (bag.info.fps - 15.0).abs() < 1e-6,
             "fps from the timestamps: {}",
@@ -90,7 +91,11 @@ fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
     writer.finish().unwrap();
     let bag = Recording::open_uncalibrated(&path, 15.0, Plate::STANDARD).unwrap();
     assert_eq!(bag.info.camera.intrinsics, depth_k);
+    // Its colour is registered through depth, so a reader takes whole frames.
+    assert!(bag.colour_needs_depth());
     let read = bag.read_frame(1).unwrap();
+    assert_eq!(read.colour, bag.read_colour(1).unwrap().colour);
+    assert_eq!(read.depth, bag.read_depth(1).unwrap());
     for v in 0..48u32 {
         for u in 8..56u32 {
             let x = (f64::from(u) - depth_k.cx) / depth_k.fx * z;

@@ -111,6 +111,12 @@ impl RealSenseBag {
         self.pairs.is_empty()
     }
 
+    /// True when the colour stream is aligned to depth already; else reading a frame's colour
+    /// registers it through that frame's depth.
+    pub fn colour_is_aligned(&self) -> bool {
+        self.colour.is_aligned_to(&self.depth.info.intrinsics)
+    }
+
     /// Frame `index`'s depth in counts of [`DEPTH_UNIT_M`], row by row.
     pub fn read_depth(&self, index: usize) -> Result<Vec<u16>, RgbdError> {
         let bytes = self.reader.read(&self.pairs[index].0)?;
@@ -138,7 +144,7 @@ impl RealSenseBag {
         let image = Image::decode(&bytes).map_err(|m| self.bad(index, m))?;
         let rgb = colour_pixels(&image, &self.colour.intrinsics).map_err(|m| self.bad(index, m))?;
         let depth_k = self.depth.info.intrinsics;
-        if self.colour.is_aligned_to(&depth_k) {
+        if self.colour_is_aligned() {
             return Ok(rgb);
         }
         let read;

@@ -203,6 +203,13 @@ impl Recording {
         Ok(frame)
     }
 
+    /// True when reading a frame's colour needs its depth (a bag whose colour sensor sits beside
+    /// depth: the colour is registered through it); [`Recording::read_frame`] then costs no more
+    /// than [`Recording::read_colour`].
+    pub fn colour_needs_depth(&self) -> bool {
+        matches!(&self.frames, Frames::Bag(bag) if !bag.colour_is_aligned())
+    }
+
     /// Reads frame `index`'s colour image only; its depth reads 0 (no return) everywhere. For
     /// readers that look at depth in a few frames only ([`Recording::read_depth`]): decoding
     /// the depth image is much of the cost of reading a frame.
