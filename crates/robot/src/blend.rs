@@ -4,7 +4,8 @@
 //!
 //! The overlap at a waypoint is a share of the shorter of the two ramps (the first move's
 //! deceleration, the second's acceleration): all of it where the summed motion keeps every joint
-//! within its speed and acceleration limits, else a half, a quarter, or none (a full stop,
+//! within its speed and acceleration limits (at 65 points across the overlap, with 1 % of the
+//! acceleration to spare for the moments between them), else a half, a quarter, or none (a full stop,
 //! `FINE`). The arm then cuts the corner by at most what the overlapping parts of the two moves
 //! cover; the sample-by-sample check ([`crate::check`]) sees the cut corner like any other motion.
 
@@ -14,7 +15,12 @@ use crate::trajectory::{Limits, Segment};
 const SHARES: [f64; 3] = [1.0, 0.5, 0.25];
 
 /// Points checked across an overlap.
-const CHECKS: usize = 32;
+const CHECKS: usize = 64;
+
+/// The share of each joint's acceleration limit the summed motion may use at the points checked,
+/// beyond what either move alone uses (each keeps within the limit by itself), so that the sum
+/// keeps within it between them: a Cartesian move's acceleration steps at its knots.
+const HEADROOM: f64 = 0.99;
 
 /// When each segment starts, seconds, and the share of the ramp blended at each waypoint
 /// (segment `i` runs from waypoint `i` to `i + 1`; 0 where the arm stops): waypoints with
@@ -54,8 +60,10 @@ fn within_limits(first: (&Segment, f64), second: (&Segment, f64), limits: &Limit
         let [_, v1, a1] = first.0.at(t - first.1);
         let [_, v2, a2] = second.0.at(t - second.1);
         (0..6).all(|j| {
+            let summed = (a1[j] + a2[j]).abs();
             (v1[j] + v2[j]).abs() <= limits.velocity[j] * (1.0 + 1e-9)
-                && (a1[j] + a2[j]).abs() <= limits.acceleration[j] * (1.0 + 1e-9)
+                && (summed <= limits.acceleration[j] * HEADROOM
+                    || summed <= a1[j].abs().max(a2[j].abs()))
         })
     })
 }

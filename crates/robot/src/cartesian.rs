@@ -2,9 +2,11 @@
 //! rotation along the slerp between them, as joint angles at knots along the way.
 //!
 //! Knots lie at most [`KNOT_SPACING`] apart (a rotation counting at a 0.1 m lever), each solved
-//! by the closed-form IK nearest the knot before. Between knots the stream interpolates the
-//! joints linearly; an interval whose joint-space middle strays more than [`KNOT_TOLERANCE`] from
-//! the path is halved, up to [`MAX_HALVINGS`] times. Where that does not suffice the IK jumps to
+//! by the closed-form IK nearest the knot before; an interval whose joint-space middle strays more
+//! than [`KNOT_TOLERANCE`] from the path is halved, up to [`MAX_HALVINGS`] times, so that the
+//! joints between knots stay on the configuration the knots follow. The stream solves the IK at
+//! every sample, nearest the knots' interpolation, so it lies on the path exactly; the knots give
+//! the joints' rates and curvatures that time the move. Where that does not suffice the IK jumps to
 //! another configuration (the path passes the wrist singularity, where J4 and J6 would have to
 //! spin about an axis they share, or J4 or J6 reaches its limit) and the move is refused: the
 //! caller chooses another way to do the task.
@@ -33,6 +35,8 @@ const LEVER: f64 = 0.1;
 pub struct CartesianPath {
     /// The tool frame that moves straight.
     pub frame: ToolFrame,
+    /// Where it starts and ends.
+    ends: [IsometryMatrix3<f64>; 2],
     /// The path parameter of each knot, from 0 to 1.
     knots: Vec<f64>,
     /// The joint angles at each knot.
@@ -69,6 +73,7 @@ impl CartesianPath {
         let intervals = ((length / KNOT_SPACING).ceil() as usize).max(1);
         let mut path = CartesianPath {
             frame,
+            ends: [start, end],
             knots: vec![0.0],
             joints: vec![*from],
         };
@@ -112,8 +117,10 @@ impl CartesianPath {
         self.extend_to(s, start, end, halvings - 1)
     }
 
-    /// The joint angles at `s ∈ [0, 1]` and their derivative by `s`.
-    pub fn at(&self, s: f64) -> (Joints, Joints) {
+    /// The joint angles at `s ∈ [0, 1]` (solved on the path, nearest the knots' interpolation)
+    /// and their first and second derivatives by `s` (from the knots: the slope of the interval,
+    /// the curvature at its start knot, [`CartesianPath::curvatures`]).
+    pub fn at(&self, s: f64) -> [Joints; 3] {
         let s = s.clamp(0.0, 1.0);
         let i = self
             .knots
@@ -122,10 +129,35 @@ impl CartesianPath {
         let (s0, s1) = (self.knots[i - 1], self.knots[i]);
         let (q0, q1) = (&self.joints[i - 1], &self.joints[i]);
         let u = (s - s0) / (s1 - s0);
-        (
-            std::array::from_fn(|j| q0[j] + u * (q1[j] - q0[j])),
+        let between: Joints = std::array::from_fn(|j| q0[j] + u * (q1[j] - q0[j]));
+        let on_path = match u {
+            0.0 => *q0,
+            1.0 => *q1,
+            _ => solve_nearest(
+                &along(&self.ends[0], &self.ends[1], s),
+                self.frame,
+                &between,
+            )
+            .unwrap_or(between),
+        };
+        let knot = if i >= 2 { i - 1 } else { 1 };
+        [
+            on_path,
             std::array::from_fn(|j| (q1[j] - q0[j]) / (s1 - s0)),
-        )
+            std::array::from_fn(|j| self.curvature_at(knot, j)),
+        ]
+    }
+
+    /// Joint `j`'s second difference at inner knot `i` (0 on a path of one interval).
+    fn curvature_at(&self, i: usize, j: usize) -> f64 {
+        if i + 1 >= self.knots.len() {
+            return 0.0;
+        }
+        let (s0, s2) = (self.knots[i - 1], self.knots[i + 1]);
+        let slope = |a: usize, b: usize| {
+            (self.joints[b][j] - self.joints[a][j]) / (self.knots[b] - self.knots[a])
+        };
+        (slope(i, i + 1) - slope(i - 1, i)) / (0.5 * (s2 - s0))
     }
 
     /// Per joint, the largest rate `|dq/ds|` along the path, rad per unit of `s`.
@@ -138,6 +170,16 @@ impl CartesianPath {
             }
         }
         rates
+    }
+
+    /// Per joint, the largest curvature `|d²q/ds²|` along the path (second differences over the
+    /// knots), rad per unit of `s` squared.
+    pub fn curvatures(&self) -> Joints {
+        std::array::from_fn(|j| {
+            (1..self.knots.len().saturating_sub(1))
+                .map(|i| self.curvature_at(i, j).abs())
+                .fold(0.0, f64::max)
+        })
     }
 
     /// The end configuration.
@@ -196,14 +238,14 @@ mod tests {
             forward(&to, ToolFrame::Tool),
         );
         for k in 0..=997 {
-            let (q, _) = path.at(f64::from(k) / 997.0);
+            let [q, _, _] = path.at(f64::from(k) / 997.0);
             let (metres, radians) = off_path(&forward(&q, ToolFrame::Tool), &start, &end);
             assert!(
                 metres < 1e-4 && radians < 1e-3,
                 "{k}: {metres} m, {radians} rad"
             );
         }
-        assert_eq!(path.at(1.0).0, to);
-        assert_eq!(path.at(0.0).0, from);
+        assert_eq!(path.at(1.0)[0], to);
+        assert_eq!(path.at(0.0)[0], from);
     }
 }

@@ -1,4 +1,4 @@
-//! The check of every streamed sample: joint limits and speeds; the tool (tip to flange) and the
+//! The check of every streamed sample: joint limits, speeds and accelerations; the tool (tip to flange) and the
 //! brick it carries above the table and outside every brick other than the one the step handles.
 
 use lego::{Brick, Structure};
@@ -69,6 +69,11 @@ pub fn check(
                 "J{} moves faster than its speed limit",
                 j + 1
             )));
+        }
+        if let Some(j) =
+            (0..6).find(|&j| s.accelerations[j].abs() > limits.acceleration[j] * (1.0 + 1e-6))
+        {
+            return Err(fail(format!("J{} accelerates beyond its limit", j + 1)));
         }
         let tip = forward(&s.positions, ToolFrame::Tool);
         let up = -tip.rotation.matrix().column(2).into_owned();

@@ -6,9 +6,8 @@
 //! [`ACCEL_PER_SPEED`] × that speed per second; jerk = [`JERK_PER_ACCEL`] × that acceleration
 //! per second. A segment's path parameter s ∈ [0, 1] gets the tightest of `limit_j / rate_j`
 //! over the joints, `rate_j` being `|Δq_j|` for a joint move and the largest `|dq_j/ds|` along a
-//! Cartesian path, so that no joint exceeds its own limit (a Cartesian path's curvature term
-//! `q''·ṡ²` is left out of the acceleration: its knots lie 1 mm apart on nearly straight joint
-//! paths).
+//! Cartesian path, so that no joint exceeds its own limit; a Cartesian move leaves a share of
+//! each joint's acceleration for its path's curvature (`q''·ṡ²`), which bounds its speed too.
 
 use crate::cartesian::CartesianPath;
 use crate::kinematics::{Joints, MAX_SPEED_DEG};
@@ -21,6 +20,11 @@ pub const ACCEL_PER_SPEED: f64 = 4.0;
 
 /// Jerk limit per unit of acceleration limit, 1/s (the acceleration is reached in 1/8 s).
 pub const JERK_PER_ACCEL: f64 = 8.0;
+
+/// The largest share of a joint's acceleration limit a Cartesian move leaves for its path's
+/// curvature (the `q''·ṡ²` term of the joint's acceleration); a path that would need more is
+/// taken slower.
+pub const MAX_CURVATURE_SHARE: f64 = 0.5;
 
 /// Per-joint velocity, acceleration and jerk limits (rad/s, rad/s², rad/s³).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -190,12 +194,36 @@ impl Segment {
     }
 
     /// The fastest move along `path` from `from` within `limits`: the path parameter's speed,
-    /// acceleration and jerk bounded by each joint's limit over its largest rate along the path.
+    /// acceleration and jerk bounded by each joint's limit over its largest rate along the path,
+    /// less the share of each joint's acceleration that the path's curvature takes at that speed
+    /// (`|q''|·ṡ²`, at most [`MAX_CURVATURE_SHARE`], which then bounds the speed).
     pub fn along(from: Joints, path: CartesianPath, limits: &Limits) -> Segment {
+        let (rates, curvatures) = (path.rates(), path.curvatures());
+        let share_at = |speed: f64| {
+            (0..6)
+                .map(|j| curvatures[j] * speed * speed / limits.acceleration[j])
+                .fold(0.0, f64::max)
+        };
+        let mut speed = profile_for(&rates, limits).peak_speed;
+        if share_at(speed) > MAX_CURVATURE_SHARE {
+            speed = (0..6)
+                .filter(|&j| curvatures[j] > 0.0)
+                .map(|j| (MAX_CURVATURE_SHARE * limits.acceleration[j] / curvatures[j]).sqrt())
+                .fold(speed, f64::min);
+        }
+        let share = share_at(speed).min(MAX_CURVATURE_SHARE);
+        let bounded = Limits {
+            velocity: std::array::from_fn(|j| match rates[j] > 0.0 {
+                true => limits.velocity[j].min(speed * rates[j]),
+                false => limits.velocity[j],
+            }),
+            acceleration: limits.acceleration.map(|a| a * (1.0 - share)),
+            jerk: limits.jerk,
+        };
         Segment {
             from,
             to: *path.end(),
-            profile: profile_for(&path.rates(), limits),
+            profile: profile_for(&rates, &bounded),
             path: Some(path),
         }
     }
@@ -213,14 +241,19 @@ impl Segment {
     /// Joint positions, velocities and accelerations at time `t` into the segment.
     pub fn at(&self, t: f64) -> [Joints; 3] {
         let [s, v, a, _] = self.profile.at(t);
-        let (q, rate) = match &self.path {
+        let [q, rate, curvature] = match &self.path {
             Some(path) => path.at(s),
             None => {
                 let delta: Joints = std::array::from_fn(|i| self.to[i] - self.from[i]);
-                (std::array::from_fn(|i| self.from[i] + s * delta[i]), delta)
+                let q = std::array::from_fn(|i| self.from[i] + s * delta[i]);
+                [q, delta, [0.0; 6]]
             }
         };
-        [q, rate.map(|d| v * d), rate.map(|d| a * d)]
+        [
+            q,
+            rate.map(|d| v * d),
+            std::array::from_fn(|j| rate[j] * a + curvature[j] * v * v),
+        ]
     }
 }
 
@@ -412,5 +445,45 @@ mod tests {
         // J6 (6 rad at 500°/s) bounds the time.
         assert!(seg.duration() > 6.0 / limits.velocity[5]);
         assert_eq!(samples.last().unwrap().positions, seg.to);
+    }
+
+    #[test]
+    fn a_straight_tool_move_keeps_every_joint_within_its_limits_curvature_included() {
+        use crate::dh::ToolFrame;
+        use crate::ik::solve_nearest;
+        use crate::kinematics::{forward, home};
+        use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
+
+        // A 14° turn of the tool 2° from the wrist singularity: J4 and J6 swing round on a bent
+        // path.
+        let mut from = home();
+        from[4] = 2f64.to_radians();
+        let start = forward(&from, ToolFrame::Tool);
+        let turn = Rotation3::from_axis_angle(&Vector3::x_axis(), 14f64.to_radians());
+        let end = start * IsometryMatrix3::from_parts(Translation3::identity(), turn);
+        let to = solve_nearest(&end, ToolFrame::Tool, &from).unwrap();
+        let path = CartesianPath::new(&from, &to, ToolFrame::Tool).unwrap();
+        assert!(path.curvatures().iter().any(|&c| c > 0.0));
+        let limits = Limits::scaled(1.0);
+        let segment = Segment::along(from, path, &limits);
+        let samples = sample(std::slice::from_ref(&segment), &[0.0]);
+        for s in &samples {
+            for j in 0..6 {
+                assert!(s.velocities[j].abs() <= limits.velocity[j] * (1.0 + 1e-9));
+                assert!(s.accelerations[j].abs() <= limits.acceleration[j] * (1.0 + 1e-9));
+            }
+        }
+        // The stream's own second differences agree that no joint accelerates past its limit.
+        for w in samples.windows(3) {
+            let dt = 1.0 / RATE_HZ;
+            if w[2].time - w[0].time < 2.0 * dt - 1e-9 {
+                continue;
+            }
+            for j in 0..6 {
+                let a =
+                    (w[2].positions[j] - 2.0 * w[1].positions[j] + w[0].positions[j]) / (dt * dt);
+                assert!(a.abs() <= limits.acceleration[j] * 1.05, "J{}: {a}", j + 1);
+            }
+        }
     }
 }
