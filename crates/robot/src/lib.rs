@@ -20,7 +20,7 @@
 //!
 //! In a release build an IK solve (all branches, nearest chosen) takes a few microseconds and
 //! FK∘IK agrees within 5e-12 m. On the default workcell every example builds and simulates back;
-//! a brick takes 3.2–3.6 s on average at speed scale 0.5 and 2.5–2.7 s at 1.0 (the paper: within
+//! a brick takes 3.3–3.6 s on average at speed scale 0.5 and 2.5–2.7 s at 1.0 (the paper: within
 //! 5 s), the tool within 0.12 mm of its straight path while on a brick.
 
 #[cfg(feature = "bench")]
