@@ -36,6 +36,7 @@ pub mod error;
 pub mod export;
 pub mod ik;
 pub mod kinematics;
+mod layout;
 pub mod motion;
 pub mod path_error;
 pub mod picture;

@@ -5,18 +5,16 @@ use lego::{Brick, PressSide, Structure};
 
 use crate::check::check;
 use crate::error::RobotError;
-use crate::kinematics::{Joints, home};
-use crate::motion::{Motion, Site, Stage, Waypoint, transfer};
+use crate::layout::{LaidOut, Layout};
+use crate::motion::Waypoint;
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
-use crate::timed::{blendable, segment, timed};
-use crate::tool::{PREFERENCE, obstruction};
+use crate::timed::{blendable, timed};
 use crate::trajectory::Limits;
 use crate::workcell::{PlatePose, Workcell};
 
 pub use crate::timed::Program;
 
-/// How many press sides the disassembly may drop, one step at a time, for motions the check
-/// refuses, before it falls back to the assembly's sides.
+/// How many press sides a program may drop, one step at a time, for motions the check refuses.
 const MAX_DROPPED: usize = 8;
 
 /// How far above the highest brick (built or stored) the tool tip crosses, metres.
@@ -94,257 +92,62 @@ pub fn build(
     refuse_unbuildable(plan)?;
     let slots = allocate(plan, workcell)?;
     refuse_unstable(plan)?;
-    let mut plan = with_brick_seq(plan, workcell, &slots);
+    let plan = with_brick_seq(plan, workcell, &slots);
     let stored: Vec<Brick> = stored_bricks(workcell, &plan, &slots);
     let clearance_z = clearance_height(workcell, &plan, &stored);
     let limits = Limits::scaled(options.speed_scale);
 
-    // Assembly: choose each step's press side and its waypoints.
-    let start = home();
-    let mut waypoints = vec![Waypoint {
-        step: 1,
-        stage: Stage::Home,
-        q: start,
-        motion: Motion::Joint,
-    }];
-    let mut sides = Vec::with_capacity(plan.bricks.len());
-    let mut free_sides = Vec::with_capacity(plan.bricks.len());
-    for i in 0..plan.bricks.len() {
-        let step = i + 1;
-        let target = &plan.bricks[i];
-        let in_storage = present_in_storage(workcell, &stored, &slots, i);
-        let slot_brick = &stored[slots[i]];
-        let mut blocked = Vec::new();
-        let mut unreachable = Vec::new();
-        let given = target.meta.press_side;
-        let candidates = given
-            .into_iter()
-            .chain(PREFERENCE.into_iter().filter(|s| Some(*s) != given));
-        let mut free = Vec::new();
-        for side in candidates {
-            if let Some(b) = obstruction(target, side, &plan.bricks[..i]) {
-                blocked.push(format!("side {}: the tool would hit {b}", side.code()));
-            } else if let Some(b) = obstruction(slot_brick, side, in_storage.iter().copied()) {
-                blocked.push(format!(
-                    "side {}: in storage the tool would hit {b}",
-                    side.code()
-                ));
-            } else {
-                free.push(side);
-            }
-        }
-        let q = waypoints.last().expect("starts at home").q;
-        let from = Site {
-            plate: &workcell.storage,
-            brick: slot_brick,
-        };
-        let to = Site {
-            plate: &workcell.assembly,
-            brick: target,
-        };
-        let found = quickest(&free, given, &q, &limits, &mut unreachable, |side| {
-            transfer(step, from, to, side, clearance_z, &q)
-        });
-        free_sides.push(free);
-        let Some((side, w)) = found else {
-            let slot = &workcell.slots[slots[i]].name;
-            return Err(if unreachable.is_empty() {
-                RobotError::Blocked {
-                    step,
-                    reason: format!("no press side leaves the tool room: {}", blocked.join("; ")),
-                }
-            } else {
-                unreachable.extend(blocked);
-                RobotError::Unreachable {
-                    step,
-                    what: format!(
-                        "{target} from storage slot {slot}: {}",
-                        unreachable.join("; ")
-                    ),
-                }
-            });
-        };
-        sides.push(side);
-        waypoints.extend(w);
-    }
-    let last_step = plan.bricks.len().max(1);
-    waypoints.push(Waypoint {
-        step: last_step,
-        stage: Stage::Home,
-        q: start,
-        motion: Motion::Joint,
-    });
-    for (brick, side) in plan.bricks.iter_mut().zip(&sides) {
-        brick.meta.press_side = Some(*side);
-    }
-
-    // Disassembly: the same steps in reverse, each brick back to its slot; pressing where its
-    // transfer is quickest, unless that carries a brick into another (the checks say), then on
-    // the assembly's sides.
     let checked = Checked {
         limits: &limits,
         workcell,
         stored: &stored,
         slots: &slots,
     };
-    let assembly = checked.program(waypoints, &plan)?;
-    let layout = Layout {
+
+    // Assembly: each step's press side and its waypoints.
+    let assembling = Layout {
         plan: &plan,
         workcell,
         stored: &stored,
         slots: &slots,
         clearance_z,
+        limits: &limits,
     };
-    // The check places the carried brick by the side each step presses, so it is given the plan
-    // as the disassembly presses it.
-    // A side whose motion the check refuses (the carried brick swung into a neighbour) is
-    // dropped for its step and the disassembly laid out again.
+    let mut free_sides = Vec::new();
+    let (assembly, pressed) = checked.with_drops(true, |dropped| {
+        let (laid_out, free) = assembling.assembly(dropped)?;
+        free_sides = free;
+        Ok(laid_out)
+    })?;
+
+    // Disassembly: the same steps in reverse, each brick back to its slot, pressing where its
+    // transfer is quickest among the sides free in assembly; failing that, on the assembly's
+    // sides. The check places the carried brick by the side each step presses, so it is given
+    // the plan as the disassembly presses it.
+    let sides: Vec<PressSide> = pressed
+        .bricks
+        .iter()
+        .map(|b| b.meta.press_side.expect("pressed"))
+        .collect();
+    let layout = Layout {
+        plan: &pressed,
+        ..assembling
+    };
     let taken_apart = |free: Option<&[Vec<PressSide>]>| {
-        let mut dropped: Vec<(usize, PressSide)> = Vec::new();
-        loop {
-            let (back, pressed) = layout.disassembly(&sides, free, &dropped, &limits)?;
-            let refused = match checked.program(back, &pressed) {
-                Ok(program) => return Ok(program),
-                Err(e) => e,
-            };
-            let RobotError::UnsafeSample { step, .. } = refused else {
-                return Err(refused);
-            };
-            let side = pressed.bricks[step - 1].meta.press_side.expect("pressed");
-            if free.is_none() || dropped.len() >= MAX_DROPPED || dropped.contains(&(step, side)) {
-                return Err(refused);
-            }
-            dropped.push((step, side));
-        }
+        checked.with_drops(free.is_some(), |dropped| {
+            layout.disassembly(&sides, free, dropped)
+        })
     };
     let disassembly = match taken_apart(Some(&free_sides)) {
-        Ok(program) => program,
-        Err(_) => taken_apart(None)?,
+        Ok((program, _)) => program,
+        Err(_) => taken_apart(None)?.0,
     };
     Ok(Programs {
-        plan,
+        plan: pressed,
         slots,
         assembly,
         disassembly,
     })
-}
-
-/// What the disassembly is laid out in.
-struct Layout<'a> {
-    plan: &'a Structure,
-    workcell: &'a Workcell,
-    stored: &'a [Brick],
-    slots: &'a [usize],
-    clearance_z: f64,
-}
-
-impl Layout<'_> {
-    /// The disassembly's waypoints: the plan's steps in reverse, each brick back to its slot,
-    /// pressed on the assembly's side or, given each step's free sides, on the quickest among
-    /// them but those `dropped` for its step; and the plan with the sides it presses.
-    fn disassembly(
-        &self,
-        sides: &[PressSide],
-        free_sides: Option<&[Vec<PressSide>]>,
-        dropped: &[(usize, PressSide)],
-        limits: &Limits,
-    ) -> Result<(Vec<Waypoint>, Structure), RobotError> {
-        let (plan, workcell) = (self.plan, self.workcell);
-        let mut pressed = plan.clone();
-        let start = home();
-        let mut back = vec![Waypoint {
-            step: plan.bricks.len().max(1),
-            stage: Stage::Home,
-            q: start,
-            motion: Motion::Joint,
-        }];
-        for i in (0..plan.bricks.len()).rev() {
-            let q = back.last().expect("starts at home").q;
-            let from = Site {
-                plate: &workcell.assembly,
-                brick: &plan.bricks[i],
-            };
-            let to = Site {
-                plate: &workcell.storage,
-                brick: &self.stored[self.slots[i]],
-            };
-            let others = free_sides.map_or(&[][..], |free| &free[i][..]);
-            let order: Vec<PressSide> = std::iter::once(sides[i])
-                .chain(others.iter().copied().filter(|&s| s != sides[i]))
-                .filter(|&s| !dropped.contains(&(i + 1, s)))
-                .collect();
-            let mut unreachable = Vec::new();
-            let found = quickest(&order, None, &q, limits, &mut unreachable, |side| {
-                transfer(i + 1, from, to, side, self.clearance_z, &q)
-            });
-            let Some((side, w)) = found else {
-                return Err(RobotError::Unreachable {
-                    step: i + 1,
-                    what: format!(
-                        "taking {} apart: {}",
-                        plan.bricks[i],
-                        unreachable.join("; ")
-                    ),
-                });
-            };
-            pressed.bricks[i].meta.press_side = Some(side);
-            back.extend(w);
-        }
-        back.push(Waypoint {
-            step: 1,
-            stage: Stage::Home,
-            q: start,
-            motion: Motion::Joint,
-        });
-        Ok((back, pressed))
-    }
-}
-
-/// Of the `sides`, `given` where it is among them and reachable (the plan's own choice), else
-/// the one whose transfer from `start` takes least time; `None` when none is reachable, with each
-/// reason in `unreachable`. The moves on a brick follow their straight paths on every side, so
-/// the time tells the sides apart: near the wrist singularity J4 and J6 turn far for a little
-/// tool motion, and that side is slow.
-fn quickest(
-    sides: &[PressSide],
-    given: Option<PressSide>,
-    start: &Joints,
-    limits: &Limits,
-    unreachable: &mut Vec<String>,
-    mut transfer_by: impl FnMut(PressSide) -> Result<Vec<Waypoint>, String>,
-) -> Option<(PressSide, Vec<Waypoint>)> {
-    let mut best: Option<(PressSide, Vec<Waypoint>, f64)> = None;
-    for &side in sides {
-        match transfer_by(side) {
-            Ok(w) => {
-                let seconds = rest_to_rest_seconds(start, &w, limits);
-                if Some(side) == given {
-                    return Some((side, w));
-                }
-                if best.as_ref().is_none_or(|(_, _, least)| seconds < *least) {
-                    best = Some((side, w, seconds));
-                }
-            }
-            Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
-        }
-    }
-    best.map(|(side, w, _)| (side, w))
-}
-
-/// The seconds the moves through `waypoints` from `start` take, stopping at each.
-fn rest_to_rest_seconds(start: &Joints, waypoints: &[Waypoint], limits: &Limits) -> f64 {
-    let mut from = Waypoint {
-        step: 0,
-        stage: Stage::Home,
-        q: *start,
-        motion: Motion::Joint,
-    };
-    let mut seconds = 0.0;
-    for to in waypoints {
-        seconds += segment(&from, to, limits).map_or(f64::INFINITY, |s| s.duration());
-        from = to.clone();
-    }
-    seconds
 }
 
 /// What a program is checked against.
@@ -356,6 +159,33 @@ struct Checked<'a> {
 }
 
 impl Checked<'_> {
+    /// The program `lay_out` gives (its waypoints and the plan as it presses), checked: where
+    /// `may_drop`, a press side whose motion the check refuses (a carried or levered brick swung
+    /// into a neighbour) is dropped for its step and the program laid out again, up to
+    /// [`MAX_DROPPED`] times.
+    fn with_drops(
+        &self,
+        may_drop: bool,
+        mut lay_out: impl FnMut(&[(usize, PressSide)]) -> Result<LaidOut, RobotError>,
+    ) -> Result<(Program, Structure), RobotError> {
+        let mut dropped: Vec<(usize, PressSide)> = Vec::new();
+        loop {
+            let LaidOut { waypoints, pressed } = lay_out(&dropped)?;
+            let refused = match self.program(waypoints, &pressed) {
+                Ok(program) => return Ok((program, pressed)),
+                Err(e) => e,
+            };
+            let RobotError::UnsafeSample { step, .. } = refused else {
+                return Err(refused);
+            };
+            let side = pressed.bricks[step - 1].meta.press_side.expect("pressed");
+            if !may_drop || dropped.len() >= MAX_DROPPED || dropped.contains(&(step, side)) {
+                return Err(refused);
+            }
+            dropped.push((step, side));
+        }
+    }
+
     /// The program through `waypoints`, timed and checked against `plan` (pressed as it says),
     /// blended where the check allows: a step whose blended motion the check refuses stops at its
     /// waypoints instead.
@@ -393,19 +223,6 @@ impl Checked<'_> {
     }
 }
 
-/// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.
-fn present_in_storage<'a>(
-    workcell: &Workcell,
-    stored: &'a [Brick],
-    slots: &[usize],
-    i: usize,
-) -> Vec<&'a Brick> {
-    (0..workcell.slots.len())
-        .filter(|s| !slots[..=i].contains(s))
-        .map(|s| &stored[s])
-        .collect()
-}
-
 /// The tool tip's crossing height: [`CLEARANCE`] above the highest brick top on either plate.
 fn clearance_height(workcell: &Workcell, plan: &Structure, stored: &[Brick]) -> f64 {
     let h = lego::catalogue::BRICK_HEIGHT;
@@ -423,6 +240,7 @@ mod tests {
     use super::*;
     use crate::dh::ToolFrame;
     use crate::kinematics::forward;
+    use crate::motion::{Motion, Stage};
     use crate::storage::paper_workcell;
 
     /// Checks the assembly after inserting a move to step 1's press pose `drop` metres lower into
