@@ -4,12 +4,13 @@
 //! Knots lie at most [`KNOT_SPACING`] apart (a rotation counting at a 0.1 m lever), each solved
 //! by the closed-form IK nearest the knot before; an interval whose joint-space middle strays more
 //! than [`KNOT_TOLERANCE`] from the path is halved, up to [`MAX_HALVINGS`] times, so that the
-//! joints between knots stay on the configuration the knots follow. The stream solves the IK at
-//! every sample, nearest the knots' interpolation, so it lies on the path exactly; the knots give
-//! the joints' rates and curvatures that time the move. Where that does not suffice the IK jumps to
-//! another configuration (the path passes the wrist singularity, where J4 and J6 would have to
-//! spin about an axis they share, or J4 or J6 reaches its limit) and the move is refused: the
-//! caller chooses another way to do the task.
+//! joints between knots stay on the configuration the knots follow. Where that does not suffice
+//! the IK jumps to another configuration (the path passes the wrist singularity, where J4 and J6
+//! would have to spin about an axis they share, or J4 or J6 reaches its limit) and the move is
+//! refused: the caller chooses another way to do the task.
+//!
+//! The stream solves the IK at every sample, nearest the knots' interpolation, so it lies on the
+//! path exactly; the knots give the joints' rates and curvatures that time the move.
 
 use nalgebra::{IsometryMatrix3, Translation3};
 
