@@ -57,8 +57,8 @@ fn within_limits(first: (&Segment, f64), second: (&Segment, f64), limits: &Limit
     }
     (0..=CHECKS).all(|k| {
         let t = begin + (end - begin) * k as f64 / CHECKS as f64;
-        let [_, v1, a1] = first.0.at(t - first.1);
-        let [_, v2, a2] = second.0.at(t - second.1);
+        let [v1, a1] = first.0.motion_at(t - first.1);
+        let [v2, a2] = second.0.motion_at(t - second.1);
         (0..6).all(|j| {
             let summed = (a1[j] + a2[j]).abs();
             (v1[j] + v2[j]).abs() <= limits.velocity[j] * (1.0 + 1e-9)

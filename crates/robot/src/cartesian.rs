@@ -118,35 +118,45 @@ impl CartesianPath {
         self.extend_to(s, start, end, halvings - 1)
     }
 
-    /// The joint angles at `s ∈ [0, 1]` (solved on the path, nearest the knots' interpolation)
-    /// and their first and second derivatives by `s` (from the knots: the slope of the interval,
-    /// the curvature at its start knot, [`CartesianPath::curvatures`]).
-    pub fn at(&self, s: f64) -> [Joints; 3] {
+    /// The joint angles at `s ∈ [0, 1]`: solved on the path, nearest the knots' interpolation.
+    pub fn position(&self, s: f64) -> Joints {
+        let (i, u) = self.interval(s);
+        let (q0, q1) = (&self.joints[i - 1], &self.joints[i]);
+        let between: Joints = std::array::from_fn(|j| q0[j] + u * (q1[j] - q0[j]));
+        match u {
+            0.0 => *q0,
+            1.0 => *q1,
+            _ => solve_nearest(
+                &along(&self.ends[0], &self.ends[1], s.clamp(0.0, 1.0)),
+                self.frame,
+                &between,
+            )
+            .unwrap_or(between),
+        }
+    }
+
+    /// The joint angles' first and second derivatives by `s` at `s ∈ [0, 1]`, from the knots:
+    /// the slope of the interval, the curvature at its start knot ([`CartesianPath::curvatures`]).
+    pub fn derivatives(&self, s: f64) -> [Joints; 2] {
+        let (i, _) = self.interval(s);
+        let (s0, s1) = (self.knots[i - 1], self.knots[i]);
+        let (q0, q1) = (&self.joints[i - 1], &self.joints[i]);
+        let knot = if i >= 2 { i - 1 } else { 1 };
+        [
+            std::array::from_fn(|j| (q1[j] - q0[j]) / (s1 - s0)),
+            std::array::from_fn(|j| self.curvature_at(knot, j)),
+        ]
+    }
+
+    /// The interval `s ∈ [0, 1]` lies in (it ends at knot `i`) and how far into it, from 0 to 1.
+    fn interval(&self, s: f64) -> (usize, f64) {
         let s = s.clamp(0.0, 1.0);
         let i = self
             .knots
             .partition_point(|&k| k <= s)
             .clamp(1, self.knots.len() - 1);
         let (s0, s1) = (self.knots[i - 1], self.knots[i]);
-        let (q0, q1) = (&self.joints[i - 1], &self.joints[i]);
-        let u = (s - s0) / (s1 - s0);
-        let between: Joints = std::array::from_fn(|j| q0[j] + u * (q1[j] - q0[j]));
-        let on_path = match u {
-            0.0 => *q0,
-            1.0 => *q1,
-            _ => solve_nearest(
-                &along(&self.ends[0], &self.ends[1], s),
-                self.frame,
-                &between,
-            )
-            .unwrap_or(between),
-        };
-        let knot = if i >= 2 { i - 1 } else { 1 };
-        [
-            on_path,
-            std::array::from_fn(|j| (q1[j] - q0[j]) / (s1 - s0)),
-            std::array::from_fn(|j| self.curvature_at(knot, j)),
-        ]
+        (i, (s - s0) / (s1 - s0))
     }
 
     /// Joint `j`'s second difference at inner knot `i` (0 on a path of one interval).
@@ -239,14 +249,14 @@ mod tests {
             forward(&to, ToolFrame::Tool),
         );
         for k in 0..=997 {
-            let [q, _, _] = path.at(f64::from(k) / 997.0);
+            let q = path.position(f64::from(k) / 997.0);
             let (metres, radians) = off_path(&forward(&q, ToolFrame::Tool), &start, &end);
             assert!(
                 metres < 1e-4 && radians < 1e-3,
                 "{k}: {metres} m, {radians} rad"
             );
         }
-        assert_eq!(path.at(1.0)[0], to);
-        assert_eq!(path.at(0.0)[0], from);
+        assert_eq!(path.position(1.0), to);
+        assert_eq!(path.position(0.0), from);
     }
 }

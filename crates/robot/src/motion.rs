@@ -312,7 +312,7 @@ mod tests {
             assert_eq!(pair[1].motion, Motion::Linear(pivot));
             let path = CartesianPath::new(&pair[0].q, &pair[1].q, pivot).unwrap();
             for k in 0..=50 {
-                let [q, _, _] = path.at(f64::from(k) / 50.0);
+                let q = path.position(f64::from(k) / 50.0);
                 drift = drift.max((forward(&q, pivot).translation.vector - at).norm());
             }
         }

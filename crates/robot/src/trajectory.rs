@@ -240,17 +240,23 @@ impl Segment {
 
     /// Joint positions, velocities and accelerations at time `t` into the segment.
     pub fn at(&self, t: f64) -> [Joints; 3] {
+        let s = self.profile.at(t)[0];
+        let q = match &self.path {
+            Some(path) => path.position(s),
+            None => std::array::from_fn(|i| self.from[i] + s * (self.to[i] - self.from[i])),
+        };
+        let [v, a] = self.motion_at(t);
+        [q, v, a]
+    }
+
+    /// Joint velocities and accelerations at time `t` into the segment (no IK solved).
+    pub fn motion_at(&self, t: f64) -> [Joints; 2] {
         let [s, v, a, _] = self.profile.at(t);
-        let [q, rate, curvature] = match &self.path {
-            Some(path) => path.at(s),
-            None => {
-                let delta: Joints = std::array::from_fn(|i| self.to[i] - self.from[i]);
-                let q = std::array::from_fn(|i| self.from[i] + s * delta[i]);
-                [q, delta, [0.0; 6]]
-            }
+        let [rate, curvature] = match &self.path {
+            Some(path) => path.derivatives(s),
+            None => [std::array::from_fn(|i| self.to[i] - self.from[i]), [0.0; 6]],
         };
         [
-            q,
             rate.map(|d| v * d),
             std::array::from_fn(|j| rate[j] * a + curvature[j] * v * v),
         ]
