@@ -15,12 +15,12 @@
 //! wrist cannot follow (near its singularity) is refused, so that the caller presses another side.
 
 use lego::{Brick, PressSide};
-use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
+use nalgebra::{IsometryMatrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector4};
 
 use crate::cartesian::CartesianPath;
 use crate::dh::ToolFrame;
 use crate::ik::solve_nearest;
-use crate::kinematics::{Joints, LIMITS_DEG, angle_between, forward};
+use crate::kinematics::{Joints, LIMITS_DEG, forward};
 use crate::tool::grab_pose;
 use crate::workcell::PlatePose;
 
@@ -250,25 +250,33 @@ pub fn off_path(
         0.0
     };
     let off_line = (p - (a + t * d)).norm();
-    let turn_at = |s: f64| angle_between(&pose.rotation, &start.rotation.slerp(&end.rotation, s));
-    // The nearest of 65 rotations along the slerp, then refined by ternary search around it (the
-    // angle is unimodal there).
-    let coarse = (0..=64)
-        .min_by(|&a, &b| turn_at(f64::from(a) / 64.0).total_cmp(&turn_at(f64::from(b) / 64.0)))
-        .expect("65 points");
-    let (mut lo, mut hi) = (
-        (f64::from(coarse) - 1.0).max(0.0) / 64.0,
-        (f64::from(coarse) + 1.0).min(64.0) / 64.0,
-    );
-    for _ in 0..30 {
-        let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
-        if turn_at(m1) < turn_at(m2) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
+    (
+        off_line,
+        off_slerp(&pose.rotation, &start.rotation, &end.rotation),
+    )
+}
+
+/// The angle between `rotation` and the nearest rotation on the slerp from `start` to `end`,
+/// radians. The slerp is an arc of a great circle of unit quaternions; the nearest point of that
+/// circle to `rotation`'s quaternion (either sign) is its projection onto the circle's plane,
+/// clamped to the arc.
+fn off_slerp(rotation: &Rotation3<f64>, start: &Rotation3<f64>, end: &Rotation3<f64>) -> f64 {
+    let quaternion =
+        |r: &Rotation3<f64>| UnitQuaternion::from_rotation_matrix(r).into_inner().coords;
+    let (q, q0, mut q1) = (quaternion(rotation), quaternion(start), quaternion(end));
+    if q0.dot(&q1) < 0.0 {
+        q1 = -q1; // the slerp takes the shorter way
     }
-    (off_line, turn_at(0.5 * (lo + hi)))
+    let across = q1 - q0 * q0.dot(&q1);
+    let arc = across.norm().atan2(q0.dot(&q1));
+    let axis = across.try_normalize(1e-15).unwrap_or_else(Vector4::zeros);
+    let nearest = |q: Vector4<f64>| {
+        let phase = q.dot(&axis).atan2(q.dot(&q0)).clamp(0.0, arc);
+        let on_arc = q0 * phase.cos() + axis * phase.sin();
+        let along = q.dot(&on_arc);
+        2.0 * (q - on_arc * along).norm().atan2(along)
+    };
+    nearest(q).min(nearest(-q))
 }
 
 /// How close to its limit J4 or J6 may come at a crossing, degrees (the twists and presses that
@@ -352,5 +360,33 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn off_path_turns_from_the_nearest_rotation_on_the_slerp() {
+        use crate::kinematics::angle_between;
+        let turn = |axis: Vector3<f64>, deg: f64| {
+            Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), deg.to_radians())
+        };
+        let start = turn(Vector3::new(0.3, -1.0, 0.2), 40.0);
+        let end = start * turn(Vector3::new(1.0, 0.4, -0.5), 25.0);
+        let iso = |r: Rotation3<f64>| IsometryMatrix3::from_parts(Translation3::identity(), r);
+        for (axis, deg) in [
+            (Vector3::new(0.0, 0.0, 1.0), 3.0),
+            (Vector3::new(1.0, 1.0, 0.0), 60.0),
+            (Vector3::new(-0.2, 0.7, 0.1), 170.0),
+        ] {
+            let pose = start * turn(axis, deg);
+            let (_, off) = off_path(&iso(pose), &iso(start), &iso(end));
+            let sampled = (0..=20_000)
+                .map(|k| angle_between(&pose, &start.slerp(&end, f64::from(k) / 20_000.0)))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                (off - sampled).abs() < 1e-6,
+                "{deg}°: {off} against {sampled}"
+            );
+        }
+        let on = start.slerp(&end, 0.3);
+        assert!(off_path(&iso(on), &iso(start), &iso(end)).1 < 1e-7);
     }
 }
