@@ -1,12 +1,12 @@
-//! Blends at the waypoints of free travel: the move out of such a waypoint starts while the move
-//! into it still decelerates, and the two motions add (the controller's `CNT`), so that the arm
-//! passes the waypoint without stopping.
+//! Blends at the waypoints the arm need not stop at ([`crate::motion::Stage::blends`]): the move
+//! out of such a waypoint starts while the move into it still decelerates, and the two motions add
+//! (the controller's `CNT`), so that the arm passes the waypoint without stopping.
 //!
 //! The overlap at a waypoint is a share of the shorter of the two ramps (the first move's
 //! deceleration, the second's acceleration): all of it where the summed motion keeps every joint
 //! within its speed and acceleration limits (at 65 points across the overlap, with 1 % of the
-//! acceleration to spare for the moments between them), else a half, a quarter, or none (a full stop,
-//! `FINE`). The arm then cuts the corner by at most what the overlapping parts of the two moves
+//! acceleration to spare for the moments between them), else a half, a quarter, or none (a full
+//! stop, `FINE`). The arm then cuts the corner by at most what the overlapping parts of the two moves
 //! cover; the sample-by-sample check ([`crate::check`]) sees the cut corner like any other motion.
 
 use crate::trajectory::{Limits, Segment};

@@ -1,5 +1,6 @@
-//! The check of every streamed sample: joint limits, speeds and accelerations; the tool (tip to flange) and the
-//! brick it carries above the table and outside every brick other than the one the step handles.
+//! The check of every streamed sample: joint limits, speeds and accelerations; the tool (tip to
+//! flange) and the brick it carries above the table and outside every brick other than the one
+//! the step handles.
 
 use lego::{Brick, Structure};
 use nalgebra::{IsometryMatrix3, Point3, Vector3};

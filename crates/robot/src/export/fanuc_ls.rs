@@ -28,18 +28,26 @@ pub fn utool(frame: ToolFrame) -> u32 {
     }
 }
 
-/// The user tool frames as offsets from the faceplate (millimetres along its x and z axes, as
-/// the authors' tool rows give them), with the name each is set under.
-pub const TOOL_FRAMES: [(u32, &str, f64, f64); 3] = [
-    (1, "LEGO TIP", 0.0, 114.2),
-    (2, "ASSEMBLE PIVOT", 7.8, 114.2),
-    (3, "DISASSEMBLE PIVOT", 0.0, 123.8),
+/// The user tool frames, with the name each is set under.
+pub const TOOL_FRAMES: [(ToolFrame, &str); 3] = [
+    (ToolFrame::Tool, "LEGO TIP"),
+    (ToolFrame::Assemble, "ASSEMBLE PIVOT"),
+    (ToolFrame::Disassemble, "DISASSEMBLE PIVOT"),
 ];
+
+/// `frame`'s offset from the faceplate, millimetres along the faceplate's x and z axes to a tenth:
+/// what its DH row adds to the flange's (the authors' tool rows).
+pub fn tool_offset_mm(frame: ToolFrame) -> (f64, f64) {
+    let (tool, flange) = (frame.last_row(), ToolFrame::Flange.last_row());
+    let tenths = |metres: f64| (metres * 1e4).round() / 10.0;
+    (tenths(tool.a), tenths(flange.d - tool.d))
+}
 
 /// The frame a user tool number names.
 fn frame_of(number: u32) -> Option<ToolFrame> {
-    [ToolFrame::Tool, ToolFrame::Assemble, ToolFrame::Disassemble]
+    TOOL_FRAMES
         .into_iter()
+        .map(|(frame, _)| frame)
         .find(|&f| utool(f) == number)
 }
 
@@ -49,7 +57,10 @@ pub fn program(name: &str, comment: &str, program: &Program, speed_percent: u32)
     let waypoints = &program.waypoints;
     let mut mn: Vec<String> = TOOL_FRAMES
         .iter()
-        .map(|(n, what, x, z)| format!("!UTOOL {n} {what}: X {x} mm, Z {z} mm ;"))
+        .map(|&(frame, what)| {
+            let (x, z) = tool_offset_mm(frame);
+            format!("!UTOOL {} {what}: X {x} mm, Z {z} mm ;", utool(frame))
+        })
         .collect();
     let mut tools = Vec::with_capacity(waypoints.len());
     let mut active = utool(ToolFrame::Tool);
