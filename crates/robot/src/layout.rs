@@ -9,16 +9,18 @@ use lego::{Brick, PressSide, Structure};
 
 use crate::error::RobotError;
 use crate::kinematics::{Joints, home};
-use crate::motion::{Motion, Site, Stage, Waypoint, transfer};
-use crate::timed::segment;
+use crate::motion::{Motion, Move, Site, Stage, Waypoint, transfer};
 use crate::tool::{PREFERENCE, obstruction};
-use crate::trajectory::Limits;
+use crate::trajectory::{Limits, Segment};
 use crate::workcell::Workcell;
 
-/// A program laid out: its waypoints and the plan with the side each step presses.
+/// A program laid out: its waypoints, the moves between them and the plan with the side each
+/// step presses.
 pub(crate) struct LaidOut {
     /// The waypoints, from home to home.
     pub(crate) waypoints: Vec<Waypoint>,
+    /// The moves between consecutive waypoints, timed rest to rest.
+    pub(crate) segments: Vec<Segment>,
     /// The plan, each step's `press_side` as the program presses it.
     pub(crate) pressed: Structure,
 }
@@ -56,6 +58,7 @@ impl Layout<'_> {
             q: home(),
             motion: Motion::Joint,
         }];
+        let mut segments = Vec::new();
         let mut free_sides = Vec::with_capacity(plan.bricks.len());
         for i in 0..plan.bricks.len() {
             let step = i + 1;
@@ -82,7 +85,7 @@ impl Layout<'_> {
                 transfer(step, from, to, side, self.clearance_z, &q)
             });
             free_sides.push(free);
-            let Some((side, w)) = found else {
+            let Some((side, w, moves)) = found else {
                 let slot = &workcell.slots[self.slots[i]].name;
                 return Err(if unreachable.is_empty() {
                     RobotError::Blocked {
@@ -105,14 +108,22 @@ impl Layout<'_> {
             };
             pressed.bricks[i].meta.press_side = Some(side);
             waypoints.extend(w);
+            segments.extend(moves);
         }
+        let last = waypoints.last().expect("starts at home").q;
+        segments.push(Segment::new(last, home(), self.limits));
         waypoints.push(Waypoint {
             step: plan.bricks.len().max(1),
             stage: Stage::Home,
             q: home(),
             motion: Motion::Joint,
         });
-        Ok((LaidOut { waypoints, pressed }, free_sides))
+        let laid_out = LaidOut {
+            waypoints,
+            segments,
+            pressed,
+        };
+        Ok((laid_out, free_sides))
     }
 
     /// Step `i`'s (0-based) press sides whose tool footprint is free, on the build plate (of the
@@ -160,6 +171,7 @@ impl Layout<'_> {
             q: start,
             motion: Motion::Joint,
         }];
+        let mut segments = Vec::new();
         for i in (0..plan.bricks.len()).rev() {
             let q = back.last().expect("starts at home").q;
             let from = Site {
@@ -179,7 +191,7 @@ impl Layout<'_> {
             let found = quickest(&order, None, &q, self.limits, &mut unreachable, |side| {
                 transfer(i + 1, from, to, side, self.clearance_z, &q)
             });
-            let Some((side, w)) = found else {
+            let Some((side, w, moves)) = found else {
                 return Err(RobotError::Unreachable {
                     step: i + 1,
                     what: format!(
@@ -191,7 +203,10 @@ impl Layout<'_> {
             };
             pressed.bricks[i].meta.press_side = Some(side);
             back.extend(w);
+            segments.extend(moves);
         }
+        let last = back.last().expect("starts at home").q;
+        segments.push(Segment::new(last, start, self.limits));
         back.push(Waypoint {
             step: 1,
             stage: Stage::Home,
@@ -200,56 +215,62 @@ impl Layout<'_> {
         });
         Ok(LaidOut {
             waypoints: back,
+            segments,
             pressed,
         })
     }
 }
 
 /// Of the `sides`, `given` where it is among them and reachable (the plan's own choice), else
-/// the one whose transfer from `start` takes least time; `None` when none is reachable, with each
-/// reason in `unreachable`. The moves on a brick follow their straight paths on every side, so
-/// the time tells the sides apart: near the wrist singularity J4 and J6 turn far for a little
-/// tool motion, and that side is slow.
+/// the one whose transfer from `start` takes least time, with its waypoints and the moves to
+/// them; `None` when none is reachable, with each reason in `unreachable`. The moves on a brick
+/// follow their straight paths on every side, so the time tells the sides apart: near the wrist
+/// singularity J4 and J6 turn far for a little tool motion, and that side is slow.
 fn quickest(
     sides: &[PressSide],
     given: Option<PressSide>,
     start: &Joints,
     limits: &Limits,
     unreachable: &mut Vec<String>,
-    mut transfer_by: impl FnMut(PressSide) -> Result<Vec<Waypoint>, String>,
-) -> Option<(PressSide, Vec<Waypoint>)> {
-    let mut best: Option<(PressSide, Vec<Waypoint>, f64)> = None;
+    mut transfer_by: impl FnMut(PressSide) -> Result<Vec<Move>, String>,
+) -> Option<(PressSide, Vec<Waypoint>, Vec<Segment>)> {
+    let mut best: Option<(PressSide, Vec<Waypoint>, Vec<Segment>, f64)> = None;
     for &side in sides {
         match transfer_by(side) {
-            Ok(w) => {
-                let seconds = rest_to_rest_seconds(start, &w, limits);
+            Ok(moves) => {
+                let (waypoints, segments) = timed_rest_to_rest(start, moves, limits);
                 if Some(side) == given {
-                    return Some((side, w));
+                    return Some((side, waypoints, segments));
                 }
-                if best.as_ref().is_none_or(|(_, _, least)| seconds < *least) {
-                    best = Some((side, w, seconds));
+                let seconds: f64 = segments.iter().map(Segment::duration).sum();
+                if best.as_ref().is_none_or(|(.., least)| seconds < *least) {
+                    best = Some((side, waypoints, segments, seconds));
                 }
             }
             Err(what) => unreachable.push(format!("side {}: {what}", side.code())),
         }
     }
-    best.map(|(side, w, _)| (side, w))
+    best.map(|(side, waypoints, segments, _)| (side, waypoints, segments))
 }
 
-/// The seconds the moves through `waypoints` from `start` take, stopping at each.
-fn rest_to_rest_seconds(start: &Joints, waypoints: &[Waypoint], limits: &Limits) -> f64 {
-    let mut from = Waypoint {
-        step: 0,
-        stage: Stage::Home,
-        q: *start,
-        motion: Motion::Joint,
-    };
-    let mut seconds = 0.0;
-    for to in waypoints {
-        seconds += segment(&from, to, limits).map_or(f64::INFINITY, |s| s.duration());
-        from = to.clone();
-    }
-    seconds
+/// The waypoints of `moves` from `start`, and the move to each timed from rest to rest.
+fn timed_rest_to_rest(
+    start: &Joints,
+    moves: Vec<Move>,
+    limits: &Limits,
+) -> (Vec<Waypoint>, Vec<Segment>) {
+    let mut from = *start;
+    moves
+        .into_iter()
+        .map(|Move { waypoint, path }| {
+            let segment = match path {
+                Some(path) => Segment::along(from, path, limits),
+                None => Segment::new(from, waypoint.q, limits),
+            };
+            from = waypoint.q;
+            (waypoint, segment)
+        })
+        .unzip()
 }
 
 /// The stored bricks still in storage when step `i` (0-based) picks its brick, other than its own.

@@ -120,6 +120,15 @@ pub enum Motion {
     Linear(ToolFrame),
 }
 
+/// A waypoint and, for a straight move to it, the path the tool follows there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Move {
+    /// The waypoint.
+    pub waypoint: Waypoint,
+    /// The straight path to it, for [`Motion::Linear`].
+    pub path: Option<CartesianPath>,
+}
+
 /// Where a brick is picked or placed.
 #[derive(Clone, Copy, Debug)]
 pub struct Site<'a> {
@@ -129,7 +138,7 @@ pub struct Site<'a> {
     pub brick: &'a Brick,
 }
 
-/// The waypoints that carry a brick from `from` to `to`, engaging it at `side`, starting at
+/// The moves that carry a brick from `from` to `to`, engaging it at `side`, starting at
 /// `current`; `clearance_z` is the crossing height of the tool tip (base frame). On failure, the
 /// pose that no configuration within the joint limits reaches.
 pub fn transfer(
@@ -139,7 +148,7 @@ pub fn transfer(
     side: PressSide,
     clearance_z: f64,
     current: &Joints,
-) -> Result<Vec<Waypoint>, String> {
+) -> Result<Vec<Move>, String> {
     let mut out = Vec::with_capacity(16);
     let mut q = *current;
     let mut go = |stage: Stage, pose: IsometryMatrix3<f64>, tool: ToolFrame, what: &str| {
@@ -148,28 +157,29 @@ pub fn transfer(
         // Crossing is free travel: where J4 or J6 has wound close to its limit, take the wrist
         // configuration nearest their middles there, so that the twists never run into a limit
         // (where the tool could not follow its path).
-        let (next, motion) = match stage {
+        let (next, motion, path) = match stage {
             Stage::Cross | Stage::Home => {
                 let mut next = nearest(&q)?;
                 if near_wrist_limit(&next) {
                     next = nearest(&[q[0], q[1], q[2], 0.0, q[4], 0.0])?;
                 }
-                (next, Motion::Joint)
+                (next, Motion::Joint, None)
             }
             // On a brick the tool must follow its straight path; up and down above one it
             // does where the wrist allows, else the check sees the joint move.
             _ => match CartesianPath::to_pose(&q, &pose, tool) {
-                Ok(path) => (*path.end(), Motion::Linear(tool)),
+                Ok(path) => (*path.end(), Motion::Linear(tool), Some(path)),
                 Err(why) if stage.touches_brick() => return Err(format!("{what}: {why}")),
-                Err(_) => (nearest(&q)?, Motion::Joint),
+                Err(_) => (nearest(&q)?, Motion::Joint, None),
             },
         };
-        out.push(Waypoint {
+        let waypoint = Waypoint {
             step,
             stage,
             q: next,
             motion,
-        });
+        };
+        out.push(Move { waypoint, path });
         q = next;
         Ok::<Joints, String>(next)
     };
@@ -344,6 +354,7 @@ mod tests {
             let transfers: Vec<Vec<Waypoint>> = PressSide::ALL
                 .into_iter()
                 .filter_map(|side| transfer(1, from, to, side, 0.08, &home()).ok())
+                .map(|moves| moves.into_iter().map(|m| m.waypoint).collect())
                 .collect();
             assert!(!transfers.is_empty(), "({x}, {y}): some side is reachable");
             for w in &transfers {

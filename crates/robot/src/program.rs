@@ -9,7 +9,7 @@ use crate::layout::{LaidOut, Layout};
 use crate::motion::Waypoint;
 use crate::storage::{allocate, stored_bricks, with_brick_seq};
 use crate::timed::{blendable, timed};
-use crate::trajectory::Limits;
+use crate::trajectory::{Limits, Segment};
 use crate::workcell::{PlatePose, Workcell};
 
 pub use crate::timed::Program;
@@ -170,8 +170,12 @@ impl Checked<'_> {
     ) -> Result<(Program, Structure), RobotError> {
         let mut dropped: Vec<(usize, PressSide)> = Vec::new();
         loop {
-            let LaidOut { waypoints, pressed } = lay_out(&dropped)?;
-            let refused = match self.program(waypoints, &pressed) {
+            let LaidOut {
+                waypoints,
+                segments,
+                pressed,
+            } = lay_out(&dropped)?;
+            let refused = match self.program(waypoints, segments, &pressed) {
                 Ok(program) => return Ok((program, pressed)),
                 Err(e) => e,
             };
@@ -189,10 +193,21 @@ impl Checked<'_> {
     /// The program through `waypoints`, timed and checked against `plan` (pressed as it says),
     /// blended where the check allows: a step whose blended motion the check refuses stops at its
     /// waypoints instead.
-    fn program(&self, waypoints: Vec<Waypoint>, plan: &Structure) -> Result<Program, RobotError> {
+    fn program(
+        &self,
+        waypoints: Vec<Waypoint>,
+        segments: Vec<Segment>,
+        plan: &Structure,
+    ) -> Result<Program, RobotError> {
         let mut blend = blendable(&waypoints);
         loop {
-            let program = timed(waypoints.clone(), &blend, self.limits, plan.bricks.len())?;
+            let program = timed(
+                waypoints.clone(),
+                segments.clone(),
+                &blend,
+                self.limits,
+                plan.bricks.len(),
+            );
             let refused = match check(
                 &program,
                 self.limits,
@@ -283,7 +298,12 @@ mod tests {
             },
         );
         let blend = vec![false; waypoints.len()];
-        let program = timed(waypoints, &blend, &Limits::scaled(0.5), 2).unwrap();
+        let limits = Limits::scaled(0.5);
+        let segments = waypoints
+            .windows(2)
+            .map(|w| Segment::new(w[0].q, w[1].q, &limits))
+            .collect();
+        let program = timed(waypoints, segments, &blend, &limits, 2);
         let stored = stored_bricks(&workcell, &programs.plan, &programs.slots);
         check(
             &program,

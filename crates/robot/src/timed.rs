@@ -3,9 +3,7 @@
 //! spent on each plan step and how far each step's stream strays from its planned path.
 
 use crate::blend::schedule;
-use crate::cartesian::CartesianPath;
-use crate::error::RobotError;
-use crate::motion::{Motion, Stage, Waypoint};
+use crate::motion::{Stage, Waypoint};
 use crate::path_error::{PathError, per_step};
 use crate::trajectory::{Limits, Sample, Segment, end_time, sample};
 
@@ -56,18 +54,15 @@ impl Program {
     }
 }
 
-/// Times the waypoints, blending where `blendable` (per waypoint) allows, and splits the
-/// duration by step; the step and the reason when a straight move cannot be followed.
+/// Times the `segments` between the waypoints (segment `i` from waypoint `i` to `i + 1`),
+/// blending where `blendable` (per waypoint) allows, and splits the duration by step.
 pub(crate) fn timed(
     waypoints: Vec<Waypoint>,
+    segments: Vec<Segment>,
     blendable: &[bool],
     limits: &Limits,
     steps: usize,
-) -> Result<Program, RobotError> {
-    let segments = waypoints
-        .windows(2)
-        .map(|w| segment(&w[0], &w[1], limits))
-        .collect::<Result<Vec<Segment>, RobotError>>()?;
+) -> Program {
     let (starts, blends) = schedule(&segments, blendable, limits);
     let mut step_seconds = vec![0.0; steps];
     let mut previous_end = 0.0;
@@ -84,7 +79,7 @@ pub(crate) fn timed(
     }
     let samples = sample(&segments, &starts);
     let path_errors = per_step(&waypoints, &segments, &starts, &samples, steps);
-    Ok(Program {
+    Program {
         waypoints,
         segments,
         starts,
@@ -92,27 +87,7 @@ pub(crate) fn timed(
         samples,
         step_seconds,
         path_errors,
-    })
-}
-
-/// The move from `from` to `to` as `to` asks.
-pub(crate) fn segment(
-    from: &Waypoint,
-    to: &Waypoint,
-    limits: &Limits,
-) -> Result<Segment, RobotError> {
-    Ok(match to.motion {
-        Motion::Joint => Segment::new(from.q, to.q, limits),
-        Motion::Linear(frame) => {
-            let path = CartesianPath::new(&from.q, &to.q, frame).map_err(|why| {
-                RobotError::Unreachable {
-                    step: to.step,
-                    what: format!("the {} move: {why}", to.stage.name().to_lowercase()),
-                }
-            })?;
-            Segment::along(from.q, path, limits)
-        }
-    })
+    }
 }
 
 /// Per waypoint, whether the arm may pass it without stopping ([`crate::motion::Stage::blends`]):
