@@ -1,30 +1,42 @@
 //! Stage 1, streaming: frames in, keyframes out, in bounded memory.
 //!
-//! Each frame gets a probability that a person is operating ([`OperatingScore`]); the
-//! [`KeyframeStream`] applies vision's [`SlidingFilter`] rule (a majority vote over a centred
-//! window, then still stretches of at least `min_still` frames, each represented by its most
-//! confidently still frame) as frames arrive. It holds only the window's frames and the best frame
-//! of the still stretch in progress, and gives out a keyframe as soon as its stretch has ended.
-//! Its keyframes equal [`SlidingFilter::keyframes`] on the whole recording (tested).
+//! Each frame gets a probability that a person is operating ([`OperatingScore`]; the keyframe
+//! network judges a frame once it has seen 0.4 s past it); the [`KeyframeStream`] applies
+//! vision's [`SlidingFilter`] rule (a majority vote over a centred window, then still stretches
+//! of at least `min_still` frames, each represented by its middle frame or one at most
+//! `max_offset` frames into it) as frames arrive. It holds only the frames the judge has not yet
+//! judged, the window's frames and at most `max_offset + 1` frames of the still stretch in
+//! progress, and gives out a keyframe as soon as its
+//! stretch has ended. Its keyframes equal [`SlidingFilter::keyframes`] on the whole recording
+//! (tested).
 
 use std::collections::VecDeque;
 use std::ops::Range;
 
 use rgbd::RgbdFrame;
 use vision::KeyframeNet;
+use vision::keyframe::MotionWindow;
 use vision::sliding::SlidingFilter;
 
 use crate::thumbnail::Thumbnail;
 
-/// A per-frame judge: how likely a person is operating in this frame.
+/// A judge of a recording's frames, in order: how likely a person is operating at each. It may
+/// judge a frame only once it has seen some of the frames after it.
 pub trait OperatingScore {
-    /// The probability in [0, 1] that a person is operating in `frame` (frames come in order).
-    fn operating(&mut self, frame: &RgbdFrame) -> f32;
+    /// Takes the next frame; returns the probabilities in [0, 1] of the frames it judges now, the
+    /// oldest first (every frame is judged once, in order).
+    fn push(&mut self, frame: &RgbdFrame) -> Vec<f32>;
+    /// The recording has ended: the probabilities of the frames not yet judged.
+    fn finish(&mut self) -> Vec<f32>;
 }
 
 impl<T: OperatingScore + ?Sized> OperatingScore for Box<T> {
-    fn operating(&mut self, frame: &RgbdFrame) -> f32 {
-        (**self).operating(frame)
+    fn push(&mut self, frame: &RgbdFrame) -> Vec<f32> {
+        (**self).push(frame)
+    }
+
+    fn finish(&mut self) -> Vec<f32> {
+        (**self).finish()
     }
 }
 
@@ -72,7 +84,18 @@ impl ChangeScore {
 }
 
 impl OperatingScore for ChangeScore {
-    fn operating(&mut self, frame: &RgbdFrame) -> f32 {
+    fn push(&mut self, frame: &RgbdFrame) -> Vec<f32> {
+        vec![self.operating(frame)]
+    }
+
+    fn finish(&mut self) -> Vec<f32> {
+        Vec::new()
+    }
+}
+
+impl ChangeScore {
+    /// Judges the next frame at once (1 operating, 0 still).
+    pub fn operating(&mut self, frame: &RgbdFrame) -> f32 {
         let small = Thumbnail::of(frame, self.factor);
         let moving = self.history.front().is_some_and(|p| {
             small.changed_fraction(p, self.pixel_threshold) >= self.motion_fraction
@@ -93,21 +116,37 @@ impl OperatingScore for ChangeScore {
     }
 }
 
-/// The keyframe network as a judge, on each frame shrunk to its input size.
+/// The keyframe network as a judge, on each frame's colour and the view's motion around it (so
+/// it judges a frame 0.4 s of frames after it has come).
 pub struct NetScore {
     net: KeyframeNet,
+    window: MotionWindow,
 }
 
 impl NetScore {
-    /// Judges with `net`.
-    pub fn new(net: KeyframeNet) -> NetScore {
-        NetScore { net }
+    /// Judges a recording at `fps` frames per second with `net`.
+    pub fn new(net: KeyframeNet, fps: f64) -> NetScore {
+        NetScore {
+            net,
+            window: MotionWindow::new(fps),
+        }
     }
 }
 
 impl OperatingScore for NetScore {
-    fn operating(&mut self, frame: &RgbdFrame) -> f32 {
-        self.net.operating(&[frame])[0]
+    fn push(&mut self, frame: &RgbdFrame) -> Vec<f32> {
+        match self.window.push(frame) {
+            Some(input) => self.net.operating(&[input]),
+            None => Vec::new(),
+        }
+    }
+
+    fn finish(&mut self) -> Vec<f32> {
+        let inputs = self.window.finish();
+        if inputs.is_empty() {
+            return Vec::new();
+        }
+        self.net.operating(&inputs)
     }
 }
 
@@ -128,6 +167,8 @@ pub struct Keyframe {
 pub struct KeyframeStream<S> {
     filter: SlidingFilter,
     score: S,
+    /// Frames the judge has not judged yet.
+    waiting: VecDeque<RgbdFrame>,
     /// Frames not yet labelled, with their probability and raw label (at most half a window).
     pending: VecDeque<(usize, f32, RgbdFrame)>,
     /// Raw labels of the last `window` frames, the newest last, with their indices.
@@ -144,6 +185,7 @@ impl<S: OperatingScore> KeyframeStream<S> {
         KeyframeStream {
             filter,
             score,
+            waiting: VecDeque::new(),
             pending: VecDeque::new(),
             raw: VecDeque::new(),
             stretch: None,
@@ -162,31 +204,46 @@ impl<S: OperatingScore> KeyframeStream<S> {
         self.operating_frames
     }
 
-    /// Takes the next frame; returns its probability of operating and the keyframe whose still
-    /// stretch it ended, if any.
-    pub fn push(&mut self, frame: RgbdFrame) -> (f32, Option<Keyframe>) {
-        let p = self.score.operating(&frame);
-        let index = self.next;
-        self.next += 1;
-        self.raw.push_back((index, p >= self.filter.threshold));
-        self.pending.push_back((index, p, frame));
-        let half = self.filter.window / 2;
-        let mut done = None;
-        if self.pending.len() > half {
-            done = self.label_oldest();
-        }
-        (p, done)
+    /// Takes the next frame; returns the keyframes whose still stretches the frames judged now
+    /// ended.
+    pub fn push(&mut self, frame: RgbdFrame) -> Vec<Keyframe> {
+        let judged = self.score.push(&frame);
+        self.waiting.push_back(frame);
+        judged.into_iter().filter_map(|p| self.judged(p)).collect()
     }
 
-    /// Ends the stream: labels the last frames and gives out the keyframes still open (the
-    /// stream is then empty, as if new).
+    /// Ends the stream: judges and labels the last frames and gives out the keyframes still open
+    /// (the stream is then empty, as if new).
     pub fn finish(&mut self) -> Vec<Keyframe> {
-        let mut out = Vec::new();
+        let mut out: Vec<Keyframe> = self
+            .score
+            .finish()
+            .into_iter()
+            .filter_map(|p| self.judged(p))
+            .collect();
         while !self.pending.is_empty() {
             out.extend(self.label_oldest());
         }
         out.extend(self.close());
         out
+    }
+
+    /// The oldest waiting frame has probability `p`: queues it for labelling; returns the
+    /// keyframe whose stretch the frame labelled now ended, if any.
+    fn judged(&mut self, p: f32) -> Option<Keyframe> {
+        let frame = self
+            .waiting
+            .pop_front()
+            .expect("a judge judges only frames it was given");
+        let index = self.next;
+        self.next += 1;
+        self.raw.push_back((index, p >= self.filter.threshold));
+        self.pending.push_back((index, p, frame));
+        let half = self.filter.window / 2;
+        if self.pending.len() > half {
+            return self.label_oldest();
+        }
+        None
     }
 
     /// Labels the oldest pending frame: the majority of the raw labels within half a window of it
@@ -208,34 +265,31 @@ impl<S: OperatingScore> KeyframeStream<S> {
             self.operating_frames += 1;
             return self.close();
         }
-        match &mut self.stretch {
-            Some(stretch) => {
-                stretch.last = index;
-                if p < stretch.best_p {
-                    (stretch.best, stretch.best_p, stretch.frame) = (index, p, frame);
-                }
-            }
-            None => {
-                self.stretch = Some(Stretch {
-                    start: index,
-                    last: index,
-                    best: index,
-                    best_p: p,
-                    frame,
-                })
-            }
-        }
+        let stretch = self.stretch.get_or_insert_with(|| Stretch {
+            start: index,
+            last: index,
+            held: VecDeque::new(),
+        });
+        stretch.last = index;
+        stretch.held.push_back((index, p, frame));
+        stretch.keep_candidates(&self.filter);
         None
     }
 
     /// Closes the still stretch in progress: its keyframe when it is long enough.
     fn close(&mut self) -> Option<Keyframe> {
-        let s = self.stretch.take()?;
-        (s.last + 1 - s.start >= self.filter.min_still.max(1)).then(|| Keyframe {
-            frame: s.best,
+        let mut s = self.stretch.take()?;
+        if s.last + 1 - s.start < self.filter.min_still.max(1) {
+            return None;
+        }
+        let threshold = self.filter.threshold;
+        let chosen = s.held.iter().position(|c| c.1 < threshold).unwrap_or(0);
+        let (frame, p, rgbd) = s.held.swap_remove_back(chosen)?;
+        Some(Keyframe {
+            frame,
             stretch: s.start..s.last + 1,
-            confidence: 1.0 - s.best_p,
-            rgbd: s.frame,
+            confidence: 1.0 - p,
+            rgbd,
         })
     }
 }
@@ -244,9 +298,32 @@ impl<S: OperatingScore> KeyframeStream<S> {
 struct Stretch {
     start: usize,
     last: usize,
-    best: usize,
-    best_p: f32,
-    frame: RgbdFrame,
+    /// The frames that may yet be its keyframe ([`SlidingFilter::keyframes`]' choice: the
+    /// first frame from its offset into the stretch on with a still probability, else the frame
+    /// at that offset), in order, with their probabilities.
+    held: VecDeque<(usize, f32, RgbdFrame)>,
+}
+
+impl Stretch {
+    /// Lets go of the frames that can no longer be the keyframe, whatever frames come next.
+    fn keep_candidates(&mut self, filter: &SlidingFilter) {
+        let offset = filter.offset_into(self.last + 1 - self.start);
+        while self.held.front().is_some_and(|c| c.0 < self.start + offset) {
+            self.held.pop_front();
+        }
+        if offset < filter.max_offset {
+            return;
+        }
+        // The offset moves no further: the first still frame from it on is the keyframe, or,
+        // until one comes, the frame at the offset.
+        let keep = self
+            .held
+            .iter()
+            .position(|c| c.1 < filter.threshold)
+            .unwrap_or(0);
+        self.held.drain(..keep);
+        self.held.truncate(1);
+    }
 }
 
 #[cfg(test)]
@@ -257,16 +334,50 @@ mod tests {
     struct Replay<I>(I);
 
     impl<I: Iterator<Item = f32>> OperatingScore for Replay<I> {
-        fn operating(&mut self, _: &RgbdFrame) -> f32 {
-            self.0.next().expect("one probability per frame")
+        fn push(&mut self, _: &RgbdFrame) -> Vec<f32> {
+            vec![self.0.next().expect("one probability per frame")]
+        }
+
+        fn finish(&mut self) -> Vec<f32> {
+            Vec::new()
+        }
+    }
+
+    /// Replays fixed probabilities `delay` frames late, as the network does.
+    struct Late<I> {
+        p: I,
+        delay: usize,
+        seen: usize,
+    }
+
+    impl<I: Iterator<Item = f32>> OperatingScore for Late<I> {
+        fn push(&mut self, _: &RgbdFrame) -> Vec<f32> {
+            self.seen += 1;
+            if self.seen > self.delay {
+                vec![self.p.next().expect("one probability per frame")]
+            } else {
+                Vec::new()
+            }
+        }
+
+        fn finish(&mut self) -> Vec<f32> {
+            self.p.by_ref().collect()
         }
     }
 
     fn streamed(filter: SlidingFilter, p: &[f32]) -> Vec<(usize, Range<usize>)> {
-        let mut stream = KeyframeStream::new(filter, Replay(p.iter().copied()));
+        streamed_by(filter, p.len(), Replay(p.iter().copied()))
+    }
+
+    fn streamed_by(
+        filter: SlidingFilter,
+        frames: usize,
+        score: impl OperatingScore,
+    ) -> Vec<(usize, Range<usize>)> {
+        let mut stream = KeyframeStream::new(filter, score);
         let mut out = Vec::new();
-        for _ in p {
-            out.extend(stream.push(RgbdFrame::new(1, 1)).1);
+        for _ in 0..frames {
+            out.extend(stream.push(RgbdFrame::new(1, 1)));
         }
         out.extend(stream.finish());
         out.into_iter().map(|k| (k.frame, k.stretch)).collect()
@@ -276,13 +387,13 @@ mod tests {
     fn streaming_gives_the_sliding_filters_keyframes() {
         let mut state = 0x2545_f491_4f6c_dd1du64;
         for case in 0..300 {
-            let n = case % 70;
+            let n = case % 90;
             let p: Vec<f32> = (0..n)
                 .map(|i| {
                     state ^= state << 13;
                     state ^= state >> 7;
                     state ^= state << 17;
-                    let phase = ((i / (3 + case % 9)) % 2) as f32;
+                    let phase = ((i / (3 + case % 19)) % 2) as f32;
                     (phase * 0.7 + (state % 1000) as f32 / 1000.0 * 0.5).min(1.0)
                 })
                 .collect();
@@ -290,6 +401,7 @@ mod tests {
                 threshold: 0.5,
                 window: 1 + 2 * (case % 4),
                 min_still: 1 + case % 6,
+                max_offset: case % 7,
             };
             let whole: Vec<(usize, Range<usize>)> = filter
                 .keyframes(&p)
@@ -297,6 +409,16 @@ mod tests {
                 .map(|k| (k.frame, k.stretch))
                 .collect();
             assert_eq!(streamed(filter, &p), whole, "case {case}: {p:?}");
+            let late = Late {
+                p: p.iter().copied(),
+                delay: case % 13,
+                seen: 0,
+            };
+            assert_eq!(
+                streamed_by(filter, p.len(), late),
+                whole,
+                "late, case {case}"
+            );
         }
     }
 
@@ -307,7 +429,7 @@ mod tests {
         let mut stream = KeyframeStream::new(filter, Replay(p.iter().copied()));
         let out: Vec<Option<usize>> = p
             .iter()
-            .map(|_| stream.push(RgbdFrame::new(1, 1)).1.map(|k| k.frame))
+            .map(|_| stream.push(RgbdFrame::new(1, 1)).first().map(|k| k.frame))
             .collect();
         let first = out.iter().position(Option::is_some).expect("a keyframe");
         assert!(first <= 10 + filter.window / 2 + 1, "{out:?}");

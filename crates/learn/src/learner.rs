@@ -97,7 +97,7 @@ impl Learner {
             Method::Lfd | Method::Salfd => Learner::new(
                 info,
                 options,
-                Box::new(NetScore::new(nets.keyframe.clone())),
+                Box::new(NetScore::new(nets.keyframe.clone(), info.fps)),
                 Box::new(NetworkSteps::new(nets.clone(), info, options.method)),
             ),
         }
@@ -134,7 +134,7 @@ impl Learner {
             });
         }
         self.frames += 1;
-        if let (_, Some(mut keyframe)) = self.stream.push(frame) {
+        for mut keyframe in self.stream.push(frame) {
             depth(keyframe.frame, &mut keyframe.rgbd)?;
             self.take_keyframe(keyframe);
         }

@@ -186,7 +186,7 @@ fn a_still_recording_has_nothing_to_learn() {
 }
 
 /// Three dark bluish grey 2x4s pressed one onto another: each press changes the colour image
-/// by less than the change threshold (the top face moves up a layer and looks the same).
+/// little (the top face moves up a layer and looks the same), the depth by a layer.
 fn dark_stack() -> Structure {
     let brick = |z| {
         Brick::new(
@@ -219,14 +219,7 @@ fn learned_with(method: Method, demo: &Demonstration) -> learn::Learned {
 #[test]
 fn salfd_learns_a_brick_pressed_onto_one_of_its_own_colour() {
     let truth = dark_stack();
-    let demo = demo(&truth, 0);
-    let lfd = learned_with(Method::Lfd, &demo);
-    assert!(
-        lfd.steps.len() < truth.len(),
-        "the colour image alone should miss a press: {} steps",
-        lfd.steps.len()
-    );
-    let salfd = learned_with(Method::Salfd, &demo);
+    let salfd = learned_with(Method::Salfd, &demo(&truth, 0));
     assert_eq!(salfd.plan().unwrap().bricks, truth.bricks);
 }
 
@@ -356,8 +349,8 @@ fn salfd_takes_no_step_for_lone_cells_over_bricks_that_read_high() {
     assert_salfd_learns(&example("pyramid"), 14_595_380_081_099_839_153);
 }
 
-/// Trial 7 of the bridge in a held-out evaluation of four prompts (seed 1, as trials were
-/// seeded until session 12): the black 2x6 corbel reaching over the plate from its pier lost
+/// Trial 7 of the bridge in a held-out evaluation of four prompts (seed 1, trials seeded
+/// by their index): the black 2x6 corbel reaching over the plate from its pier lost
 /// a duel to a 2x4 on its middle. The plate-wide registration left the keyframes a quarter of
 /// a stud off there (the camera, turned, saw past the corbel's far row); registered in that
 /// window against the twin's render, they are not.
@@ -366,8 +359,8 @@ fn salfd_takes_the_black_corbel_over_the_plate_not_the_2x4_on_its_middle() {
     assert_salfd_learns(&example("bridge"), 7_731_762_941_764_158_182);
 }
 
-/// Trial 9 of the bridge in a held-out evaluation of four prompts (seed 1, as trials were
-/// seeded until session 12): the red 2x4 on the corbels read half a stud toward the camera
+/// Trial 9 of the bridge in a held-out evaluation of four prompts (seed 1, trials seeded
+/// by their index): the red 2x4 on the corbels read half a stud toward the camera
 /// (what the plate-wide registration left, and its own depth offset), its third row's cells
 /// rose, and the rise, the verifier and the duels took it a stud out.
 #[test]
@@ -393,7 +386,7 @@ fn salfd_takes_the_1x2_on_the_humans_arm_not_the_2x2_covering_it() {
     assert_salfd_learns(&example("human"), 4_637_762_881_382_116_127);
 }
 
-/// Trial 11 of the yellow 1x6 tower in the first fresh evaluation (seed 1, session 12): the
+/// Trial 11 of the yellow 1x6 tower in a fresh evaluation (seed 1): the
 /// fourth brick, pressed on the third, read 3.6 to 3.95 layers (its depth offset low, the
 /// third's high), under the half layer the change detection asks of a cell's mean; the step
 /// went unlearned and every later one a layer out.

@@ -1,7 +1,8 @@
 //! The three networks of SaLfD and what turns their outputs into decisions.
 //!
-//! - [`keyframe`]: is a person operating in this frame? [`sliding`] turns per-frame
-//!   probabilities into keyframes (stage 1).
+//! - [`keyframe`]: is a person operating at this frame? It reads the frame's colour and the
+//!   view's motion ([`keyframe_input`]); [`sliding`] turns per-frame probabilities into
+//!   keyframes (stage 1).
 //! - [`extract`]: which brick went where between two keyframes? [`ranking`] turns its heads into
 //!   ranked candidate bricks (stage 2).
 //! - [`verify`]: does the twin's rendering of a candidate match the observation? (stage 3).
@@ -20,6 +21,7 @@
 pub mod bench;
 pub mod extract;
 pub mod keyframe;
+pub mod keyframe_input;
 pub mod networks;
 pub mod patch;
 pub mod ranking;

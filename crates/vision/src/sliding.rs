@@ -6,8 +6,11 @@
 //!    frames centred on each frame (shrunk at the ends of the recording), which removes isolated
 //!    misclassified frames.
 //! 3. Every maximal run of still (not operating) frames at least [`SlidingFilter::min_still`]
-//!    long is a still stretch: the scene between two operations. Its keyframe is the frame the
-//!    network is most confident is still (the lowest probability; the earliest on ties).
+//!    long is a still stretch: the scene between two operations. Its keyframe is its middle
+//!    frame, or in a stretch longer than twice [`SlidingFilter::max_offset`] the frame that far
+//!    into it (the first frame from there on labelled still before smoothing, if any): the frame
+//!    farthest from both operations within a bounded wait, since a hand's shadow goes before it
+//!    into the view and lingers after it has left.
 //!
 //! The keyframes are the states before and after each operation: the first is the scene before
 //! anything is placed, the last the finished scene.
@@ -23,16 +26,20 @@ pub struct SlidingFilter {
     pub window: usize,
     /// Shortest run of still frames that makes a still stretch.
     pub min_still: usize,
+    /// How far into a still stretch its keyframe lies at most, frames (so how many frames a
+    /// streaming filter holds).
+    pub max_offset: usize,
 }
 
 impl Default for SlidingFilter {
-    /// Threshold 0.5, a 5-frame window (1/6 s at 30 fps) and still stretches of at least 4
-    /// frames.
+    /// Threshold 0.5, a 5-frame window (1/6 s at 30 fps), still stretches of at least 4
+    /// frames and keyframes at most 15 frames into them (0.5 s at 30 fps).
     fn default() -> Self {
         SlidingFilter {
             threshold: 0.5,
             window: 5,
             min_still: 4,
+            max_offset: 15,
         }
     }
 }
@@ -49,6 +56,12 @@ pub struct Keyframe {
 }
 
 impl SlidingFilter {
+    /// How far into a still stretch of `len` frames its keyframe lies: the middle, at most
+    /// [`SlidingFilter::max_offset`] frames.
+    pub fn offset_into(&self, len: usize) -> usize {
+        (len.saturating_sub(1) / 2).min(self.max_offset)
+    }
+
     /// The smoothed operating label of every frame.
     pub fn labels(&self, probabilities: &[f32]) -> Vec<bool> {
         let raw: Vec<bool> = probabilities.iter().map(|&p| p >= self.threshold).collect();
@@ -77,9 +90,10 @@ impl SlidingFilter {
                 .position(|&operating| operating)
                 .map_or(labels.len(), |n| start + n);
             if end - start >= self.min_still.max(1) {
-                let frame = (start..end)
-                    .min_by(|&a, &b| probabilities[a].total_cmp(&probabilities[b]))
-                    .expect("a still stretch has frames");
+                let target = start + self.offset_into(end - start);
+                let frame = (target..end)
+                    .find(|&f| probabilities[f] < self.threshold)
+                    .unwrap_or(target);
                 keyframes.push(Keyframe {
                     frame,
                     stretch: start..end,
@@ -103,13 +117,13 @@ mod tests {
     }
 
     #[test]
-    fn one_keyframe_per_still_stretch_at_its_most_confident_frame() {
+    fn one_keyframe_per_still_stretch_at_its_middle() {
         let mut p = frames(&[(0.1, 10), (0.9, 8), (0.2, 10), (0.8, 6), (0.3, 10)]);
         p[4] = 0.01;
         p[25] = 0.05;
         let keyframes = SlidingFilter::default().keyframes(&p);
         let chosen: Vec<usize> = keyframes.iter().map(|k| k.frame).collect();
-        assert_eq!(chosen, vec![4, 25, 34]);
+        assert_eq!(chosen, vec![4, 22, 38]);
         assert_eq!(keyframes[0].stretch, 0..10);
         assert_eq!(keyframes[1].stretch, 18..28);
         assert_eq!(keyframes[2].stretch, 34..44);
@@ -128,6 +142,15 @@ mod tests {
         assert!(keyframes[0].stretch.contains(&5));
         assert_ne!(keyframes[0].frame, 5);
         assert!(keyframes.iter().all(|k| k.frame != 17));
+    }
+
+    #[test]
+    fn a_long_stretchs_keyframe_lies_a_bounded_wait_into_it() {
+        let mut p = frames(&[(0.9, 10), (0.1, 100), (0.9, 10)]);
+        let filter = SlidingFilter::default();
+        assert_eq!(filter.keyframes(&p)[0].frame, 10 + filter.max_offset);
+        p[10 + filter.max_offset] = 0.6;
+        assert_eq!(filter.keyframes(&p)[0].frame, 11 + filter.max_offset);
     }
 
     #[test]

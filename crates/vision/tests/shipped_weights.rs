@@ -1,6 +1,7 @@
 //! The shipped weights (embedded from `assets/weights/`) reach the model card's figures on a
 //! small held-out set made now: the first demonstrations and steps of the card's own held-out
-//! set (same seed), within margins of about three standard errors at these sample sizes.
+//! set (same seed), within margins of about three standard errors at these sample sizes; the
+//! keyframe figures in every world among them.
 
 use vision::training::heldout::{self, HeldOut, HeldOutConfig};
 use vision::weights::{Network, WeightsSource};
@@ -42,6 +43,7 @@ fn the_shipped_weights_reach_the_model_cards_figures() {
         .expect("shipped verifier weights");
     let config = HeldOutConfig {
         demos: 2,
+        world_demos: 2,
         steps: 80,
         ..HeldOutConfig::card()
     };
@@ -55,6 +57,30 @@ fn the_shipped_weights_reach_the_model_cards_figures() {
     let precision = |f: &HeldOut| mean(f.keyframe_demos.iter().map(|d| d.precision));
     assert!(recall(&now) >= recall(&card) - 0.1, "{report}");
     assert!(precision(&now) >= precision(&card) - 0.1, "{report}");
+    // Per world, the same first demonstrations the card measured: their figures again, within
+    // a stretch or two of rounding at probabilities near 0.5.
+    for (now, card) in now.keyframe_worlds.iter().zip(&card.keyframe_worlds) {
+        assert_eq!(now.world, card.world);
+        let same = &card.per_demo[..now.per_demo.len()];
+        let mean_of = |demos: &[heldout::DemoKeyframes], f: fn(&heldout::DemoKeyframes) -> f32| {
+            mean(demos.iter().map(f))
+        };
+        for (name, f) in [
+            (
+                "recall",
+                (|d| d.recall) as fn(&heldout::DemoKeyframes) -> f32,
+            ),
+            ("precision", |d| d.precision),
+        ] {
+            let (got, want) = (mean_of(&now.per_demo, f), mean_of(same, f));
+            assert!(
+                (got - want).abs() <= 0.1,
+                "{} keyframe {name}: {got:.3} now, {want:.3} on the card's same demonstrations",
+                now.world
+            );
+        }
+    }
+    assert_eq!(now.keyframe_worlds.len(), HeldOutConfig::WORLDS.len());
     let steps = config.steps as f32;
     assert!(
         now.extract_top1 >= card.extract_top1 - three_standard_errors(card.extract_top1, steps),

@@ -20,6 +20,10 @@ pub struct Args {
     /// Whole demonstrations for the keyframe figures.
     #[arg(long, default_value_t = HeldOutConfig::card().demos, value_parser = parse_count)]
     demos: usize,
+    /// Whole demonstrations in each world (default, randomized, heldout) for the keyframe
+    /// figures per world.
+    #[arg(long, default_value_t = HeldOutConfig::card().world_demos)]
+    world_demos: usize,
     /// Steps for the extraction and verification figures.
     #[arg(long, default_value_t = HeldOutConfig::card().steps, value_parser = parse_count)]
     steps: usize,
@@ -36,13 +40,14 @@ pub fn run(args: Args) -> Result<ExitCode> {
     let nets = super::learn::load_networks(args.weights)?;
     let config = HeldOutConfig {
         demos: args.demos,
+        world_demos: args.world_demos,
         steps: args.steps,
         delta_s: args.delta_s,
         ..HeldOutConfig::card()
     };
     let spinner = ProgressBar::new_spinner().with_message(format!(
-        "rendering {} demonstrations and {} steps with the twin, measuring",
-        config.demos, config.steps
+        "rendering {} demonstrations, {} in each world and {} steps with the twin, measuring",
+        config.demos, config.world_demos, config.steps
     ));
     spinner.enable_steady_tick(std::time::Duration::from_millis(200));
     let start = Instant::now();
@@ -72,6 +77,13 @@ pub fn markdown(f: &HeldOut) -> String {
             d.keyframes,
             d.recall,
             d.precision
+        );
+    }
+    out += "\n| world | demonstrations | frame accuracy | keyframe recall | keyframe precision | exact demonstrations |\n|---|---|---|---|---|---|\n";
+    for w in &f.keyframe_worlds {
+        out += &format!(
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {} |\n",
+            w.world, w.demos, w.frame_accuracy, w.recall, w.precision, w.exact_demos
         );
     }
     let q = f.position_error;

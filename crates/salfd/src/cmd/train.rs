@@ -9,12 +9,20 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use vision::training::dataset::{self, DataConfig};
+use vision::training::keyframe_data;
 use vision::training::train::{self, EpochReport, Objective, Progress, TrainConfig};
 use vision::weights::{self, Network};
 
 use super::ranges::{parse_count, parse_learning_rate};
 use super::world_arg::read_world;
 use twin::TrainingWorld;
+
+/// Frames the keyframe network's data take from each demonstration.
+const KEYFRAME_FRAMES_PER_DEMO: usize = 16;
+/// Width of the keyframe network's training frames: its input is 64x48, so a quarter of the
+/// recording's pixels still averages 5x5 of them into each input pixel, at a quarter of the
+/// rendering (and twice the sensor noise per input pixel, which the network learns to ignore).
+const KEYFRAME_FRAME_WIDTH: u32 = 320;
 
 /// Which network to train.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -39,11 +47,11 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Training samples per network (a fifth as many more are made for validation); by default
-    /// 4000 frames for the keyframe network and 6000 steps for the extractor and the verifier
+    /// 8000 frames for the keyframe network and 6000 steps for the extractor and the verifier
     /// (the verifier sees each step's truth and four hard negatives).
     #[arg(long, value_parser = parse_count)]
     samples: Option<usize>,
-    /// Passes over the training set; by default 6 for the keyframe network, 14 for the
+    /// Passes over the training set; by default 8 for the keyframe network, 14 for the
     /// extractor and 4 for the verifier.
     #[arg(long, value_parser = parse_count)]
     epochs: Option<usize>,
@@ -53,10 +61,12 @@ pub struct Args {
     /// Samples per optimiser step.
     #[arg(long, default_value_t = 32, value_parser = parse_count)]
     batch_size: usize,
-    /// The world the training data's set-ups are drawn from: `default`, `randomized` or a
-    /// TOML file; an evaluation-only world (`heldout`) is refused.
-    #[arg(long, default_value = "default")]
-    world: String,
+    /// The worlds the training data's set-ups are drawn from, comma-separated: `default`,
+    /// `randomized` or TOML files; each demonstration or step draws one of them. An
+    /// evaluation-only world (`heldout`) is refused. By default the keyframe network's data
+    /// come from `default,randomized` and the extractor's and the verifier's from `default`.
+    #[arg(long, value_delimiter = ',')]
+    world: Vec<String>,
     /// Directory for the weights and the metrics.
     #[arg(short = 'o', long)]
     output: PathBuf,
@@ -70,28 +80,49 @@ pub fn run(args: Args) -> Result<ExitCode> {
         learning_rate: args.learning_rate,
         seed: args.seed,
     };
-    let world = TrainingWorld::new(read_world(&args.world)?).map_err(anyhow::Error::msg)?;
+    let worlds = |default: &[&str]| -> Result<Vec<TrainingWorld>> {
+        let names: Vec<&str> = if args.world.is_empty() {
+            default.to_vec()
+        } else {
+            args.world.iter().map(String::as_str).collect()
+        };
+        names
+            .into_iter()
+            .map(|name| TrainingWorld::new(read_world(name)?).map_err(anyhow::Error::msg))
+            .collect()
+    };
+    let (keyframe_worlds, pair_worlds) =
+        (worlds(&["default", "randomized"])?, worlds(&["default"])?);
     let start = Instant::now();
-    let data = |offset: u64| DataConfig {
+    let data = |offset: u64, worlds: &[TrainingWorld]| DataConfig {
         seed: args.seed.wrapping_mul(0x9E37_79B9).wrapping_add(offset),
-        world: world.clone(),
+        worlds: worlds.to_vec(),
         ..DataConfig::default()
+    };
+    let keyframe_data = |offset: u64| DataConfig {
+        width: KEYFRAME_FRAME_WIDTH,
+        ..data(offset, &keyframe_worlds)
     };
     let validation = |n: usize| n.div_ceil(5).max(1);
     if matches!(args.network, Which::Keyframe | Which::All) {
-        let n = args.samples.unwrap_or(4000);
-        let (train_set, valid_set) = made("keyframe frames", || {
+        let n = args.samples.unwrap_or(8000);
+        let (mut train_set, valid_set) = made("keyframe frames", || {
             (
-                dataset::keyframe_samples(&data(1), n, 4),
-                dataset::keyframe_samples(&data(2), validation(n), 4),
+                keyframe_data::keyframe_samples(&keyframe_data(1), n, KEYFRAME_FRAMES_PER_DEMO),
+                keyframe_data::keyframe_samples(
+                    &keyframe_data(2),
+                    validation(n),
+                    KEYFRAME_FRAMES_PER_DEMO,
+                ),
             )
         });
+        keyframe_data::permute_colours(&mut train_set, keyframe_data(1).seed);
         let objective = train::KeyframeObjective::default();
         fit(
             &objective,
             &train_set,
             &valid_set,
-            config(6),
+            config(8),
             Network::Keyframe,
             &args.output,
         )?;
@@ -100,8 +131,8 @@ pub fn run(args: Args) -> Result<ExitCode> {
         let n = args.samples.unwrap_or(6000);
         let ((train_pairs, missed), (valid_pairs, _)) = made("keyframe pairs", || {
             (
-                dataset::pair_samples(&data(3), n),
-                dataset::pair_samples(&data(4), validation(n)),
+                dataset::pair_samples(&data(3, &pair_worlds), n),
+                dataset::pair_samples(&data(4, &pair_worlds), validation(n)),
             )
         });
         println!("change detection missed {missed} of {} steps", n + missed);

@@ -72,8 +72,11 @@ pub struct FrameLabel {
     pub step: usize,
     /// The step whose brick is in the hand, if any.
     pub carrying: Option<usize>,
-    /// Whether any part of the hand or forearm is in view.
+    /// Whether any part of the operating hand or forearm is in view (a hand resting still
+    /// beside the plate is not it).
     pub hand_visible: bool,
+    /// Whether the operating hand or forearm or the brick it carries is in view.
+    pub hand_or_brick_visible: bool,
 }
 
 /// One recorded frame with its truth.
@@ -214,11 +217,43 @@ impl Demonstration {
     /// The real scene at frame `index`: the placed bricks, the hand and the brick it carries,
     /// under the room's light.
     pub fn scene(&self, index: usize) -> Scene {
+        self.scene_at(index, true)
+    }
+
+    /// Whether frame `index`'s view shows the operation: whether its render differs anywhere
+    /// from that of the scene as it stands, without the operating hand and the brick it
+    /// carries (so their shadows count as well as they). `g` and `still` are scratch buffers.
+    pub fn shows_operation(
+        &self,
+        index: usize,
+        renderer: &mut Renderer,
+        (g, still): (&mut GBuffer, &mut GBuffer),
+        options: RenderOptions,
+    ) -> bool {
+        let moment = self.moment(index);
+        if moment.hand.is_none() && moment.carried.is_none() {
+            return false;
+        }
+        let camera = self.camera_at(index);
+        renderer.render_into(&self.scene_at(index, true), camera, g, options);
+        renderer.render_into(&self.scene_at(index, false), camera, still, options);
+        g.samples.iter().zip(&still.samples).any(|(a, b)| {
+            a.surface != b.surface
+                || a.colour
+                    .iter()
+                    .zip(b.colour)
+                    .any(|(x, y)| (x - y).abs() > 1e-4)
+        })
+    }
+
+    /// The scene at frame `index`, with the operation (the operating hand and the brick it
+    /// carries) or without it.
+    fn scene_at(&self, index: usize, operation: bool) -> Scene {
         let moment = self.moment(index);
         let room = &self.room;
         let mut scene = Scene::of_structure(&self.structure.prefix(moment.placed));
         scene.lighting = self.real.lighting;
-        if let Some((step, corner)) = moment.carried {
+        if let Some((step, corner)) = moment.carried.filter(|_| operation) {
             let b = &self.structure.bricks[step];
             scene.bricks.push(BrickInstance::at_cell_corner(
                 b.kind,
@@ -229,7 +264,7 @@ impl Demonstration {
             ));
         }
         room.dress(&mut scene);
-        if let Some((pinch, half_width)) = moment.hand {
+        if let Some((pinch, half_width)) = moment.hand.filter(|_| operation) {
             scene.hand = self.hand.primitives(pinch, half_width);
         }
         if let Some(rest) = room.resting {
@@ -239,7 +274,9 @@ impl Demonstration {
                     yaw: self.hand.yaw + std::f32::consts::PI / 7.0,
                     ..self.hand
                 };
-                scene.hand.extend(other.primitives(rest.pinch, 0.012));
+                // Still, so not blurred with the operating hand's motion, and not the hand
+                // whose presence makes a frame an operation's.
+                scene.extras.extend(other.primitives(rest.pinch, 0.012));
             }
         }
         scene
@@ -315,6 +352,10 @@ impl Demonstration {
         }
         let moment = self.moment(index);
         let hand_code = Surface::Hand.code();
+        let carried_code = moment
+            .carried
+            .map(|(step, _)| Surface::Brick(step as u32).code());
+        let hand_visible = g.samples.iter().any(|s| s.surface == hand_code);
         DemoFrame {
             rgbd,
             label: FrameLabel {
@@ -323,7 +364,9 @@ impl Demonstration {
                 phase: moment.phase,
                 step: moment.placed,
                 carrying: moment.carried.map(|(step, _)| step),
-                hand_visible: g.samples.iter().any(|s| s.surface == hand_code),
+                hand_visible,
+                hand_or_brick_visible: hand_visible
+                    || carried_code.is_some_and(|c| g.samples.iter().any(|s| s.surface == c)),
             },
         }
     }

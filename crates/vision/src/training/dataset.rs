@@ -5,9 +5,9 @@
 //! recording the twin's sim-to-real gap under the sensor profile (calibration error, room light,
 //! depth noise, per-brick bias, dropouts, drift).
 //!
-//! - [`keyframe_samples`]: frames of synthetic demonstrations (hands of random skin tone placing
-//!   bricks and passing over without placing), labelled operating when the hand is in its
-//!   approach/lower/press/retreat/pass-over phases.
+//! - [`DataConfig::demonstration`]: whole synthetic demonstrations (hands of random skin tone
+//!   placing bricks and passing over without placing), whose frames are the keyframe network's
+//!   data ([`crate::training::keyframe_data`]).
 //! - [`pair_samples`]: for a step of a structure, the noisy keyframes before and after, cut into
 //!   patches around the detected change ([`crate::patch`]) through the calibration registered
 //!   against the twin on the empty plate (as the pipeline does), labelled with the placed brick;
@@ -24,16 +24,16 @@ use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Plate, Structure};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rgbd::{Camera, RgbdFrame};
-use twin::demo::Phase;
 use twin::render::{GBuffer, RenderOptions, Renderer};
 use twin::{
     DemoOptions, Demonstration, Room, Scene, SensorModel, SensorProfile, SimToReal, TrainingWorld,
+    World,
 };
 
 use rayon::prelude::*;
 
 use crate::patch::{self, PATCH_STUDS, PIXELS_PER_STUD, PlateView, render_twin, twin_patch};
-use crate::training::samples::{ExtractSample, KeyframeSample, VerifySample};
+use crate::training::samples::{ExtractSample, VerifySample};
 use crate::verify::relative_heights;
 
 /// What the generated data covers.
@@ -43,8 +43,9 @@ pub struct DataConfig {
     pub seed: u64,
     /// The sensor and room profile.
     pub profile: SensorProfile,
-    /// The world each sample's set-up is drawn from (never an evaluation-only world).
-    pub world: TrainingWorld,
+    /// The worlds each sample's set-up is drawn from (never an evaluation-only world): with
+    /// several, each demonstration or step draws one of them first.
+    pub worlds: Vec<TrainingWorld>,
     /// The plate.
     pub plate: Plate,
     /// Largest side of the square region (studs, near the plate's middle) a random structure
@@ -66,7 +67,7 @@ impl Default for DataConfig {
         DataConfig {
             seed: 0,
             profile: SensorProfile::default(),
-            world: TrainingWorld::default(),
+            worlds: vec![TrainingWorld::default()],
             plate: Plate::STANDARD,
             region: 24,
             min_region: 4,
@@ -89,17 +90,42 @@ impl DataConfig {
         camera
     }
 
+    /// The world of the next draw: one of the worlds, drawn only when there are several (so a
+    /// configuration of one world draws what it always drew).
+    fn world(&self, rng: &mut ChaCha8Rng) -> &TrainingWorld {
+        match self.worlds.len() {
+            0 => unreachable!("a data configuration has a world"),
+            1 => &self.worlds[0],
+            n => &self.worlds[rng.random_range(0..n)],
+        }
+    }
+
     /// A synthetic demonstration of a random structure through a random calibrated camera, with
-    /// its own seed; three times in ten the hand passes over without placing.
+    /// its own seed, in one of the worlds; three times in ten the hand passes over without
+    /// placing.
     pub fn demonstration(&self, rng: &mut ChaCha8Rng) -> Demonstration {
+        let (structure, mut options) = self.demo_setup(rng);
+        options.world = self.world(rng).world().clone();
+        Demonstration::new(&structure, options)
+    }
+
+    /// [`DataConfig::demonstration`] in `world`, which may be one training never draws from
+    /// (for measuring).
+    pub fn demonstration_in(&self, rng: &mut ChaCha8Rng, world: &World) -> Demonstration {
+        let (structure, mut options) = self.demo_setup(rng);
+        options.world = world.clone();
+        Demonstration::new(&structure, options)
+    }
+
+    /// A demonstration's structure and options but its world.
+    fn demo_setup(&self, rng: &mut ChaCha8Rng) -> (Structure, DemoOptions) {
         let structure = self.structure(rng);
         let mut options = DemoOptions::new(self.plate);
         options.seed = rng.random();
         options.calibration = self.camera(rng);
         options.profile = self.profile.clone();
-        options.world = self.world.world().clone();
         options.behaviour.pass_over_probability = 0.3;
-        Demonstration::new(&structure, options)
+        (structure, options)
     }
 
     /// A random buildable structure of 1 to `max_bricks` bricks: a region of random side
@@ -203,57 +229,10 @@ fn palette<T: Copy>(all: &[T], rng: &mut ChaCha8Rng) -> Vec<T> {
 }
 
 /// The generator of sample `index` of the stream `stream` drawn from `seed`.
-fn sample_rng(seed: u64, stream: u64, index: usize) -> ChaCha8Rng {
+pub(crate) fn sample_rng(seed: u64, stream: u64, index: usize) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ stream);
     rng.set_stream(index as u64);
     rng
-}
-
-/// Frames `indices` of `demo`, rendered in order on this thread, as keyframe samples with the
-/// person's phase in each.
-pub fn demo_frames(
-    demo: &Demonstration,
-    indices: impl Iterator<Item = usize>,
-) -> Vec<(KeyframeSample, Phase)> {
-    let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
-    let serial = RenderOptions { parallel: false };
-    indices
-        .map(|i| {
-            let frame = demo.frame_with(i, &mut renderer, &mut g, serial);
-            let phase = frame.label.phase;
-            let sample = KeyframeSample {
-                frame: crate::keyframe::keyframe_input(&frame.rgbd),
-                operating: phase != Phase::Still,
-            };
-            (sample, phase)
-        })
-        .collect()
-}
-
-/// `count` keyframe samples from synthetic demonstrations, every `stride`-th frame of each
-/// (demonstrations rendered in parallel, taken in order).
-pub fn keyframe_samples(config: &DataConfig, count: usize, stride: usize) -> Vec<KeyframeSample> {
-    let stride = stride.max(1);
-    let demo = |index: usize| {
-        let mut rng = sample_rng(config.seed, 0x4B_E7F2, index);
-        let demo = config.demonstration(&mut rng);
-        let offset = rng.random_range(0..stride);
-        demo_frames(&demo, (offset..demo.len()).step_by(stride))
-            .into_iter()
-            .map(|(sample, _)| sample)
-            .collect::<Vec<_>>()
-    };
-    let mut samples = Vec::with_capacity(count);
-    let batch = rayon::current_num_threads().max(1);
-    let mut next = 0;
-    while samples.len() < count {
-        let made: Vec<Vec<KeyframeSample>> =
-            (next..next + batch).into_par_iter().map(demo).collect();
-        next += batch;
-        samples.extend(made.into_iter().flatten());
-    }
-    samples.truncate(count);
-    samples
 }
 
 /// One step's training material for the extractor and the verifier.
@@ -413,7 +392,7 @@ fn pair_sample(
     let structure = config.structure(rng);
     let mut calibration = config.camera(rng);
     let seed: u64 = rng.random();
-    let room = config.world.world().draw(config.plate, seed);
+    let room = config.world(rng).world().draw(config.plate, seed);
     if let Some(pose) = room.camera {
         calibration.pose = pose;
     }
@@ -568,17 +547,6 @@ mod tests {
             pairs,
             "same seed, different data"
         );
-    }
-
-    #[test]
-    fn demonstration_frames_hold_both_labels() {
-        let config = DataConfig {
-            width: 160,
-            ..small()
-        };
-        let samples = keyframe_samples(&config, 40, 3);
-        assert_eq!(samples.len(), 40);
-        assert!(samples.iter().any(|s| s.operating) && samples.iter().any(|s| !s.operating));
     }
 
     #[test]

@@ -15,12 +15,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use twin::demo::Phase;
+use twin::{Demonstration, World};
 
 use crate::extract::HeadOutputs;
 use crate::ranking::RankingConfig;
 use crate::sliding::SlidingFilter;
-use crate::training::dataset::{DataConfig, demo_frames, pair_samples};
+use crate::training::dataset::{DataConfig, pair_samples};
+use crate::training::keyframe_data::demo_frames;
 use crate::training::metrics;
 use crate::training::samples::{ExtractSample, KeyframeSample, VerifySample};
 use crate::training::train::{in_batches, values};
@@ -33,6 +34,9 @@ pub struct HeldOutConfig {
     pub data: DataConfig,
     /// Whole demonstrations for the keyframe figures.
     pub demos: usize,
+    /// Whole demonstrations in each of [`HeldOutConfig::WORLDS`] for the keyframe figures per
+    /// world.
+    pub world_demos: usize,
     /// Steps for the extraction and verification figures.
     pub steps: usize,
     /// The verifier's acceptance threshold.
@@ -53,6 +57,7 @@ impl HeldOutConfig {
                 ..DataConfig::default()
             },
             demos: 6,
+            world_demos: 10,
             steps: 400,
             delta_s: 0.95,
             filter: SlidingFilter::default(),
@@ -61,6 +66,29 @@ impl HeldOutConfig {
 
     /// The seed of the model card's held-out data.
     pub const CARD_SEED: u64 = 0x00C4_7D00_0000_0001;
+
+    /// The worlds the keyframe figures are measured in: the twin's default, the training
+    /// ranges and the held-out world (values training never draws).
+    pub const WORLDS: [&str; 3] = ["default", "randomized", "heldout"];
+}
+
+/// Keyframe figures over demonstrations of one world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorldKeyframes {
+    /// The world's name.
+    pub world: String,
+    /// Demonstrations.
+    pub demos: usize,
+    /// Share of their frames classified right at probability 0.5.
+    pub frame_accuracy: f32,
+    /// Still stretches found / still stretches, over all of them.
+    pub recall: f32,
+    /// Keyframes in a still stretch not already taken / keyframes, over all of them.
+    pub precision: f32,
+    /// Demonstrations whose keyframes are exactly one per still stretch.
+    pub exact_demos: usize,
+    /// Each demonstration's figures, in the held-out set's order.
+    pub per_demo: Vec<DemoKeyframes>,
 }
 
 /// Keyframe figures of one demonstration.
@@ -68,7 +96,8 @@ impl HeldOutConfig {
 pub struct DemoKeyframes {
     /// Frames.
     pub frames: usize,
-    /// True still stretches.
+    /// Still stretches: runs of at least the sliding filter's `min_still` frames with no
+    /// operation in view.
     pub still_stretches: usize,
     /// Keyframes the sliding filter gave.
     pub keyframes: usize,
@@ -120,6 +149,8 @@ pub struct HeldOut {
     pub keyframe_frame_accuracy: f32,
     /// Per demonstration.
     pub keyframe_demos: Vec<DemoKeyframes>,
+    /// Per world of [`HeldOutConfig::WORLDS`].
+    pub keyframe_worlds: Vec<WorldKeyframes>,
     /// Steps measured.
     pub extract_steps: usize,
     /// Share of steps whose top-ranked candidate is the true brick.
@@ -147,7 +178,20 @@ pub fn measure(
     verifier: &Verifier,
     config: &HeldOutConfig,
 ) -> HeldOut {
-    let (accuracy, demos) = keyframes(keyframe, config);
+    let data = &config.data;
+    let (accuracy, demos) = keyframes(keyframe, config, config.demos, |rng| {
+        data.demonstration(rng)
+    });
+    let keyframe_worlds = HeldOutConfig::WORLDS
+        .iter()
+        .map(|&name| {
+            let world = World::named(name).expect("a named world");
+            let (accuracy, demos) = keyframes(keyframe, config, config.world_demos, |rng| {
+                data.demonstration_in(rng, &world)
+            });
+            world_keyframes(name, accuracy, &demos)
+        })
+        .collect();
     let (pairs, _) = pair_samples(&config.data, config.steps);
     let extract: Vec<ExtractSample> = pairs.iter().map(|p| p.extract.clone()).collect();
     let verify: Vec<VerifySample> = pairs.iter().flat_map(|p| p.verify.clone()).collect();
@@ -162,6 +206,7 @@ pub fn measure(
     HeldOut {
         keyframe_frame_accuracy: accuracy,
         keyframe_demos: demos,
+        keyframe_worlds,
         extract_steps: extract.len(),
         extract_top1: top1,
         extract_top5: top5,
@@ -174,24 +219,28 @@ pub fn measure(
     }
 }
 
-/// Frame accuracy over `config.demos` demonstrations and each one's keyframe recall and
-/// precision.
-fn keyframes(net: &KeyframeNet, config: &HeldOutConfig) -> (f32, Vec<DemoKeyframes>) {
-    let data = &config.data;
-    let demos: Vec<(Vec<KeyframeSample>, Vec<Phase>)> = (0..config.demos)
+/// Frame accuracy over `count` demonstrations made by `demonstration` (from the held-out
+/// seed's generator of each index) and each one's keyframe recall and precision.
+fn keyframes(
+    net: &KeyframeNet,
+    config: &HeldOutConfig,
+    count: usize,
+    demonstration: impl Fn(&mut ChaCha8Rng) -> Demonstration + Sync,
+) -> (f32, Vec<DemoKeyframes>) {
+    let demos: Vec<Vec<KeyframeSample>> = (0..count)
         .into_par_iter()
         .map(|index| {
-            let mut rng = ChaCha8Rng::seed_from_u64(data.seed ^ 0xDE_0050);
+            let mut rng = ChaCha8Rng::seed_from_u64(config.data.seed ^ 0xDE_0050);
             rng.set_stream(index as u64);
-            let demo = data.demonstration(&mut rng);
-            demo_frames(&demo, 0..demo.len()).into_iter().unzip()
+            let demo = demonstration(&mut rng);
+            demo_frames(&demo, 0..demo.len())
         })
         .collect();
     let device = crate::device();
     let (mut right, mut total) = (0usize, 0usize);
     let figures = demos
         .iter()
-        .map(|(samples, phases)| {
+        .map(|samples| {
             let p = in_batches(samples, |batch| {
                 values(net.probability(KeyframeSample::frames(batch, &device)))
             });
@@ -201,17 +250,51 @@ fn keyframes(net: &KeyframeNet, config: &HeldOutConfig) -> (f32, Vec<DemoKeyfram
                 .filter(|(s, p)| s.operating == (**p >= 0.5))
                 .count();
             total += samples.len();
-            demo_keyframes(&config.filter.keyframes(&p), phases)
+            let operating: Vec<bool> = samples.iter().map(|s| s.operating).collect();
+            demo_keyframes(
+                &config.filter.keyframes(&p),
+                &operating,
+                config.filter.min_still,
+            )
         })
         .collect();
     (right as f32 / total.max(1) as f32, figures)
 }
 
-/// Recall and precision of `keyframes` against the still stretches of `phases`.
-fn demo_keyframes(keyframes: &[crate::sliding::Keyframe], phases: &[Phase]) -> DemoKeyframes {
+/// A world's keyframe figures from its demonstrations' figures.
+fn world_keyframes(world: &str, frame_accuracy: f32, demos: &[DemoKeyframes]) -> WorldKeyframes {
+    let (stretches, keyframes) = demos.iter().fold((0.0, 0.0), |(s, k), d| {
+        (s + d.still_stretches as f32, k + d.keyframes as f32)
+    });
+    let found: f32 = demos
+        .iter()
+        .map(|d| (d.recall * d.still_stretches as f32).round())
+        .sum();
+    WorldKeyframes {
+        world: world.to_string(),
+        demos: demos.len(),
+        frame_accuracy,
+        recall: found / stretches.max(1.0),
+        precision: found / keyframes.max(1.0),
+        exact_demos: demos
+            .iter()
+            .filter(|d| d.recall == 1.0 && d.precision == 1.0)
+            .count(),
+        per_demo: demos.to_vec(),
+    }
+}
+
+/// Recall and precision of `keyframes` against the still stretches of a demonstration whose
+/// frames are `operating` or not (runs of at least `min_still` frames with no operation in
+/// view).
+fn demo_keyframes(
+    keyframes: &[crate::sliding::Keyframe],
+    operating: &[bool],
+    min_still: usize,
+) -> DemoKeyframes {
     let mut stretches: Vec<std::ops::Range<usize>> = Vec::new();
-    for (i, phase) in phases.iter().enumerate() {
-        if *phase != Phase::Still {
+    for (i, &operating) in operating.iter().enumerate() {
+        if operating {
             continue;
         }
         match stretches.last_mut() {
@@ -219,6 +302,7 @@ fn demo_keyframes(keyframes: &[crate::sliding::Keyframe], phases: &[Phase]) -> D
             _ => stretches.push(i..i + 1),
         }
     }
+    stretches.retain(|s| s.len() >= min_still);
     let mut taken = vec![false; stretches.len()];
     let mut right = 0;
     for keyframe in keyframes {
@@ -230,7 +314,7 @@ fn demo_keyframes(keyframes: &[crate::sliding::Keyframe], phases: &[Phase]) -> D
         }
     }
     DemoKeyframes {
-        frames: phases.len(),
+        frames: operating.len(),
         still_stretches: stretches.len(),
         keyframes: keyframes.len(),
         recall: right as f32 / stretches.len().max(1) as f32,
@@ -292,15 +376,14 @@ mod tests {
     use crate::sliding::Keyframe;
 
     #[test]
-    fn keyframes_in_distinct_still_stretches_count_once() {
-        use Phase::{Approach, Still};
-        let phases = [Still, Still, Approach, Approach, Still, Still, Still];
+    fn keyframes_in_distinct_still_stretches_count_once_and_short_runs_not_at_all() {
+        let operating = [false, false, true, true, false, false, false, true, false];
         let at = |frame| Keyframe {
             frame,
             stretch: frame..frame + 1,
             confidence: 1.0,
         };
-        let figures = demo_keyframes(&[at(0), at(1), at(5)], &phases);
+        let figures = demo_keyframes(&[at(0), at(1), at(5)], &operating, 2);
         assert_eq!((figures.still_stretches, figures.keyframes), (2, 3));
         assert_eq!(figures.recall, 1.0);
         assert!((figures.precision - 2.0 / 3.0).abs() < 1e-6);

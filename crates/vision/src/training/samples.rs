@@ -5,14 +5,14 @@
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
-use crate::keyframe::{KEYFRAME_HEIGHT, KEYFRAME_WIDTH};
+use crate::keyframe::{KEYFRAME_CHANNELS, KEYFRAME_HEIGHT, KEYFRAME_WIDTH};
 use crate::patch::{PATCH_SIZE, RGBD_CHANNELS};
 use crate::verify::VerifierInput;
 
 /// A frame for the keyframe network and whether a person is operating in it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeyframeSample {
-    /// `[3, KEYFRAME_HEIGHT, KEYFRAME_WIDTH]`, values in [0, 1].
+    /// `[KEYFRAME_CHANNELS, KEYFRAME_HEIGHT, KEYFRAME_WIDTH]` ([`crate::keyframe_input`]).
     pub frame: Vec<f32>,
     /// The label: a person is operating.
     pub operating: bool,
@@ -83,7 +83,7 @@ pub fn classes(values: impl Iterator<Item = usize>, device: &Device) -> Tensor<1
 }
 
 /// Layout of a keyframe frame.
-pub const FRAME_SHAPE: [usize; 3] = [3, KEYFRAME_HEIGHT, KEYFRAME_WIDTH];
+pub const FRAME_SHAPE: [usize; 3] = [KEYFRAME_CHANNELS, KEYFRAME_HEIGHT, KEYFRAME_WIDTH];
 /// Layout of an RGB-D patch.
 pub const RGBD_SHAPE: [usize; 3] = [RGBD_CHANNELS, PATCH_SIZE, PATCH_SIZE];
 /// Layout of a colour patch.

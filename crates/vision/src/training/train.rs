@@ -418,11 +418,14 @@ mod tests {
         (0..n)
             .map(|i| {
                 let operating = i % 2 == 0;
-                let mut frame: Vec<f32> =
-                    (0..c * h * w).map(|_| rng.random::<f32>() * 0.5).collect();
+                // Colour is noise, the motion channels nearly still; a hand is a skin-coloured
+                // square that also moves.
+                let mut frame: Vec<f32> = (0..c * h * w)
+                    .map(|i| rng.random::<f32>() * if i < 3 * h * w { 0.5 } else { 0.05 })
+                    .collect();
                 if operating {
                     let (y0, x0) = (rng.random_range(0..h - 12), rng.random_range(0..w - 12));
-                    for (channel, value) in [0.9, 0.7, 0.6].into_iter().enumerate() {
+                    for (channel, value) in [0.9, 0.7, 0.6, 0.4, 0.4].into_iter().enumerate() {
                         for y in y0..y0 + 12 {
                             for x in x0..x0 + 12 {
                                 frame[(channel * h + y) * w + x] = value;
@@ -514,15 +517,20 @@ mod tests {
     #[test]
     fn a_short_training_run_lowers_the_loss_and_repeats_exactly() {
         let first = short_run(7);
-        let (start, end) = (&first[0], first.last().unwrap());
+        // Training keeps the epoch of lowest validation loss.
+        let start = &first[0];
+        let kept = first
+            .iter()
+            .min_by(|a, b| a.valid_loss.total_cmp(&b.valid_loss))
+            .unwrap();
         assert!(
-            end.valid_loss < 0.5 * start.valid_loss && end.train_loss < start.train_loss,
+            kept.valid_loss < 0.5 * start.valid_loss && kept.train_loss < start.train_loss,
             "{first:?}"
         );
         assert!(
-            end.metrics[0].1 >= 0.9,
+            kept.metrics[0].1 >= 0.9,
             "validation accuracy {:?}",
-            end.metrics
+            kept.metrics
         );
         assert_eq!(first, short_run(7), "same seed, different run");
     }
