@@ -94,31 +94,3 @@ fn same_seed_same_frames_other_seed_other_frames() {
     assert_eq!(a.frame_with(2, &mut renderer, &mut g, serial), a.frame(2));
     assert_ne!(a.frame(0).rgbd, c.frame(0).rgbd);
 }
-
-/// What a keyframe must not show: a frame shows the operation wherever the hand is in view, never
-/// in a still phase, and a frame whose hand is out of view shows it only where the view differs
-/// from the scene without the hand (its shadow, the brick it carries).
-#[test]
-fn a_frame_shows_the_operation_when_the_hand_or_what_it_casts_is_in_view() {
-    use twin::render::{GBuffer, RenderOptions, Renderer};
-    let demo = Demonstration::new(&plan(), options(3));
-    let mut renderer = Renderer::new();
-    let (mut g, mut still) = (GBuffer::default(), GBuffer::default());
-    let options = RenderOptions::default();
-    let mut out_of_view = 0;
-    for frame in demo.frames() {
-        let i = frame.label.index;
-        let shows = demo.shows_operation(i, &mut renderer, (&mut g, &mut still), options);
-        if frame.label.hand_visible {
-            assert!(shows, "frame {i}: the hand is in view");
-        }
-        if frame.label.phase == Phase::Still {
-            assert!(!shows, "frame {i}: nobody operates");
-        }
-        out_of_view += usize::from(!frame.label.hand_visible && frame.label.phase != Phase::Still);
-    }
-    assert!(
-        out_of_view > 0,
-        "the hand never leaves the view while operating"
-    );
-}

@@ -217,43 +217,11 @@ impl Demonstration {
     /// The real scene at frame `index`: the placed bricks, the hand and the brick it carries,
     /// under the room's light.
     pub fn scene(&self, index: usize) -> Scene {
-        self.scene_at(index, true)
-    }
-
-    /// Whether frame `index`'s view shows the operation: whether its render differs anywhere
-    /// from that of the scene as it stands, without the operating hand and the brick it
-    /// carries (so their shadows count as well as they). `g` and `still` are scratch buffers.
-    pub fn shows_operation(
-        &self,
-        index: usize,
-        renderer: &mut Renderer,
-        (g, still): (&mut GBuffer, &mut GBuffer),
-        options: RenderOptions,
-    ) -> bool {
-        let moment = self.moment(index);
-        if moment.hand.is_none() && moment.carried.is_none() {
-            return false;
-        }
-        let camera = self.camera_at(index);
-        renderer.render_into(&self.scene_at(index, true), camera, g, options);
-        renderer.render_into(&self.scene_at(index, false), camera, still, options);
-        g.samples.iter().zip(&still.samples).any(|(a, b)| {
-            a.surface != b.surface
-                || a.colour
-                    .iter()
-                    .zip(b.colour)
-                    .any(|(x, y)| (x - y).abs() > 1e-4)
-        })
-    }
-
-    /// The scene at frame `index`, with the operation (the operating hand and the brick it
-    /// carries) or without it.
-    fn scene_at(&self, index: usize, operation: bool) -> Scene {
         let moment = self.moment(index);
         let room = &self.room;
         let mut scene = Scene::of_structure(&self.structure.prefix(moment.placed));
         scene.lighting = self.real.lighting;
-        if let Some((step, corner)) = moment.carried.filter(|_| operation) {
+        if let Some((step, corner)) = moment.carried {
             let b = &self.structure.bricks[step];
             scene.bricks.push(BrickInstance::at_cell_corner(
                 b.kind,
@@ -264,7 +232,7 @@ impl Demonstration {
             ));
         }
         room.dress(&mut scene);
-        if let Some((pinch, half_width)) = moment.hand.filter(|_| operation) {
+        if let Some((pinch, half_width)) = moment.hand {
             scene.hand = self.hand.primitives(pinch, half_width);
         }
         if let Some(rest) = room.resting {

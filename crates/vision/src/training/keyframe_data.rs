@@ -2,8 +2,7 @@
 //! ([`DataConfig::demonstration`]), each with the frames its motion channels compare it with,
 //! labelled operating when the operating hand or forearm, or the brick it carries, is in view
 //! (a hand resting still beside the plate is not it). A frame without them may still hold the
-//! hand's shadow ([`Demonstration::shows_operation`] tells), so the sliding filter's choice
-//! within a still stretch matters.
+//! hand's shadow, so the sliding filter's choice within a still stretch matters.
 
 use std::collections::HashMap;
 
