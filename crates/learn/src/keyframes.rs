@@ -330,20 +330,8 @@ impl Stretch {
 mod tests {
     use super::*;
 
-    /// Replays fixed probabilities.
-    struct Replay<I>(I);
-
-    impl<I: Iterator<Item = f32>> OperatingScore for Replay<I> {
-        fn push(&mut self, _: &RgbdFrame) -> Vec<f32> {
-            vec![self.0.next().expect("one probability per frame")]
-        }
-
-        fn finish(&mut self) -> Vec<f32> {
-            Vec::new()
-        }
-    }
-
-    /// Replays fixed probabilities `delay` frames late, as the network does.
+    /// Replays fixed probabilities `delay` frames late, as the network does (at once with no
+    /// delay).
     struct Late<I> {
         p: I,
         delay: usize,
@@ -365,8 +353,16 @@ mod tests {
         }
     }
 
+    fn late(p: &[f32], delay: usize) -> Late<impl Iterator<Item = f32> + '_> {
+        Late {
+            p: p.iter().copied(),
+            delay,
+            seen: 0,
+        }
+    }
+
     fn streamed(filter: SlidingFilter, p: &[f32]) -> Vec<(usize, Range<usize>)> {
-        streamed_by(filter, p.len(), Replay(p.iter().copied()))
+        streamed_by(filter, p.len(), late(p, 0))
     }
 
     fn streamed_by(
@@ -409,13 +405,8 @@ mod tests {
                 .map(|k| (k.frame, k.stretch))
                 .collect();
             assert_eq!(streamed(filter, &p), whole, "case {case}: {p:?}");
-            let late = Late {
-                p: p.iter().copied(),
-                delay: case % 13,
-                seen: 0,
-            };
             assert_eq!(
-                streamed_by(filter, p.len(), late),
+                streamed_by(filter, p.len(), late(&p, case % 13)),
                 whole,
                 "late, case {case}"
             );
@@ -426,7 +417,7 @@ mod tests {
     fn a_keyframe_comes_out_as_soon_as_its_stretch_has_ended() {
         let filter = SlidingFilter::default();
         let p: Vec<f32> = [0.1; 10].into_iter().chain([0.9; 10]).collect();
-        let mut stream = KeyframeStream::new(filter, Replay(p.iter().copied()));
+        let mut stream = KeyframeStream::new(filter, late(&p, 0));
         let out: Vec<Option<usize>> = p
             .iter()
             .map(|_| stream.push(RgbdFrame::new(1, 1)).first().map(|k| k.frame))
