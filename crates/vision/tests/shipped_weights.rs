@@ -45,6 +45,7 @@ fn the_shipped_weights_reach_the_model_cards_figures() {
         demos: 2,
         world_demos: 2,
         steps: 80,
+        world_steps: 30,
         ..HeldOutConfig::card()
     };
     let now = heldout::measure(&keyframe, &extractor, &verifier, &config);
@@ -81,22 +82,24 @@ fn the_shipped_weights_reach_the_model_cards_figures() {
         }
     }
     assert_eq!(now.keyframe_worlds.len(), HeldOutConfig::WORLDS.len());
-    let steps = config.steps as f32;
-    assert!(
-        now.extract_top1 >= card.extract_top1 - three_standard_errors(card.extract_top1, steps),
-        "{report}"
-    );
-    assert!(
-        now.extract_top5 >= card.extract_top5 - three_standard_errors(card.extract_top5, steps),
-        "{report}"
-    );
-    assert!(
-        now.position_error.p50 <= card.position_error.p50 + 0.15,
-        "{report}"
-    );
-    assert!(now.verify_roc_auc >= card.verify_roc_auc - 0.03, "{report}");
-    assert!(
-        now.verify_accuracy >= card.verify_accuracy - 0.06,
-        "{report}"
-    );
+    assert_eq!(now.step_worlds.len(), HeldOutConfig::WORLDS.len());
+    let pairs = std::iter::once((&now.steps, &card.steps))
+        .chain(now.step_worlds.iter().zip(&card.step_worlds));
+    for (now, card) in pairs {
+        assert_eq!(now.world, card.world);
+        let steps = now.extract_steps as f32;
+        let report = format!("steps of {}: now {now:#?}\ncard {card:#?}", now.world);
+        let within = |got: f32, want: f32| got >= want - three_standard_errors(want, steps);
+        assert!(within(now.extract_top1, card.extract_top1), "{report}");
+        assert!(within(now.extract_top5, card.extract_top5), "{report}");
+        assert!(
+            now.position_error.p50 <= card.position_error.p50 + 0.15,
+            "{report}"
+        );
+        assert!(now.verify_roc_auc >= card.verify_roc_auc - 0.03, "{report}");
+        assert!(
+            now.verify_accuracy >= card.verify_accuracy - 0.06,
+            "{report}"
+        );
+    }
 }

@@ -27,6 +27,9 @@ pub struct Args {
     /// Steps for the extraction and verification figures.
     #[arg(long, default_value_t = HeldOutConfig::card().steps, value_parser = parse_count)]
     steps: usize,
+    /// Steps in each world (default, randomized, heldout) for those figures per world.
+    #[arg(long, default_value_t = HeldOutConfig::card().world_steps)]
+    world_steps: usize,
     /// The verifier's threshold δ_s the accuracy is measured at.
     #[arg(long, default_value_t = HeldOutConfig::card().delta_s, value_parser = parse_delta_s)]
     delta_s: f32,
@@ -42,12 +45,13 @@ pub fn run(args: Args) -> Result<ExitCode> {
         demos: args.demos,
         world_demos: args.world_demos,
         steps: args.steps,
+        world_steps: args.world_steps,
         delta_s: args.delta_s,
         ..HeldOutConfig::card()
     };
     let spinner = ProgressBar::new_spinner().with_message(format!(
-        "rendering {} demonstrations, {} in each world and {} steps with the twin, measuring",
-        config.demos, config.world_demos, config.steps
+        "rendering {} demonstrations and {} steps, {} and {} in each world, with the twin, measuring",
+        config.demos, config.steps, config.world_demos, config.world_steps
     ));
     spinner.enable_steady_tick(std::time::Duration::from_millis(200));
     let start = Instant::now();
@@ -86,25 +90,28 @@ pub fn markdown(f: &HeldOut) -> String {
             w.world, w.demos, w.frame_accuracy, w.recall, w.precision, w.exact_demos
         );
     }
-    let q = f.position_error;
     out += &format!(
-        "\nExtractor ({} steps): top-1 {:.3}, top-5 {:.3}; heads: type {:.3}, orientation {:.3}, colour {:.3}\n\
-         Position error ‖μ − p‖ (studs, layers): median {:.3}, 90 % {:.3}, 99 % {:.3}, max {:.3}\n\n\
-         Verifier ({} samples): ROC AUC {:.4}, accuracy at δ_s = {} {:.4}\n",
-        f.extract_steps,
-        f.extract_top1,
-        f.extract_top5,
-        f.extract_heads[0],
-        f.extract_heads[1],
-        f.extract_heads[2],
-        q.p50,
-        q.p90,
-        q.p99,
-        q.max,
-        f.verify_samples,
-        f.verify_roc_auc,
-        f.delta_s,
-        f.verify_accuracy
+        "\n| steps of | steps | top-1 | top-5 | type | orientation | colour | ‖μ − p‖ median | 90 % | 99 % | verifier samples | ROC AUC | accuracy at δ_s = {} |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        f.delta_s
     );
+    for s in std::iter::once(&f.steps).chain(&f.step_worlds) {
+        let q = s.position_error;
+        out += &format!(
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.4} | {:.4} |\n",
+            s.world,
+            s.extract_steps,
+            s.extract_top1,
+            s.extract_top5,
+            s.extract_heads[0],
+            s.extract_heads[1],
+            s.extract_heads[2],
+            q.p50,
+            q.p90,
+            q.p99,
+            s.verify_samples,
+            s.verify_roc_auc,
+            s.verify_accuracy
+        );
+    }
     out
 }

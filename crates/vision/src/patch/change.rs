@@ -29,8 +29,10 @@ const RISEN_WEIGHT: usize = 4;
 /// What changed between two keyframes, or `None` when nothing did.
 ///
 /// Both keyframes are rectified over the whole plate at 2 pixels per stud and averaged per stud
-/// cell; a cell changed when its mean height moved by more than half a layer or its mean colour
-/// by more than 0.3 (summed over the channels). Noise leaves scattered changed cells; the brick
+/// cell; a cell changed when its mean height moved by more than [`MIN_HEIGHT_MOVE`] or its mean
+/// colour by more than [`MIN_COLOUR_MOVE`] (summed over the channels, the room's gain between
+/// the keyframes taken out: [`colour_gain`]), each limit raised to the keyframes' own noise
+/// where they are noisier ([`above_noise`]). Noise leaves scattered changed cells; the brick
 /// is the heaviest 8-connected group of them (a cell weighs one, a cell whose seen top rose
 /// [`RISEN_WEIGHT`], a cell the camera saw in neither keyframe nothing; of groups as heavy, the
 /// one of more cells), and the patch is centred on that group's centroid and kept on the plate.
@@ -51,13 +53,21 @@ pub fn changed_cells(
         (view.cell_means(), view.seen_cells())
     };
     let ((a, seen_a), (b, seen_b)) = (view(before), view(after));
-    let changed: Vec<bool> = a
+    let gain = colour_gain(&a, &b);
+    let colour_moves: Vec<f32> = a
         .iter()
         .zip(&b)
-        .map(|(a, b)| {
-            let colour: f32 = (0..3).map(|c| (a[c] - b[c]).abs()).sum();
-            (a[3] - b[3]).abs() > 0.5 || colour > 0.3
-        })
+        .map(|(a, b)| (0..3).map(|c| (a[c] * gain[c] - b[c]).abs()).sum())
+        .collect();
+    let height_moves: Vec<f32> = a.iter().zip(&b).map(|(a, b)| (a[3] - b[3]).abs()).collect();
+    let (colour_limit, height_limit) = (
+        above_noise(&colour_moves, MIN_COLOUR_MOVE),
+        above_noise(&height_moves, MIN_HEIGHT_MOVE),
+    );
+    let changed: Vec<bool> = colour_moves
+        .iter()
+        .zip(&height_moves)
+        .map(|(&colour, &height)| height > height_limit || colour > colour_limit)
         .collect();
     let weight = |i: usize| match (seen_a[i], seen_b[i]) {
         (Some(a), Some(b)) if b[3] - a[3] > RISEN => RISEN_WEIGHT,
@@ -65,6 +75,56 @@ pub fn changed_cells(
         _ => 1,
     };
     centred(heaviest_group(&changed, studs, weight), studs, plate)
+}
+
+/// A cell's mean height changed when it moved by more than this many layers, or by more than
+/// the keyframes' own noise allows ([`above_noise`]).
+const MIN_HEIGHT_MOVE: f32 = 0.5;
+/// A cell's mean colour changed when it moved by more than this (summed over the channels, the
+/// room's gain between the keyframes taken out), or by more than their noise allows.
+const MIN_COLOUR_MOVE: f32 = 0.3;
+/// Robust standard deviations above the median move a change must lie: a placed brick changes
+/// a few of the plate's 2,304 cells, so the median and the median absolute deviation of the
+/// moves over the plate are the noise's, and at 4 σ a cell of Gaussian noise passes 3 times in
+/// 100,000.
+const NOISE_SIGMAS: f32 = 4.0;
+
+/// The move `moves` (one per cell) must exceed to be a change: `floor`, or the median move
+/// plus [`NOISE_SIGMAS`] robust standard deviations (1.4826 times the median absolute
+/// deviation) where the keyframes are noisier than that (a camera far off and tilted reads
+/// depth with more noise than the default mount).
+fn above_noise(moves: &[f32], floor: f32) -> f32 {
+    let median = |values: &mut Vec<f32>| {
+        let mid = values.len() / 2;
+        *values.select_nth_unstable_by(mid, f32::total_cmp).1
+    };
+    let mut values = moves.to_vec();
+    if values.is_empty() {
+        return floor;
+    }
+    let centre = median(&mut values);
+    let mut deviations: Vec<f32> = moves.iter().map(|m| (m - centre).abs()).collect();
+    let sigma = 1.4826 * median(&mut deviations);
+    floor.max(centre + NOISE_SIGMAS * sigma)
+}
+
+/// The per-channel gain from `before`'s cell colours to `after`'s: the median ratio over the
+/// cells, most of which a step leaves as they were, so that the camera's exposure and white
+/// balance moving between two keyframes does not read as a change everywhere.
+fn colour_gain(before: &[[f32; 4]], after: &[[f32; 4]]) -> [f32; 3] {
+    std::array::from_fn(|c| {
+        let mut ratios: Vec<f32> = before
+            .iter()
+            .zip(after)
+            .filter(|(a, b)| a[c] > 0.02 && b[c] > 0.02)
+            .map(|(a, b)| b[c] / a[c])
+            .collect();
+        if ratios.is_empty() {
+            return 1.0;
+        }
+        let mid = ratios.len() / 2;
+        *ratios.select_nth_unstable_by(mid, f32::total_cmp).1
+    })
 }
 
 /// The heaviest 8-connected group of stud cells the camera saw in both keyframes whose top rose
@@ -236,6 +296,35 @@ mod tests {
             "{origin:?}"
         );
         assert_eq!(changed_cells(&b, &b, &camera, plate), None);
+    }
+
+    #[test]
+    fn an_exposure_step_between_keyframes_leaves_the_patch_on_the_new_brick() {
+        let plate = Plate::STANDARD;
+        let camera = Camera::default_for(plate);
+        let brick = Brick::new(
+            BrickKind::B1x4,
+            Colour::Yellow,
+            30,
+            25,
+            1,
+            Orientation::AlongX,
+        );
+        let before = clean(&Structure::new(plate, Vec::new()), &camera);
+        let mut after = clean(&Structure::new(plate, vec![brick]), &camera);
+        // The camera's auto-exposure opens by a third between the two keyframes: every cell's
+        // colour moves by more than 0.3 over the channels.
+        after
+            .colour
+            .iter_mut()
+            .for_each(|v| *v = (f32::from(*v) * 1.33).min(255.0) as u8);
+        let origin = changed_cells(&before, &after, &camera, plate)
+            .expect("a change")
+            .origin;
+        assert!(
+            origin[0].abs_diff(24) <= 1 && origin[1].abs_diff(18) <= 1,
+            "{origin:?}"
+        );
     }
 
     #[test]

@@ -385,6 +385,7 @@ fn registered(
 /// step (a dark brick that lost its depth returns, say).
 fn pair_sample(
     config: &DataConfig,
+    world: Option<&World>,
     rng: &mut ChaCha8Rng,
     renderer: &mut Renderer,
     g: &mut GBuffer,
@@ -392,7 +393,8 @@ fn pair_sample(
     let structure = config.structure(rng);
     let mut calibration = config.camera(rng);
     let seed: u64 = rng.random();
-    let room = config.world(rng).world().draw(config.plate, seed);
+    let world = world.unwrap_or_else(|| config.world(rng).world());
+    let room = world.draw(config.plate, seed);
     if let Some(pose) = room.camera {
         calibration.pose = pose;
     }
@@ -463,6 +465,25 @@ fn pair_sample(
 /// `count` steps' samples for the extractor and the verifier, made in parallel. Steps whose
 /// change the detector misses are replaced by the next draw and counted in the second value.
 pub fn pair_samples(config: &DataConfig, count: usize) -> (Vec<PairSamples>, usize) {
+    pair_samples_of(config, None, count)
+}
+
+/// [`pair_samples`] with every step in `world`, which may be one training never draws from
+/// (for measuring).
+pub fn pair_samples_in(
+    config: &DataConfig,
+    world: &World,
+    count: usize,
+) -> (Vec<PairSamples>, usize) {
+    pair_samples_of(config, Some(world), count)
+}
+
+/// `count` steps' samples in `world`, or each in one of the configuration's worlds.
+fn pair_samples_of(
+    config: &DataConfig,
+    world: Option<&World>,
+    count: usize,
+) -> (Vec<PairSamples>, usize) {
     let made: Vec<(PairSamples, usize)> = (0..count)
         .into_par_iter()
         .map_init(
@@ -471,7 +492,7 @@ pub fn pair_samples(config: &DataConfig, count: usize) -> (Vec<PairSamples>, usi
                 let mut missed = 0;
                 loop {
                     let mut rng = sample_rng(config.seed, 0xE7_7AC7 + missed as u64, index);
-                    if let Some(sample) = pair_sample(config, &mut rng, renderer, g) {
+                    if let Some(sample) = pair_sample(config, world, &mut rng, renderer, g) {
                         return (sample, missed);
                     }
                     missed += 1;

@@ -8,6 +8,9 @@
 //!   ‖μ − p‖ (studs and layers).
 //! - Verification: ROC AUC over the truth and its four hard negatives per step, and the
 //!   accuracy at δ_s.
+//!
+//! The keyframe, extraction and verification figures are also given per world: the twin's
+//! default, the training ranges and the held-out world.
 
 use burn::tensor::activation::sigmoid;
 use lego::{Brick, BrickKind, Colour, Orientation};
@@ -20,7 +23,7 @@ use twin::{Demonstration, World};
 use crate::extract::HeadOutputs;
 use crate::ranking::RankingConfig;
 use crate::sliding::SlidingFilter;
-use crate::training::dataset::{DataConfig, pair_samples};
+use crate::training::dataset::{DataConfig, PairSamples, pair_samples, pair_samples_in};
 use crate::training::keyframe_data::demo_frames;
 use crate::training::metrics;
 use crate::training::samples::{ExtractSample, KeyframeSample, VerifySample};
@@ -39,6 +42,8 @@ pub struct HeldOutConfig {
     pub world_demos: usize,
     /// Steps for the extraction and verification figures.
     pub steps: usize,
+    /// Steps in each of [`HeldOutConfig::WORLDS`] for those figures per world.
+    pub world_steps: usize,
     /// The verifier's acceptance threshold.
     pub delta_s: f32,
     /// The sliding filter.
@@ -47,9 +52,10 @@ pub struct HeldOutConfig {
 
 impl HeldOutConfig {
     /// The model card's held-out set: data seed [`HeldOutConfig::CARD_SEED`] (no training
-    /// seed of `salfd train` draws it), 6 demonstrations, 400 steps, δ_s = 0.95 (the pipeline's), the default
-    /// sliding filter. Samples are drawn per index, so a smaller set with the same seed is the
-    /// first part of this one.
+    /// seed of `salfd train` draws it) in the `default` world, 6 demonstrations, 400 steps,
+    /// 10 demonstrations and 200 steps in each of [`HeldOutConfig::WORLDS`], δ_s = 0.95 (the
+    /// pipeline's), the default sliding filter. Samples are drawn per index, so a smaller set
+    /// with the same seed is the first part of this one.
     pub fn card() -> HeldOutConfig {
         HeldOutConfig {
             data: DataConfig {
@@ -59,6 +65,7 @@ impl HeldOutConfig {
             demos: 6,
             world_demos: 10,
             steps: 400,
+            world_steps: 200,
             delta_s: 0.95,
             filter: SlidingFilter::default(),
         }
@@ -67,7 +74,7 @@ impl HeldOutConfig {
     /// The seed of the model card's held-out data.
     pub const CARD_SEED: u64 = 0x00C4_7D00_0000_0001;
 
-    /// The worlds the keyframe figures are measured in: the twin's default, the training
+    /// The worlds the figures per world are measured in: the twin's default, the training
     /// ranges and the held-out world (values training never draws).
     pub const WORLDS: [&str; 3] = ["default", "randomized", "heldout"];
 }
@@ -105,6 +112,30 @@ pub struct DemoKeyframes {
     pub recall: f32,
     /// Keyframes in a still stretch not already taken / keyframes.
     pub precision: f32,
+}
+
+/// Extraction and verification figures over steps of one world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepFigures {
+    /// The world's name; for the steps of the configuration's own data, its worlds' names
+    /// joined by `+`.
+    pub world: String,
+    /// Steps measured.
+    pub extract_steps: usize,
+    /// Share of steps whose top-ranked candidate is the true brick.
+    pub extract_top1: f32,
+    /// Share of steps with the true brick among the first five candidates.
+    pub extract_top5: f32,
+    /// Head accuracies: type, orientation (non-square bricks), colour.
+    pub extract_heads: [f32; 3],
+    /// ‖μ − p‖ in studs and layers.
+    pub position_error: Quantiles,
+    /// Verifier samples (the truth and four hard negatives per step).
+    pub verify_samples: usize,
+    /// ROC AUC of the similarity.
+    pub verify_roc_auc: f32,
+    /// Share of samples classified right at δ_s.
+    pub verify_accuracy: f32,
 }
 
 /// Quantiles of a distribution.
@@ -151,24 +182,12 @@ pub struct HeldOut {
     pub keyframe_demos: Vec<DemoKeyframes>,
     /// Per world of [`HeldOutConfig::WORLDS`].
     pub keyframe_worlds: Vec<WorldKeyframes>,
-    /// Steps measured.
-    pub extract_steps: usize,
-    /// Share of steps whose top-ranked candidate is the true brick.
-    pub extract_top1: f32,
-    /// Share of steps with the true brick among the first five candidates.
-    pub extract_top5: f32,
-    /// Head accuracies: type, orientation (non-square bricks), colour.
-    pub extract_heads: [f32; 3],
-    /// ‖μ − p‖ in studs and layers.
-    pub position_error: Quantiles,
-    /// Verifier samples (the truth and four hard negatives per step).
-    pub verify_samples: usize,
-    /// ROC AUC of the similarity.
-    pub verify_roc_auc: f32,
-    /// The threshold the accuracy is measured at.
+    /// The threshold the verifier's accuracy is measured at.
     pub delta_s: f32,
-    /// Share of samples classified right at δ_s.
-    pub verify_accuracy: f32,
+    /// Extraction and verification over the configuration's steps.
+    pub steps: StepFigures,
+    /// The same per world of [`HeldOutConfig::WORLDS`].
+    pub step_worlds: Vec<StepFigures>,
 }
 
 /// Measures the networks on held-out data made from `config`.
@@ -192,7 +211,40 @@ pub fn measure(
             world_keyframes(name, accuracy, &demos)
         })
         .collect();
-    let (pairs, _) = pair_samples(&config.data, config.steps);
+    let figures = |world: &str, pairs: &[PairSamples]| {
+        step_figures(world, extractor, verifier, pairs, config.delta_s)
+    };
+    let own_worlds: Vec<&str> = data
+        .worlds
+        .iter()
+        .map(|w| w.world().name.as_str())
+        .collect();
+    let steps = figures(&own_worlds.join("+"), &pair_samples(data, config.steps).0);
+    let step_worlds = HeldOutConfig::WORLDS
+        .iter()
+        .map(|&name| {
+            let world = World::named(name).expect("a named world");
+            figures(name, &pair_samples_in(data, &world, config.world_steps).0)
+        })
+        .collect();
+    HeldOut {
+        keyframe_frame_accuracy: accuracy,
+        keyframe_demos: demos,
+        keyframe_worlds,
+        delta_s: config.delta_s,
+        steps,
+        step_worlds,
+    }
+}
+
+/// The extraction and verification figures of `pairs`, steps of `world`.
+fn step_figures(
+    world: &str,
+    extractor: &Extractor,
+    verifier: &Verifier,
+    pairs: &[PairSamples],
+    delta_s: f32,
+) -> StepFigures {
     let extract: Vec<ExtractSample> = pairs.iter().map(|p| p.extract.clone()).collect();
     let verify: Vec<VerifySample> = pairs.iter().flat_map(|p| p.verify.clone()).collect();
     let (top1, top5, heads, errors) = extraction(extractor, &extract);
@@ -203,10 +255,8 @@ pub fn measure(
         ))
     });
     let labels: Vec<bool> = verify.iter().map(|s| s.matches).collect();
-    HeldOut {
-        keyframe_frame_accuracy: accuracy,
-        keyframe_demos: demos,
-        keyframe_worlds,
+    StepFigures {
+        world: world.to_string(),
         extract_steps: extract.len(),
         extract_top1: top1,
         extract_top5: top5,
@@ -214,8 +264,7 @@ pub fn measure(
         position_error: Quantiles::of(errors),
         verify_samples: verify.len(),
         verify_roc_auc: metrics::roc_auc(&scores, &labels),
-        delta_s: config.delta_s,
-        verify_accuracy: metrics::accuracy(&scores, &labels, config.delta_s),
+        verify_accuracy: metrics::accuracy(&scores, &labels, delta_s),
     }
 }
 
