@@ -94,18 +94,22 @@ const NOISE_SIGMAS: f32 = 4.0;
 /// deviation) where the keyframes are noisier than that (a camera far off and tilted reads
 /// depth with more noise than the default mount).
 fn above_noise(moves: &[f32], floor: f32) -> f32 {
-    let median = |values: &mut Vec<f32>| {
-        let mid = values.len() / 2;
-        *values.select_nth_unstable_by(mid, f32::total_cmp).1
-    };
-    let mut values = moves.to_vec();
-    if values.is_empty() {
+    let Some(centre) = median(&mut moves.to_vec()) else {
         return floor;
-    }
-    let centre = median(&mut values);
+    };
     let mut deviations: Vec<f32> = moves.iter().map(|m| (m - centre).abs()).collect();
-    let sigma = 1.4826 * median(&mut deviations);
+    let sigma = 1.4826 * median(&mut deviations).unwrap_or(0.0);
     floor.max(centre + NOISE_SIGMAS * sigma)
+}
+
+/// The median of `values` (of an even count the upper middle), reordering them; `None` when
+/// empty.
+fn median(values: &mut [f32]) -> Option<f32> {
+    if values.is_empty() {
+        return None;
+    }
+    let mid = values.len() / 2;
+    Some(*values.select_nth_unstable_by(mid, f32::total_cmp).1)
 }
 
 /// The per-channel gain from `before`'s cell colours to `after`'s: the median ratio over the
@@ -119,11 +123,7 @@ fn colour_gain(before: &[[f32; 4]], after: &[[f32; 4]]) -> [f32; 3] {
             .filter(|(a, b)| a[c] > 0.02 && b[c] > 0.02)
             .map(|(a, b)| b[c] / a[c])
             .collect();
-        if ratios.is_empty() {
-            return 1.0;
-        }
-        let mid = ratios.len() / 2;
-        *ratios.select_nth_unstable_by(mid, f32::total_cmp).1
+        median(&mut ratios).unwrap_or(1.0)
     })
 }
 
