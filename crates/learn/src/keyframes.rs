@@ -81,19 +81,7 @@ impl ChangeScore {
             quiet: 0,
         }
     }
-}
 
-impl OperatingScore for ChangeScore {
-    fn push(&mut self, frame: &RgbdFrame) -> Vec<f32> {
-        vec![self.operating(frame)]
-    }
-
-    fn finish(&mut self) -> Vec<f32> {
-        Vec::new()
-    }
-}
-
-impl ChangeScore {
     /// Judges the next frame at once (1 operating, 0 still).
     pub fn operating(&mut self, frame: &RgbdFrame) -> f32 {
         let small = Thumbnail::of(frame, self.factor);
@@ -113,6 +101,16 @@ impl ChangeScore {
             self.history.pop_front();
         }
         if operating { 1.0 } else { 0.0 }
+    }
+}
+
+impl OperatingScore for ChangeScore {
+    fn push(&mut self, frame: &RgbdFrame) -> Vec<f32> {
+        vec![self.operating(frame)]
+    }
+
+    fn finish(&mut self) -> Vec<f32> {
+        Vec::new()
     }
 }
 
@@ -282,8 +280,7 @@ impl<S: OperatingScore> KeyframeStream<S> {
         if s.last + 1 - s.start < self.filter.min_still.max(1) {
             return None;
         }
-        let threshold = self.filter.threshold;
-        let chosen = s.held.iter().position(|c| c.1 < threshold).unwrap_or(0);
+        let chosen = self.filter.choice(s.held.iter().map(|c| c.1));
         let (frame, p, rgbd) = s.held.swap_remove_back(chosen)?;
         Some(Keyframe {
             frame,
@@ -316,11 +313,7 @@ impl Stretch {
         }
         // The offset moves no further: the first still frame from it on is the keyframe, or,
         // until one comes, the frame at the offset.
-        let keep = self
-            .held
-            .iter()
-            .position(|c| c.1 < filter.threshold)
-            .unwrap_or(0);
+        let keep = filter.choice(self.held.iter().map(|c| c.1));
         self.held.drain(..keep);
         self.held.truncate(1);
     }

@@ -26,6 +26,8 @@ use std::collections::VecDeque;
 
 use rgbd::RgbdFrame;
 
+use crate::statistics::median;
+
 /// Width of the keyframe network's input in pixels.
 pub const KEYFRAME_WIDTH: usize = 64;
 /// Height of the keyframe network's input in pixels.
@@ -109,10 +111,9 @@ const MOTION_NOISE_FLOOR: f32 = 0.5 / 255.0 / 4.0;
 /// noisy, or a dark table whose balance amplifies noise and hand alike; a hand moving 50 times
 /// the noise reads about 1.
 fn against_noise(mut motion: Vec<f32>) -> Vec<f32> {
-    let mut sorted = motion.clone();
-    let middle = sorted.len() / 2;
-    let (_, median, _) = sorted.select_nth_unstable_by(middle, f32::total_cmp);
-    let noise = median.max(MOTION_NOISE_FLOOR);
+    let noise = median(&mut motion.clone())
+        .unwrap_or(0.0)
+        .max(MOTION_NOISE_FLOOR);
     motion
         .iter_mut()
         .for_each(|m| *m = (1.0 + *m / noise).ln() / 4.0);

@@ -26,6 +26,7 @@ pub mod networks;
 pub mod patch;
 pub mod ranking;
 pub mod sliding;
+mod statistics;
 mod tower;
 pub mod training;
 pub mod verify;

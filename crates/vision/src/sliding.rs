@@ -62,6 +62,16 @@ impl SlidingFilter {
         (len.saturating_sub(1) / 2).min(self.max_offset)
     }
 
+    /// Of the frames of a still stretch from its offset ([`SlidingFilter::offset_into`]) on,
+    /// given by their probabilities in order, the index of its keyframe: the first the network
+    /// called still before smoothing, else the first.
+    pub fn choice(&self, probabilities: impl IntoIterator<Item = f32>) -> usize {
+        probabilities
+            .into_iter()
+            .position(|p| p < self.threshold)
+            .unwrap_or(0)
+    }
+
     /// The smoothed operating label of every frame.
     pub fn labels(&self, probabilities: &[f32]) -> Vec<bool> {
         let raw: Vec<bool> = probabilities.iter().map(|&p| p >= self.threshold).collect();
@@ -91,9 +101,7 @@ impl SlidingFilter {
                 .map_or(labels.len(), |n| start + n);
             if end - start >= self.min_still.max(1) {
                 let target = start + self.offset_into(end - start);
-                let frame = (target..end)
-                    .find(|&f| probabilities[f] < self.threshold)
-                    .unwrap_or(target);
+                let frame = target + self.choice(probabilities[target..end].iter().copied());
                 keyframes.push(Keyframe {
                     frame,
                     stretch: start..end,

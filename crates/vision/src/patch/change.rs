@@ -4,6 +4,7 @@ use lego::Plate;
 use rgbd::{Camera, RgbdFrame};
 
 use super::{PATCH_STUDS, PlateView};
+use crate::statistics::median;
 
 /// Pixels per stud of the whole-plate views [`changed_cells`] compares.
 const CHANGE_PIXELS_PER_STUD: usize = 2;
@@ -100,16 +101,6 @@ fn above_noise(moves: &[f32], floor: f32) -> f32 {
     let mut deviations: Vec<f32> = moves.iter().map(|m| (m - centre).abs()).collect();
     let sigma = 1.4826 * median(&mut deviations).unwrap_or(0.0);
     floor.max(centre + NOISE_SIGMAS * sigma)
-}
-
-/// The median of `values` (of an even count the upper middle), reordering them; `None` when
-/// empty.
-fn median(values: &mut [f32]) -> Option<f32> {
-    if values.is_empty() {
-        return None;
-    }
-    let mid = values.len() / 2;
-    Some(*values.select_nth_unstable_by(mid, f32::total_cmp).1)
 }
 
 /// The per-channel gain from `before`'s cell colours to `after`'s: the median ratio over the

@@ -258,10 +258,13 @@ fn standardised_edges(colour: &[f32], n: usize) -> Vec<f32> {
     let luma: Vec<f32> = (0..plane)
         .map(|i| 0.299 * colour[i] + 0.587 * colour[plane + i] + 0.114 * colour[2 * plane + i])
         .collect();
+    let border = |i: usize| {
+        let (x, y) = (i % n, i / n);
+        x == 0 || y == 0 || x + 1 == n || y + 1 == n
+    };
     let l: Vec<f32> = (0..plane)
         .map(|i| {
-            let (x, y) = (i % n, i / n);
-            if x == 0 || y == 0 || x + 1 == n || y + 1 == n {
+            if border(i) {
                 return luma[i];
             }
             let row = |j: usize| luma[j - 1] + luma[j] + luma[j + 1];
@@ -270,8 +273,7 @@ fn standardised_edges(colour: &[f32], n: usize) -> Vec<f32> {
         .collect();
     let mut edges: Vec<f32> = (0..plane)
         .map(|i| {
-            let (x, y) = (i % n, i / n);
-            if x == 0 || y == 0 || x + 1 == n || y + 1 == n {
+            if border(i) {
                 return 0.0;
             }
             let (gx, gy) = (l[i + 1] - l[i - 1], l[i + n] - l[i - n]);

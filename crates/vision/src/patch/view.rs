@@ -10,6 +10,8 @@ use glam::DVec3;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use rgbd::{Camera, RgbdFrame};
 
+use crate::statistics::median;
+
 /// The tallest structure a view is cut for, in layers: bounds the image rectangle that can see
 /// a window of the plate.
 const MAX_LAYERS: f64 = 24.0;
@@ -161,16 +163,11 @@ impl PlateView {
         };
         let xs = span(brick.x, brick.extent_x(), self.origin[0]);
         let ys = span(brick.y, brick.extent_y(), self.origin[1]);
-        let count = xs.len() * ys.len();
-        if count == 0 {
-            return None;
-        }
         let mut heights: Vec<f32> = ys
             .flat_map(|y| xs.clone().map(move |x| y * n + x))
             .map(|i| self.height[i])
             .collect();
-        let middle = count / 2;
-        Some(*heights.select_nth_unstable_by(middle, f32::total_cmp).1)
+        median(&mut heights)
     }
 
     /// The view as an RGB-D patch `[4, n, n]`.

@@ -201,16 +201,6 @@ pub fn measure(
     let (accuracy, demos) = keyframes(keyframe, config, config.demos, |rng| {
         data.demonstration(rng)
     });
-    let keyframe_worlds = HeldOutConfig::WORLDS
-        .iter()
-        .map(|&name| {
-            let world = World::named(name).expect("a named world");
-            let (accuracy, demos) = keyframes(keyframe, config, config.world_demos, |rng| {
-                data.demonstration_in(rng, &world)
-            });
-            world_keyframes(name, accuracy, &demos)
-        })
-        .collect();
     let figures = |world: &str, pairs: &[PairSamples]| {
         step_figures(world, extractor, verifier, pairs, config.delta_s)
     };
@@ -220,13 +210,20 @@ pub fn measure(
         .map(|w| w.world().name.as_str())
         .collect();
     let steps = figures(&own_worlds.join("+"), &pair_samples(data, config.steps).0);
-    let step_worlds = HeldOutConfig::WORLDS
+    let (keyframe_worlds, step_worlds) = HeldOutConfig::WORLDS
         .iter()
         .map(|&name| {
             let world = World::named(name).expect("a named world");
-            figures(name, &pair_samples_in(data, &world, config.world_steps).0)
+            let (accuracy, demos) = keyframes(keyframe, config, config.world_demos, |rng| {
+                data.demonstration_in(rng, &world)
+            });
+            let pairs = pair_samples_in(data, &world, config.world_steps).0;
+            (
+                world_keyframes(name, accuracy, &demos),
+                figures(name, &pairs),
+            )
         })
-        .collect();
+        .unzip();
     HeldOut {
         keyframe_frame_accuracy: accuracy,
         keyframe_demos: demos,
