@@ -108,7 +108,13 @@ pub fn brick(bricks: usize, candidates: usize) -> BrickBench {
         let extracted = Instant::now();
         for candidate in ranked.iter().take(k) {
             structure.bricks.push(candidate.brick.clone());
-            let view = crate::patch::twin_patch(&structure, &calibration, [16, 16], &mut renderer);
+            let view = crate::patch::twin_patch(
+                &structure,
+                &calibration,
+                &crate::patch::Surroundings::default(),
+                [16, 16],
+                &mut renderer,
+            );
             std::hint::black_box(view);
             structure.bricks.pop();
         }

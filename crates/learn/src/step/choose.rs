@@ -4,8 +4,7 @@
 
 use lego::Brick;
 use rgbd::{Camera, RecordingInfo};
-use twin::Renderer;
-use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView};
+use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
 use vision::ranking::RankingConfig;
 use vision::{HeadOutputs, Networks};
 
@@ -15,6 +14,7 @@ use super::depth_only;
 use super::propose;
 use super::rise::{ROSE, Rise, saw_past};
 use super::rivals;
+use super::track::{CameraTrack, carried};
 use super::verify::{Observed, Scored, TwinVerifier, in_order};
 use crate::keyframes::Keyframe;
 use crate::learned::CandidateRecord;
@@ -40,14 +40,18 @@ enum Window {
 /// The networks' steps: extraction and ranking, then the top valid candidate (LfD) or the first
 /// verified one (SaLfD).
 ///
-/// Observed keyframes are rectified through the calibration refined against the twin at the
-/// first keyframe ([`vision::patch::register`]: the plate is empty then, or as the plan so far
-/// has it), as the networks' training data is.
+/// Observed keyframes are rectified through the calibration refined against the twin
+/// ([`vision::patch::register`]), as the networks' training data is: on each keyframe, against
+/// the first keyframe's state ([`CameraTrack`]: a camera knocked during the recording is
+/// followed).
 pub struct NetworkSteps {
     nets: Networks,
     ranking: RankingConfig,
     verifier: Option<TwinVerifier>,
-    observing: Camera,
+    /// The keyframes' cameras, from the first keyframe on.
+    track: Option<CameraTrack>,
+    /// The calibration, read through until the first keyframe is registered.
+    calibration: Camera,
 }
 
 /// What the camera and the extractor showed of one step, around where it changed.
@@ -57,10 +61,10 @@ struct Seen {
     /// The twin's view of the plan so far there (SaLfD): what each cell's top is, without the
     /// sensor's offsets (a rise is measured against it too, and the duels predict from it).
     plan_view: Option<PlateView>,
-    /// The camera the depth is read through: the calibration registered against the twin on
-    /// this window (SaLfD), which the plate-wide registration leaves up to a third of a stud
-    /// off (a turn of the camera, its focal length).
-    observing: Camera,
+    /// The cameras the keyframes before and after are read through for depth: the calibration
+    /// registered against the twin on this window (SaLfD), which the plate-wide registration
+    /// leaves up to a third of a stud off (a turn of the camera, its focal length).
+    observing: [Camera; 2],
     /// The keyframe before, through `observing`.
     before: PlateView,
     /// The keyframe after, through both registrations.
@@ -82,25 +86,39 @@ impl NetworkSteps {
                 ..RankingConfig::default()
             },
             verifier,
-            observing: info.camera,
+            track: None,
+            calibration: info.camera,
+        }
+    }
+
+    /// The cameras `before` and `after` are read through, registered plate-wide.
+    fn cameras(&mut self, before: &Keyframe, after: &Keyframe) -> [Camera; 2] {
+        match self.track.as_mut() {
+            Some(track) => [track.camera(before), track.camera(after)],
+            None => [self.calibration; 2],
         }
     }
 
     /// Where the window around what changed between the keyframes lies, if anything changed
     /// that the method trusts.
-    fn locate(&self, before: &Keyframe, after: &Keyframe, context: &StepContext) -> Window {
+    fn locate(
+        &self,
+        (before, after): (&Keyframe, &Keyframe),
+        [camera_before, camera_after]: &[Camera; 2],
+        context: &StepContext,
+    ) -> Window {
         if self.verifier.is_none() && context.change.is_none() {
             // Without verification only a change in colour is trusted to be a brick.
             return Window::Unchanged;
         }
-        let (frames, camera) = ((&before.rgbd, &after.rgbd), &self.observing);
+        let (frames, cameras) = ((&before.rgbd, &after.rgbd), [camera_before, camera_after]);
         let plate = context.info.plate;
         let changed =
-            vision::patch::changed_cells(frames.0, frames.1, camera, plate).or_else(|| {
+            vision::patch::changed_cells(frames.0, frames.1, cameras, plate).or_else(|| {
                 // The colour image changed and no cell by half a layer: a brick pressed onto one
                 // of its colour that reads low on one that read high rose by less.
                 context.change?;
-                vision::patch::risen_cells(frames.0, frames.1, camera, plate, ROSE)
+                vision::patch::risen_cells(frames.0, frames.1, cameras, plate, ROSE)
             });
         match (changed, context.change) {
             (Some(cells), _) => Window::At(cells.origin),
@@ -114,40 +132,41 @@ impl NetworkSteps {
     fn see(
         &mut self,
         origin: [u32; 2],
-        before: &Keyframe,
-        after: &Keyframe,
+        (before, after): (&Keyframe, &Keyframe),
+        [camera_before, camera_after]: [Camera; 2],
         context: &StepContext,
     ) -> Seen {
         let view =
             |frame, camera| PlateView::of(frame, camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
         let (patch_before, patch_after) = (
-            view(&before.rgbd, &self.observing),
-            view(&after.rgbd, &self.observing),
+            view(&before.rgbd, &camera_before),
+            view(&after.rgbd, &camera_after),
         );
         let heads = self.nets.extractor.read(&patch_before, &patch_after);
-        let (plan_view, observing) = match self.verifier.as_mut() {
+        let (plan_view, window_before) = match self.verifier.as_mut() {
             Some(verifier) => {
                 let (view, camera) = verifier.plan_patch_registered(
                     context.plan,
                     origin,
                     &before.rgbd,
-                    &self.observing,
+                    &camera_before,
                 );
                 (Some(view), camera)
             }
-            None => (None, self.observing),
+            None => (None, camera_before),
         };
+        let window_after = carried(&window_before, &camera_before, &camera_after);
         let (depth_before, depth_after) = (
-            view(&before.rgbd, &observing),
-            view(&after.rgbd, &observing),
+            view(&before.rgbd, &window_before),
+            view(&after.rgbd, &window_after),
         );
         let rise = Rise::measure(&depth_before, &depth_after, plan_view.as_ref(), |p| {
-            saw_past(&after.rgbd, &observing, p)
+            saw_past(&after.rgbd, &window_after, p)
         });
         Seen {
             heads,
             plan_view,
-            observing,
+            observing: [window_before, window_after],
             before: depth_before,
             observed: Observed {
                 plate: patch_after,
@@ -165,9 +184,17 @@ impl StepExtractor for NetworkSteps {
         info: &RecordingInfo,
         plan: &lego::Structure,
     ) {
-        let twin = vision::patch::render_twin(plan, &info.camera, &mut Renderer::new());
-        self.observing = vision::patch::register(&keyframe.rgbd, &twin, &info.camera, info.plate)
-            .corrected(&info.camera);
+        let mut track = CameraTrack::start(keyframe, info, plan);
+        let camera = track.camera(keyframe);
+        if let Some(verifier) = self.verifier.as_mut() {
+            verifier.set_surroundings(Surroundings::seen(
+                &keyframe.rgbd,
+                track.first_twin(),
+                &camera,
+                info.plate,
+            ));
+        }
+        self.track = Some(track);
     }
 
     fn extract(
@@ -176,12 +203,13 @@ impl StepExtractor for NetworkSteps {
         after: &Keyframe,
         context: &StepContext,
     ) -> Option<StepFinding> {
-        let origin = match self.locate(before, after, context) {
+        let cameras = self.cameras(before, after);
+        let origin = match self.locate((before, after), &cameras, context) {
             Window::At(origin) => origin,
             Window::Unchanged => return None,
             Window::Unplaced => return Some(StepFinding::none(UNPLACED)),
         };
-        let seen = self.see(origin, before, after, context);
+        let seen = self.see(origin, (before, after), cameras, context);
         let ranked = self.ranking.rank(&seen.heads, origin, context.info.plate);
         let mut candidates = propose::from_extractor(&seen.heads, ranked, context);
         if context.change.is_none() && seen.rise.is_empty() {

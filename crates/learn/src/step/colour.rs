@@ -8,9 +8,15 @@
 //! shadows included. The room differs from the twin by the light's intensity, ambient and tint
 //! and by the camera's exposure and white balance: a gain per channel, the median ratio of
 //! observed to rendered colour over the window's pixels where the plan so far and the
-//! observation agree, takes them out. Each pixel of the brick's top then estimates its albedo;
-//! the median over them names the palette colour nearest in log space (ratios, as light
-//! scales colours). The brick a step takes gets that colour ([`recoloured`]).
+//! observation agree, takes them out. The twin draws the plate in the colour the recording's
+//! first keyframe shows ([`vision::patch::Surroundings`]), so the gain is how far the light and
+//! the camera moved since then. Each pixel of the brick's top then estimates its albedo under
+//! the first keyframe's light; the per-channel median of the darker half of them is the
+//! brick's (a glossy top adds the lamp's own colour where the lamp mirrors toward the camera,
+//! and the darker pixels carry the least of it). Over that albedo, the room's light as the
+//! bricks read so far show it ([`super::room_light`]) leaves the palette colour nearest in log
+//! space (ratios, as light scales colours). The brick a step takes gets that colour
+//! ([`recoloured`]).
 
 use glam::Vec3;
 use lego::{Brick, Colour};
@@ -18,6 +24,7 @@ use rgbd::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
 use vision::patch::PlateView;
 
 use super::context::StepContext;
+use super::room_light::{RoomLight, log};
 use super::verify::{Observed, Scored, TwinVerifier, scored};
 use crate::learned::CandidateRecord;
 
@@ -35,28 +42,37 @@ const TWIN_TOP: [f32; 2] = [-0.25, 0.5];
 /// ... and in the observation within these (each brick reads with its own depth offset of up
 /// to 0.4 layers, on what the calibration's error leaves; see [`super::rise`]).
 const OBSERVED_TOP: [f32; 2] = [-0.6, 0.8];
-/// Added to linear values before taking logs: a channel a colour lacks (yellow's blue) is then
-/// compared in absolute terms, not as a ratio of two noisy near-zeros.
-const DARK: f32 = 0.02;
 
 /// The palette colour of `brick`'s top as `observed` shows it, judged against `twin`, the
-/// twin's view of the same window with `brick` placed (in whatever colour); `None` when too
-/// little of its top is seen.
-pub fn read(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<Colour> {
+/// twin's view of the same window with `brick` placed (in whatever colour), under the room's
+/// `light` as the bricks read so far show it; and the albedo read there under the first
+/// keyframe's light. `None` when too little of its top is seen.
+pub fn read(
+    observed: &PlateView,
+    twin: &PlateView,
+    brick: &Brick,
+    light: &RoomLight,
+) -> Option<(Colour, Vec3)> {
     let albedo = albedo_seen(observed, twin, brick)?;
+    let under_room = log(albedo / light.gain(albedo));
     let distance = |c: &Colour| -> f32 {
-        let log = |v: Vec3| (v + Vec3::splat(DARK)).to_array().map(f32::ln);
-        let (a, b) = (log(albedo), log(srgb_to_linear_rgb(c.rgb())));
-        a.iter().zip(b).map(|(a, b)| (a - b).powi(2)).sum()
+        let palette = log(srgb_to_linear_rgb(c.rgb()));
+        under_room
+            .iter()
+            .zip(palette)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum()
     };
-    Colour::ALL
+    let colour = Colour::ALL
         .iter()
         .copied()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))?;
+    Some((colour, albedo))
 }
 
-/// The linear albedo `observed` shows over `brick`'s top (median per channel), the room's
-/// gain taken out; `None` with fewer than [`MIN_TOP_PIXELS`] top pixels.
+/// The linear albedo `observed` shows over `brick`'s top (per-channel median of its darker half),
+/// the gain since the first keyframe taken out; `None` with fewer than [`MIN_TOP_PIXELS`] top
+/// pixels.
 fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<Vec3> {
     let n = observed.studs * observed.pixels_per_stud;
     let linear = |view: &PlateView, i: usize| {
@@ -94,7 +110,10 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
     } else {
         median(&mut reference)
     };
-    Some(median(&mut samples) / gain)
+    // The darker half: a glossy highlight only ever adds.
+    samples.sort_by(|a, b| a.dot(LUMA).total_cmp(&b.dot(LUMA)));
+    let darker = samples.len().div_ceil(2);
+    Some(median(&mut samples[..darker]) / gain)
 }
 
 /// Whether pixel `i` of `view`'s grid lies on `brick`'s footprint shrunk by `inset` pixels on
@@ -138,7 +157,8 @@ pub(crate) fn recoloured(
 ) -> Option<Scored> {
     let taken = &candidates[chosen];
     let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
-    let colour = read(&observed.window, &twin, &taken.brick)?;
+    let (colour, albedo) = read(&observed.window, &twin, &taken.brick, verifier.light())?;
+    verifier.light_mut().record(albedo);
     if colour == taken.brick.colour {
         return None;
     }
@@ -155,9 +175,10 @@ pub(crate) fn recoloured(
 mod tests {
     use super::*;
     use lego::{BrickKind, Orientation, Plate, Structure};
-    use twin::{DemoOptions, Demonstration, Renderer};
+    use twin::world::{PlateLook, Rgb};
+    use twin::{DemoOptions, Demonstration, Renderer, World};
     use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD};
-    use vision::patch::{render_twin, twin_patch};
+    use vision::patch::{Surroundings, render_twin, twin_patch};
 
     /// Four bricks on the plate, each in a colour the verifier confuses with the one beside it
     /// in the palette.
@@ -186,35 +207,80 @@ mod tests {
 
     #[test]
     fn a_top_reads_its_own_colour_under_the_rooms_light_not_the_twins_near_one() {
+        reads_every_colour(&World::default(), 1..=3);
+    }
+
+    #[test]
+    fn a_top_reads_its_own_colour_under_a_rooms_lamps_from_warm_to_daylight() {
+        // 2,700 to 6,500 K, the white balance 10 % off, 0.7 to 1.4 times the twin's light.
+        let world = World {
+            light: World::named("randomized").and_then(|w| w.light),
+            ..World::default()
+        };
+        reads_every_colour(&world, 1..=8);
+    }
+
+    #[test]
+    fn a_top_reads_its_own_colour_on_a_plate_of_another_colour_than_the_twins() {
+        for plate in [0xF4F4F4, 0x0055BF] {
+            let world = World {
+                plate: PlateLook {
+                    colours: vec![Rgb::hex(plate)],
+                },
+                ..World::default()
+            };
+            reads_every_colour(&world, 1..=2);
+        }
+    }
+
+    /// Every brick of [`plan`] demonstrated in `world` with each of `seeds` reads its own
+    /// colour, though the twin shows it in the one [`confused`] with it, the room's light
+    /// read from the bricks before it as the pipeline does.
+    fn reads_every_colour(world: &World, seeds: std::ops::RangeInclusive<u64>) {
         let plan = plan();
         let mut renderer = Renderer::new();
-        for seed in 1..=3 {
+        for seed in seeds {
             // Each demonstration has its own light, exposure, white balance and calibration
             // error; the pipeline's registration against the twin takes out the last.
             let demo = Demonstration::new(
                 &plan,
                 DemoOptions {
                     seed,
+                    world: world.clone(),
                     ..DemoOptions::new(plan.plate)
                 },
             );
             let calibration = *demo.calibration();
             let empty = Structure::new(plan.plate, Vec::new());
-            let twin_empty = render_twin(&empty, &calibration, &mut renderer);
-            let observing =
-                vision::patch::register(&demo.frame(0).rgbd, &twin_empty, &calibration, plan.plate)
-                    .corrected(&calibration);
+            // As the pipeline does at the first keyframe: the calibration registered, and the
+            // plate's colour seen through it.
+            let first = demo.frame(0).rgbd;
+            let twin_empty = render_twin(
+                &empty,
+                &calibration,
+                &Surroundings::default(),
+                &mut renderer,
+            );
+            let observing = vision::patch::register(&first, &twin_empty, &calibration, plan.plate)
+                .corrected(&calibration);
+            let surroundings = Surroundings::seen(&first, &twin_empty, &observing, plan.plate);
             let last = demo.frame(demo.len() - 1).rgbd;
             let origin = [16, 16];
             let observed = PlateView::of(&last, &observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
+            let mut light = RoomLight::default();
             for (i, truth) in plan.bricks.iter().enumerate() {
                 let mut wrong = plan.clone();
                 wrong.bricks[i].colour = confused(truth.colour);
-                let twin = twin_patch(&wrong, &calibration, origin, &mut renderer);
+                let twin = twin_patch(&wrong, &calibration, &surroundings, origin, &mut renderer);
+                let found = read(&observed, &twin, &wrong.bricks[i], &light);
+                if let Some((_, albedo)) = found {
+                    light.record(albedo);
+                }
                 assert_eq!(
-                    read(&observed, &twin, &wrong.bricks[i]),
+                    found.map(|(colour, _)| colour),
                     Some(truth.colour),
-                    "seed {seed}, brick {i}"
+                    "world plate {:?}, seed {seed}, brick {i}",
+                    world.plate.colours
                 );
             }
         }
@@ -226,10 +292,22 @@ mod tests {
         let mut renderer = Renderer::new();
         let camera = *Demonstration::new(&plan, DemoOptions::new(plan.plate)).calibration();
         let origin = [16, 16];
-        let twin = twin_patch(&plan, &camera, origin, &mut renderer);
+        let twin = twin_patch(
+            &plan,
+            &camera,
+            &Surroundings::default(),
+            origin,
+            &mut renderer,
+        );
         let mut unseen = twin.clone();
         unseen.top.iter_mut().for_each(|t| *t = None);
-        assert_eq!(read(&unseen, &twin, &plan.bricks[1]), None);
-        assert_eq!(read(&twin, &twin, &plan.bricks[1]), Some(Colour::Yellow));
+        assert_eq!(
+            read(&unseen, &twin, &plan.bricks[1], &RoomLight::default()),
+            None
+        );
+        assert_eq!(
+            read(&twin, &twin, &plan.bricks[1], &RoomLight::default()).map(|r| r.0),
+            Some(Colour::Yellow)
+        );
     }
 }

@@ -8,7 +8,8 @@
 //!   observation, until one passes δ_s; [`depth_only`]: what a change in the depth alone needs;
 //! - [`duel`] and [`rivals`]: the one taken against its rivals in shape, pixel by pixel on the
 //!   observed depth;
-//! - [`colour`]: the colour its top shows, the room's light taken out;
+//! - [`colour`]: the colour its top shows, the room's light taken out ([`room_light`]: the
+//!   light the bricks read so far show);
 //! - [`choose`]: the stages in order, and the brick taken.
 //!
 //! [`context`] holds what a step is told and what it finds, for every method.
@@ -21,6 +22,8 @@ mod duel;
 mod propose;
 mod rise;
 mod rivals;
+mod room_light;
+mod track;
 mod verify;
 
 pub use choose::NetworkSteps;

@@ -547,7 +547,12 @@ mod tests {
             let brick = Brick::new(kind, Colour::Red, 20, 22, z, Orientation::AlongX);
             tower.bricks.push(brick);
         }
-        let frame = vision::patch::render_twin(&tower, &camera, &mut twin::Renderer::new());
+        let frame = vision::patch::render_twin(
+            &tower,
+            &camera,
+            &vision::patch::Surroundings::default(),
+            &mut twin::Renderer::new(),
+        );
         let top_of = |x: f64, y: f64, layer: f64| {
             DVec3::new(x * STUD_PITCH, y * STUD_PITCH, layer * BRICK_HEIGHT)
         };

@@ -43,13 +43,16 @@ pub(crate) fn won(
     chosen: usize,
     (context, rise): (&StepContext, &Rise),
     (observed, plan_view): (&Observed, &PlateView),
-    ((before_frame, after_frame), observing): ((&RgbdFrame, &RgbdFrame), &Camera),
+    ((before_frame, after_frame), [camera_before, camera_after]): (
+        (&RgbdFrame, &RgbdFrame),
+        &[Camera; 2],
+    ),
 ) -> Option<Scored> {
-    let sees_past = |p| saw_past(after_frame, observing, p);
-    let view = |frame| {
+    let sees_past = |p| saw_past(after_frame, camera_after, p);
+    let view = |frame, camera| {
         PlateView::of(
             frame,
-            observing,
+            camera,
             observed.origin(),
             PATCH_STUDS,
             DUEL_PIXELS_PER_STUD,
@@ -57,11 +60,11 @@ pub(crate) fn won(
     };
     // The plan so far and the observation stay as they are from one round to the next.
     let scene = Scene {
-        before: &view(before_frame),
-        after: &view(after_frame),
+        before: &view(before_frame, camera_before),
+        after: &view(after_frame, camera_after),
         plan: plan_view,
         sees_past: &sees_past,
-        eye: observing.pose.translation,
+        eye: camera_after.pose.translation,
     };
     let mut taken = None;
     for _ in 0..DUEL_ROUNDS {

@@ -10,11 +10,12 @@ use lego::catalogue::STUD_PITCH;
 use lego::{Brick, Structure};
 use rgbd::{Camera, RecordingInfo, RgbdFrame};
 use twin::Renderer;
-use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView};
+use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
 use vision::{Comparison, Verifier};
 
 use super::context::StepContext;
 use super::propose::fit_weight;
+use super::room_light::RoomLight;
 use crate::learned::CandidateRecord;
 use crate::thumbnail::Thumbnail;
 
@@ -45,6 +46,8 @@ impl Observed {
 pub struct TwinVerifier {
     net: Verifier,
     camera: Camera,
+    surroundings: Surroundings,
+    light: RoomLight,
     renderer: Renderer,
 }
 
@@ -54,8 +57,26 @@ impl TwinVerifier {
         TwinVerifier {
             net,
             camera: info.camera,
+            surroundings: Surroundings::default(),
+            light: RoomLight::default(),
             renderer: Renderer::new(),
         }
+    }
+
+    /// Draws the twin's plate as `surroundings` have it from now on (the colour the recording's
+    /// first keyframe shows).
+    pub fn set_surroundings(&mut self, surroundings: Surroundings) {
+        self.surroundings = surroundings;
+    }
+
+    /// The room's light as the bricks read so far show it.
+    pub(crate) fn light(&self) -> &RoomLight {
+        &self.light
+    }
+
+    /// The room's light, to record a brick read.
+    pub(crate) fn light_mut(&mut self) -> &mut RoomLight {
+        &mut self.light
     }
 
     /// The similarity s in [0, 1] to the `observed` view of `plan` with each of `candidates`
@@ -112,7 +133,13 @@ impl TwinVerifier {
 
     /// The twin's view of the window at `origin` of `plan`.
     pub fn plan_patch(&mut self, plan: &Structure, origin: [u32; 2]) -> PlateView {
-        vision::patch::twin_patch(plan, &self.camera, origin, &mut self.renderer)
+        vision::patch::twin_patch(
+            plan,
+            &self.camera,
+            &self.surroundings,
+            origin,
+            &mut self.renderer,
+        )
     }
 
     /// The twin's view of the window at `origin` of `plan` and the camera the `observed` frame
@@ -127,8 +154,13 @@ impl TwinVerifier {
         observed: &RgbdFrame,
         guess: &Camera,
     ) -> (PlateView, Camera) {
-        let (frame, crop) =
-            vision::patch::twin_crop(plan, &self.camera, origin, &mut self.renderer);
+        let (frame, crop) = vision::patch::twin_crop(
+            plan,
+            &self.camera,
+            &self.surroundings,
+            origin,
+            &mut self.renderer,
+        );
         let view = PlateView::of_crop(
             &frame,
             crop,
@@ -161,7 +193,7 @@ impl TwinVerifier {
             pose: self.camera.pose,
         };
         Thumbnail::of(
-            &vision::patch::render_twin(&structure, &small, &mut self.renderer),
+            &vision::patch::render_twin(&structure, &small, &self.surroundings, &mut self.renderer),
             1,
         )
     }

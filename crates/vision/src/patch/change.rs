@@ -27,7 +27,8 @@ const RISEN: f32 = 0.5;
 /// yellow hand, which changed in height only); a brick's top rises where it is seen.
 const RISEN_WEIGHT: usize = 4;
 
-/// What changed between two keyframes, or `None` when nothing did.
+/// What changed between two keyframes, each unprojected through its own camera of `cameras`
+/// (a camera knocked between them is registered again), or `None` when nothing did.
 ///
 /// Both keyframes are rectified over the whole plate at 2 pixels per stud and averaged per stud
 /// cell; a cell changed when its mean height moved by more than [`MIN_HEIGHT_MOVE`] or its mean
@@ -45,15 +46,15 @@ const RISEN_WEIGHT: usize = 4;
 pub fn changed_cells(
     before: &RgbdFrame,
     after: &RgbdFrame,
-    camera: &Camera,
+    cameras: [&Camera; 2],
     plate: Plate,
 ) -> Option<ChangedCells> {
     let studs = plate.width.max(plate.depth) as usize;
-    let view = |frame: &RgbdFrame| {
+    let view = |frame: &RgbdFrame, camera: &Camera| {
         let view = PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD);
         (view.cell_means(), view.seen_cells())
     };
-    let ((a, seen_a), (b, seen_b)) = (view(before), view(after));
+    let ((a, seen_a), (b, seen_b)) = (view(before, cameras[0]), view(after, cameras[1]));
     let gain = colour_gain(&a, &b);
     let colour_moves: Vec<f32> = a
         .iter()
@@ -128,17 +129,17 @@ fn colour_gain(before: &[[f32; 4]], after: &[[f32; 4]]) -> [f32; 3] {
 pub fn risen_cells(
     before: &RgbdFrame,
     after: &RgbdFrame,
-    camera: &Camera,
+    cameras: [&Camera; 2],
     plate: Plate,
     by: f32,
 ) -> Option<ChangedCells> {
     let studs = plate.width.max(plate.depth) as usize;
-    let seen = |frame: &RgbdFrame| {
+    let seen = |frame: &RgbdFrame, camera: &Camera| {
         PlateView::of(frame, camera, [0, 0], studs, CHANGE_PIXELS_PER_STUD).seen_cells()
     };
-    let risen: Vec<bool> = seen(before)
+    let risen: Vec<bool> = seen(before, cameras[0])
         .iter()
-        .zip(&seen(after))
+        .zip(&seen(after, cameras[1]))
         .map(|(a, b)| a.zip(*b).is_some_and(|(a, b)| b[3] - a[3] > by))
         .collect();
     centred(heaviest_group(&risen, studs, |_| 1), studs, plate)
@@ -212,13 +213,18 @@ fn heaviest_group(set: &[bool], side: usize, weight: impl Fn(usize) -> usize) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::patch::render_twin;
+    use crate::patch::{Surroundings, render_twin};
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
     use twin::Renderer;
 
     /// The twin's clean render of `structure` through `camera`.
     fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
-        render_twin(structure, camera, &mut Renderer::new())
+        render_twin(
+            structure,
+            camera,
+            &Surroundings::default(),
+            &mut Renderer::new(),
+        )
     }
 
     #[test]
@@ -279,14 +285,14 @@ mod tests {
         let (b, a) = (clean(&before, &camera), clean(&after, &camera));
         // The 1x4 covers x 30..34, y 25..26: centre (32, 25.5), patch origin 8 studs less (give
         // or take a stud: cells the brick hides from the camera change too).
-        let origin = changed_cells(&b, &a, &camera, plate)
+        let origin = changed_cells(&b, &a, [&camera; 2], plate)
             .expect("a change")
             .origin;
         assert!(
             origin[0].abs_diff(24) <= 1 && origin[1].abs_diff(18) <= 1,
             "{origin:?}"
         );
-        assert_eq!(changed_cells(&b, &b, &camera, plate), None);
+        assert_eq!(changed_cells(&b, &b, [&camera; 2], plate), None);
     }
 
     #[test]
@@ -309,7 +315,7 @@ mod tests {
             .colour
             .iter_mut()
             .for_each(|v| *v = (f32::from(*v) * 1.33).min(255.0) as u8);
-        let origin = changed_cells(&before, &after, &camera, plate)
+        let origin = changed_cells(&before, &after, [&camera; 2], plate)
             .expect("a change")
             .origin;
         assert!(
@@ -343,7 +349,7 @@ mod tests {
                 *depth -= nearer;
             }
         }
-        let risen = risen_cells(&before, &after, &camera, plate, 0.3).expect("a rise");
+        let risen = risen_cells(&before, &after, [&camera; 2], plate, 0.3).expect("a rise");
         let origin = risen.origin;
         assert!(risen.cells >= 4, "{risen:?}");
         // The 1x6 covers x 23, y 21..27: centre (23.5, 24), patch origin 8 studs less.
@@ -351,6 +357,9 @@ mod tests {
             origin[0].abs_diff(15) <= 1 && origin[1].abs_diff(16) <= 1,
             "{origin:?}"
         );
-        assert_eq!(risen_cells(&before, &before, &camera, plate, 0.3), None);
+        assert_eq!(
+            risen_cells(&before, &before, [&camera; 2], plate, 0.3),
+            None
+        );
     }
 }

@@ -22,11 +22,13 @@
 
 mod change;
 mod register;
+mod surroundings;
 mod twin_view;
 mod view;
 
 pub use change::{ChangedCells, changed_cells, risen_cells};
 pub use register::{Registration, SEARCH_STUDS, register, register_image, shifted_image};
+pub use surroundings::Surroundings;
 pub use twin_view::{render_twin, twin_crop, twin_patch};
 pub use view::{Crop, PlateView, window};
 

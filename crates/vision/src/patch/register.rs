@@ -290,7 +290,7 @@ fn standardised_edges(colour: &[f32], n: usize) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::patch::{render_twin, twin_crop};
+    use crate::patch::{Surroundings, render_twin, twin_crop};
     use crate::training::dataset::{Moment, observe};
     use lego::{Brick, BrickKind, Colour, Orientation, Structure};
     use twin::render::{GBuffer, Renderer};
@@ -361,10 +361,21 @@ mod tests {
         for seed in 0..6 {
             let (real, observed) =
                 observed_by(&structure, &calibration, seed, &mut renderer, &mut g);
-            let twin = render_twin(&structure, &calibration, &mut renderer);
+            let twin = render_twin(
+                &structure,
+                &calibration,
+                &Surroundings::default(),
+                &mut renderer,
+            );
             let registered =
                 register(&observed, &twin, &calibration, plate).corrected(&calibration);
-            let (window, crop) = twin_crop(&structure, &calibration, origin, &mut renderer);
+            let (window, crop) = twin_crop(
+                &structure,
+                &calibration,
+                &Surroundings::default(),
+                origin,
+                &mut renderer,
+            );
             let middle = DVec3::new(16.0 * STUD_PITCH, 16.0 * STUD_PITCH, 0.0);
             let (gu, gv, _) = registered.project(middle).unwrap();
             let (tu, tv, _) = calibration.project(middle).unwrap();
@@ -439,7 +450,12 @@ mod tests {
         for seed in 0..6 {
             let (real, observed) =
                 observed_in(room, &structure, &calibration, seed, &mut renderer, &mut g);
-            let twin = render_twin(&structure, &calibration, &mut renderer);
+            let twin = render_twin(
+                &structure,
+                &calibration,
+                &Surroundings::default(),
+                &mut renderer,
+            );
             let corrected = register(&observed, &twin, &calibration, plate).corrected(&calibration);
             for p in [
                 DVec3::new(0.19, 0.19, 0.0),

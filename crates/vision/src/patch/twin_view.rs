@@ -1,24 +1,28 @@
 //! What the twin expects the calibrated camera to see: the plan rendered clean (nominal light,
-//! no sensor noise) through the recording's calibration, whole or only the part of the image
+//! no sensor noise, the plate as the recording shows it: [`Surroundings`]) through the
+//! recording's calibration, whole or only the part of the image
 //! that sees one window, and that part as a [`PlateView`]. Verification renders each candidate
 //! this way, and training renders its positives and negatives the same way.
 
 use lego::Structure;
 use rgbd::{Camera, RgbdFrame};
-use twin::{GBuffer, RenderOptions, Renderer, Scene};
+use twin::{GBuffer, RenderOptions, Renderer};
 
+use super::surroundings::Surroundings;
 use super::view::{Crop, PlateView, window};
 use super::{PATCH_STUDS, PIXELS_PER_STUD};
 
-/// Renders `structure` as the twin sees it: the calibrated camera, nominal light, no noise.
+/// Renders `structure` in `surroundings` as the twin sees it: the calibrated camera, nominal
+/// light, no noise.
 pub fn render_twin(
     structure: &Structure,
     calibration: &Camera,
+    surroundings: &Surroundings,
     renderer: &mut Renderer,
 ) -> RgbdFrame {
     let mut frame = RgbdFrame::default();
     renderer.render_clean(
-        &Scene::of_structure(structure),
+        &surroundings.scene(structure),
         calibration,
         &mut GBuffer::default(),
         &mut frame,
@@ -27,15 +31,16 @@ pub fn render_twin(
     frame
 }
 
-/// The twin's patch of `structure` at `origin` through `calibration`: only the part of the
-/// image that sees the window is rendered.
+/// The twin's patch of `structure` in `surroundings` at `origin` through `calibration`: only the
+/// part of the image that sees the window is rendered.
 pub fn twin_patch(
     structure: &Structure,
     calibration: &Camera,
+    surroundings: &Surroundings,
     origin: [u32; 2],
     renderer: &mut Renderer,
 ) -> PlateView {
-    let (frame, crop) = twin_crop(structure, calibration, origin, renderer);
+    let (frame, crop) = twin_crop(structure, calibration, surroundings, origin, renderer);
     PlateView::of_crop(
         &frame,
         crop,
@@ -46,11 +51,12 @@ pub fn twin_patch(
     )
 }
 
-/// The twin's clean render of the part of `calibration`'s image that sees the window at
-/// `origin` ([`window`]), and where that part lies in the image.
+/// The twin's clean render of `structure` in `surroundings`, of the part of `calibration`'s
+/// image that sees the window at `origin` ([`window`]), and where that part lies in the image.
 pub fn twin_crop(
     structure: &Structure,
     calibration: &Camera,
+    surroundings: &Surroundings,
     origin: [u32; 2],
     renderer: &mut Renderer,
 ) -> (RgbdFrame, Crop) {
@@ -62,7 +68,7 @@ pub fn twin_crop(
         pose: calibration.pose,
     };
     (
-        render_twin(structure, &crop, renderer),
+        render_twin(structure, &crop, surroundings, renderer),
         Crop { offset: [u0, v0] },
     )
 }

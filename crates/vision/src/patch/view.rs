@@ -386,14 +386,19 @@ fn fill_holes(height: &mut [f32], colour: &mut [f32], n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::patch::render_twin;
     use crate::patch::{PATCH_STUDS, PIXELS_PER_STUD};
+    use crate::patch::{Surroundings, render_twin};
     use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
     use twin::Renderer;
 
     /// The twin's clean render of `structure` through `camera`.
     fn clean(structure: &Structure, camera: &Camera) -> RgbdFrame {
-        render_twin(structure, camera, &mut Renderer::new())
+        render_twin(
+            structure,
+            camera,
+            &Surroundings::default(),
+            &mut Renderer::new(),
+        )
     }
 
     #[test]

@@ -32,7 +32,9 @@ use twin::{
 
 use rayon::prelude::*;
 
-use crate::patch::{self, PATCH_STUDS, PIXELS_PER_STUD, PlateView, render_twin, twin_patch};
+use crate::patch::{
+    self, PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings, render_twin, twin_patch,
+};
 use crate::training::samples::{ExtractSample, VerifySample};
 use crate::verify::relative_heights;
 
@@ -360,8 +362,8 @@ pub fn hard_negative(
     }
 }
 
-/// The calibration refined against the twin on the empty plate, as the pipeline does at a
-/// recording's first keyframe.
+/// The calibration refined against the twin on the empty plate, and the plate's colour seen
+/// there, as the pipeline finds them at a recording's first keyframe.
 fn registered(
     room: &Room,
     real: &SimToReal,
@@ -370,15 +372,17 @@ fn registered(
     plate: Plate,
     renderer: &mut Renderer,
     g: &mut GBuffer,
-) -> Camera {
+) -> (Camera, Surroundings) {
     let empty = Structure::new(plate, Vec::new());
     let start = Moment {
         index: 0,
         time_s: 0.0,
     };
     let observed = observe(&empty, room, real, sensor, start, renderer, g);
-    let twin = render_twin(&empty, calibration, renderer);
-    patch::register(&observed, &twin, calibration, plate).corrected(calibration)
+    let twin = render_twin(&empty, calibration, &Surroundings::default(), renderer);
+    let camera = patch::register(&observed, &twin, calibration, plate).corrected(calibration);
+    let surroundings = Surroundings::seen(&observed, &twin, &camera, plate);
+    (camera, surroundings)
 }
 
 /// One step's samples from the generator `rng`, or `None` when the change detector misses the
@@ -403,7 +407,7 @@ fn pair_sample(
     let step = rng.random_range(0..structure.len());
     let before_structure = structure.prefix(step);
     let after_structure = structure.prefix(step + 1);
-    let camera = registered(
+    let (camera, surroundings) = registered(
         &room,
         &real,
         &sensor,
@@ -416,7 +420,7 @@ fn pair_sample(
     let second = first.later(rng.random_range(3.0..15.0));
     let before = observe(&before_structure, &room, &real, &sensor, first, renderer, g);
     let after = observe(&after_structure, &room, &real, &sensor, second, renderer, g);
-    let origin = patch::changed_cells(&before, &after, &camera, config.plate)?.origin;
+    let origin = patch::changed_cells(&before, &after, [&camera; 2], config.plate)?.origin;
     let view =
         |frame: &RgbdFrame| PlateView::of(frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
     let (before_view, after_view) = (view(&before), view(&after));
@@ -449,7 +453,7 @@ fn pair_sample(
             let layer = candidate.z;
             let mut end_state = before_structure.clone();
             end_state.bricks.push(candidate);
-            let twin_view = twin_patch(&end_state, &calibration, origin, renderer);
+            let twin_view = twin_patch(&end_state, &calibration, &surroundings, origin, renderer);
             VerifySample {
                 observed_colour: after_view.colour.clone(),
                 observed_depth: relative_heights(&after_view.height, layer),
