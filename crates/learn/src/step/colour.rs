@@ -11,9 +11,8 @@
 //! observation agree, takes them out. The twin draws the plate in the colour the recording's
 //! first keyframe shows ([`vision::patch::Surroundings`]), so the gain is how far the light and
 //! the camera moved since then. Each pixel of the brick's top then estimates its albedo under
-//! the first keyframe's light; the per-channel median of the darker half of them is the
-//! brick's (a glossy top adds the lamp's own colour where the lamp mirrors toward the camera,
-//! and the darker pixels carry the least of it). Over that albedo, the room's light as the
+//! the first keyframe's light; the per-channel median over them is the brick's. Over that
+//! albedo, the room's light as the
 //! bricks read so far show it ([`super::room_light`]) leaves the palette colour nearest in log
 //! space (ratios, as light scales colours). The brick a step takes gets that colour
 //! ([`recoloured`]).
@@ -70,9 +69,8 @@ pub fn read(
     Some((colour, albedo))
 }
 
-/// The linear albedo `observed` shows over `brick`'s top (per-channel median of its darker half),
-/// the gain since the first keyframe taken out; `None` with fewer than [`MIN_TOP_PIXELS`] top
-/// pixels.
+/// The linear albedo `observed` shows over `brick`'s top (median per channel), the gain since
+/// the first keyframe taken out; `None` with fewer than [`MIN_TOP_PIXELS`] top pixels.
 fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<Vec3> {
     let n = observed.studs * observed.pixels_per_stud;
     let linear = |view: &PlateView, i: usize| {
@@ -110,10 +108,7 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
     } else {
         median(&mut reference)
     };
-    // The darker half: a glossy highlight only ever adds.
-    samples.sort_by(|a, b| a.dot(LUMA).total_cmp(&b.dot(LUMA)));
-    let darker = samples.len().div_ceil(2);
-    Some(median(&mut samples[..darker]) / gain)
+    Some(median(&mut samples) / gain)
 }
 
 /// Whether pixel `i` of `view`'s grid lies on `brick`'s footprint shrunk by `inset` pixels on

@@ -13,7 +13,8 @@
 //! beside a shadow or a hand should not pull the light), and the prior keeps the gain near one
 //! when the bricks cannot tell (one brick, or bricks of one grey). The minimum is found by
 //! alternating: each brick takes its nearest palette colour under the gain, then each channel's
-//! gain is the best for those colours (a 1-D search), from several starting brightnesses.
+//! gain is the best for those colours (a 1-D search), from several starting brightnesses. The
+//! last [`EVIDENCE`] bricks read are the evidence, so a step costs the same in any plan.
 
 use glam::Vec3;
 use lego::Colour;
@@ -31,8 +32,12 @@ const GAIN_SD: f32 = 0.36;
 const READ_SD: f32 = 0.1;
 /// The log gains searched per channel.
 const GAIN_RANGE: f32 = 1.2;
-/// Steps of the 1-D search over that range.
-const GAIN_STEPS: usize = 241;
+/// Steps of the 1-D search's coarse pass over that range, and of its fine pass over one coarse
+/// step either side of the best (under a hundredth of a log unit).
+const GAIN_STEPS: usize = 25;
+/// The bricks read last that the gain is fitted to: three numbers need few, and a step's cost
+/// stays the same however big the plan grows.
+const EVIDENCE: usize = 64;
 /// The starting brightnesses (log gain on every channel) the alternation starts from.
 const STARTS: [f32; 5] = [-0.6, -0.3, 0.0, 0.3, 0.6];
 /// Rounds of the alternation at most (it settles in two or three).
@@ -67,8 +72,8 @@ impl RoomLight {
     /// The gain per channel that best puts the bricks read so far and `also` on palette
     /// colours.
     pub fn gain(&self, also: Vec3) -> Vec3 {
-        let logs: Vec<[f32; 3]> = self
-            .albedos
+        let recent = self.albedos.len().saturating_sub(EVIDENCE - 1);
+        let logs: Vec<[f32; 3]> = self.albedos[recent..]
             .iter()
             .chain(std::iter::once(&also))
             .map(|&a| a.to_array())
@@ -167,10 +172,15 @@ impl<'a> Fit<'a> {
                 .sum();
             data + self.prior * g * g
         };
-        (0..GAIN_STEPS)
-            .map(|i| -GAIN_RANGE + 2.0 * GAIN_RANGE * i as f32 / (GAIN_STEPS - 1) as f32)
-            .min_by(|a, b| cost(*a).total_cmp(&cost(*b)))
-            .unwrap_or(0.0)
+        let best_of = |low: f32, high: f32| {
+            (0..GAIN_STEPS)
+                .map(|i| low + (high - low) * i as f32 / (GAIN_STEPS - 1) as f32)
+                .min_by(|a, b| cost(*a).total_cmp(&cost(*b)))
+                .unwrap_or(0.0)
+        };
+        let step = 2.0 * GAIN_RANGE / (GAIN_STEPS - 1) as f32;
+        let coarse = best_of(-GAIN_RANGE, GAIN_RANGE);
+        best_of(coarse - step, coarse + step)
     }
 }
 
