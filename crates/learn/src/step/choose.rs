@@ -50,8 +50,6 @@ pub struct NetworkSteps {
     verifier: Option<TwinVerifier>,
     /// The keyframes' cameras, from the first keyframe on.
     track: Option<CameraTrack>,
-    /// The calibration, read through until the first keyframe is registered.
-    calibration: Camera,
 }
 
 /// What the camera and the extractor showed of one step, around where it changed.
@@ -87,15 +85,20 @@ impl NetworkSteps {
             },
             verifier,
             track: None,
-            calibration: info.camera,
         }
     }
 
-    /// The cameras `before` and `after` are read through, registered plate-wide.
-    fn cameras(&mut self, before: &Keyframe, after: &Keyframe) -> [Camera; 2] {
+    /// The cameras `before` and `after` are read through, registered plate-wide (the
+    /// calibration itself before the first keyframe is seen).
+    fn cameras(
+        &mut self,
+        before: &Keyframe,
+        after: &Keyframe,
+        info: &RecordingInfo,
+    ) -> [Camera; 2] {
         match self.track.as_mut() {
             Some(track) => [track.camera(before), track.camera(after)],
-            None => [self.calibration; 2],
+            None => [info.camera; 2],
         }
     }
 
@@ -203,7 +206,7 @@ impl StepExtractor for NetworkSteps {
         after: &Keyframe,
         context: &StepContext,
     ) -> Option<StepFinding> {
-        let cameras = self.cameras(before, after);
+        let cameras = self.cameras(before, after, context.info);
         let origin = match self.locate((before, after), &cameras, context) {
             Window::At(origin) => origin,
             Window::Unchanged => return None,

@@ -12,10 +12,9 @@
 //! first keyframe shows ([`vision::patch::Surroundings`]), so the gain is how far the light and
 //! the camera moved since then. Each pixel of the brick's top then estimates its albedo under
 //! the first keyframe's light; the per-channel median over them is the brick's. Over that
-//! albedo, the room's light as the
-//! bricks read so far show it ([`super::room_light`]) leaves the palette colour nearest in log
-//! space (ratios, as light scales colours). The brick a step takes gets that colour
-//! ([`recoloured`]).
+//! albedo, the room's light as the bricks read so far show it ([`super::room_light`]) leaves
+//! the palette colour nearest in log space (ratios, as light scales colours). The brick a step
+//! takes gets that colour ([`recoloured`]).
 
 use glam::Vec3;
 use lego::{Brick, Colour};
@@ -23,7 +22,7 @@ use rgbd::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
 use vision::patch::PlateView;
 
 use super::context::StepContext;
-use super::room_light::{RoomLight, log};
+use super::room_light::RoomLight;
 use super::verify::{Observed, Scored, TwinVerifier, scored};
 use crate::learned::CandidateRecord;
 
@@ -53,20 +52,7 @@ pub fn read(
     light: &RoomLight,
 ) -> Option<(Colour, Vec3)> {
     let albedo = albedo_seen(observed, twin, brick)?;
-    let under_room = log(albedo / light.gain(albedo));
-    let distance = |c: &Colour| -> f32 {
-        let palette = log(srgb_to_linear_rgb(c.rgb()));
-        under_room
-            .iter()
-            .zip(palette)
-            .map(|(a, b)| (a - b).powi(2))
-            .sum()
-    };
-    let colour = Colour::ALL
-        .iter()
-        .copied()
-        .min_by(|a, b| distance(a).total_cmp(&distance(b)))?;
-    Some((colour, albedo))
+    Some((light.colour(albedo), albedo))
 }
 
 /// The linear albedo `observed` shows over `brick`'s top (median per channel), the gain since

@@ -22,7 +22,7 @@ use rgbd::colour::srgb_to_linear_rgb;
 
 /// Added to linear values before taking logs: a channel a colour lacks (yellow's blue) is then
 /// compared in absolute terms, not as a ratio of two noisy near-zeros.
-pub(crate) const DARK: f32 = 0.02;
+const DARK: f32 = 0.02;
 /// The spread of the room's log gain per channel at the first keyframe against the twin's
 /// nominal light: the root mean square over 200 rooms of the `randomized` world
 /// (`room_gain_prior_is_the_randomized_worlds` measures it).
@@ -52,7 +52,7 @@ fn palette_logs() -> Vec<[f32; 3]> {
 }
 
 /// `v` in log space, with [`DARK`] added.
-pub(crate) fn log(v: Vec3) -> [f32; 3] {
+fn log(v: Vec3) -> [f32; 3] {
     (v + Vec3::splat(DARK)).to_array().map(f32::ln)
 }
 
@@ -69,35 +69,46 @@ impl RoomLight {
         self.albedos.push(albedo);
     }
 
-    /// The gain per channel that best puts the bricks read so far and `also` on palette
-    /// colours.
-    pub fn gain(&self, also: Vec3) -> Vec3 {
+    /// The palette colour of a brick whose albedo under the first keyframe's light is
+    /// `albedo`, under the room's light as the bricks read so far and this one show it.
+    pub fn colour(&self, albedo: Vec3) -> Colour {
+        let fit = self.fit(albedo);
+        Colour::ALL[fit.nearest(&albedo.to_array(), fit.best()).0]
+    }
+
+    /// The fit over the last [`EVIDENCE`] bricks, the last of them `also`.
+    fn fit(&self, also: Vec3) -> Fit {
         let recent = self.albedos.len().saturating_sub(EVIDENCE - 1);
-        let logs: Vec<[f32; 3]> = self.albedos[recent..]
+        let albedos = self.albedos[recent..]
             .iter()
             .chain(std::iter::once(&also))
-            .map(|&a| a.to_array())
+            .map(|a| a.to_array())
             .collect();
-        let fit = Fit::new(&logs);
-        let best = STARTS
-            .iter()
-            .map(|&b| fit.settle([b; 3]))
-            .min_by(|a, b| fit.cost(*a).total_cmp(&fit.cost(*b)))
-            .unwrap_or([0.0; 3]);
-        Vec3::from_array(best.map(f32::exp))
+        Fit::new(albedos)
     }
 }
 
+/// The item of `items` of least `cost` and that cost, each item's cost evaluated once; of
+/// items as cheap, the first.
+fn least<T>(items: impl Iterator<Item = T>, cost: impl Fn(&T) -> f32) -> Option<(T, f32)> {
+    items
+        .map(|item| {
+            let c = cost(&item);
+            (item, c)
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
 /// The cost of gains for a set of albedos.
-struct Fit<'a> {
-    albedos: &'a [[f32; 3]],
+struct Fit {
+    albedos: Vec<[f32; 3]>,
     palette: Vec<[f32; 3]>,
     cap: f32,
     prior: f32,
 }
 
-impl<'a> Fit<'a> {
-    fn new(albedos: &'a [[f32; 3]]) -> Fit<'a> {
+impl Fit {
+    fn new(albedos: Vec<[f32; 3]>) -> Fit {
         let palette = palette_logs();
         Fit {
             albedos,
@@ -105,6 +116,14 @@ impl<'a> Fit<'a> {
             palette,
             prior: (READ_SD / GAIN_SD).powi(2),
         }
+    }
+
+    /// The log gain of least cost over the alternations from each of [`STARTS`].
+    fn best(&self) -> [f32; 3] {
+        least(STARTS.iter().map(|&b| self.settle([b; 3])), |g| {
+            self.cost(*g)
+        })
+        .map_or([0.0; 3], |(g, _)| g)
     }
 
     /// Squared log distance of albedo `a` under gain `g` to palette colour `p`.
@@ -119,17 +138,12 @@ impl<'a> Fit<'a> {
         (a * (-g).exp() + DARK).ln()
     }
 
-    /// The palette colour nearest to `a` under `g`.
-    fn nearest(&self, a: &[f32; 3], g: [f32; 3]) -> usize {
-        (0..self.palette.len())
-            .min_by(|&i, &j| {
-                Self::distance(a, g, &self.palette[i]).total_cmp(&Self::distance(
-                    a,
-                    g,
-                    &self.palette[j],
-                ))
-            })
-            .unwrap_or(0)
+    /// The palette colour nearest to `a` under `g`, and its squared log distance.
+    fn nearest(&self, a: &[f32; 3], g: [f32; 3]) -> (usize, f32) {
+        least(0..self.palette.len(), |&i| {
+            Self::distance(a, g, &self.palette[i])
+        })
+        .unwrap_or((0, f32::INFINITY))
     }
 
     /// The total cost of gain `g`.
@@ -137,7 +151,7 @@ impl<'a> Fit<'a> {
         let data: f32 = self
             .albedos
             .iter()
-            .map(|a| Self::distance(a, g, &self.palette[self.nearest(a, g)]).min(self.cap))
+            .map(|a| self.nearest(a, g).1.min(self.cap))
             .sum();
         data + self.prior * g.iter().map(|v| v * v).sum::<f32>()
     }
@@ -147,7 +161,7 @@ impl<'a> Fit<'a> {
         let mut g = start;
         let mut colours: Vec<usize> = Vec::new();
         for _ in 0..ROUNDS {
-            let now: Vec<usize> = self.albedos.iter().map(|a| self.nearest(a, g)).collect();
+            let now: Vec<usize> = self.albedos.iter().map(|a| self.nearest(a, g).0).collect();
             if now == colours {
                 break;
             }
@@ -159,13 +173,13 @@ impl<'a> Fit<'a> {
 
     /// The best log gain of channel `c` for the albedos taken as `colours`.
     fn channel_gain(&self, c: usize, colours: &[usize]) -> f32 {
-        let cost = |g: f32| -> f32 {
+        let cost = |g: &f32| -> f32 {
             let data: f32 = self
                 .albedos
                 .iter()
                 .zip(colours)
                 .map(|(a, &k)| {
-                    (Self::channel(a[c], g) - self.palette[k][c])
+                    (Self::channel(a[c], *g) - self.palette[k][c])
                         .powi(2)
                         .min(self.cap)
                 })
@@ -173,10 +187,9 @@ impl<'a> Fit<'a> {
             data + self.prior * g * g
         };
         let best_of = |low: f32, high: f32| {
-            (0..GAIN_STEPS)
-                .map(|i| low + (high - low) * i as f32 / (GAIN_STEPS - 1) as f32)
-                .min_by(|a, b| cost(*a).total_cmp(&cost(*b)))
-                .unwrap_or(0.0)
+            let grid =
+                (0..GAIN_STEPS).map(|i| low + (high - low) * i as f32 / (GAIN_STEPS - 1) as f32);
+            least(grid, cost).map_or(0.0, |(g, _)| g)
         };
         let step = 2.0 * GAIN_RANGE / (GAIN_STEPS - 1) as f32;
         let coarse = best_of(-GAIN_RANGE, GAIN_RANGE);
@@ -215,29 +228,17 @@ mod tests {
         for colour in [Colour::Red, Colour::Yellow, Colour::Blue, Colour::White] {
             light.record(albedo(colour) * room);
         }
-        let found = light.gain(albedo(Colour::DarkBluishGrey) * room);
+        let found = Vec3::from_array(light.fit(albedo(Colour::DarkBluishGrey) * room).best()).exp();
         let off = (found / room).to_array().map(|r| r.ln().abs());
         assert!(off.iter().all(|&d| d < 0.08), "found {found}, room {room}");
     }
 
     #[test]
     fn one_brick_keeps_the_gain_near_one() {
-        let light = RoomLight::default();
-        let found = light.gain(albedo(Colour::DarkBluishGrey) * 1.2);
         // The brick is dark bluish grey under a brighter light or something nearby under the
         // first keyframe's: the prior takes the light as it was.
-        let read = albedo(Colour::DarkBluishGrey) * 1.2 / found;
-        let nearest = Colour::ALL
-            .iter()
-            .min_by(|a, b| {
-                let d = |c: &Colour| {
-                    let (x, y) = (log(read), log(albedo(*c)));
-                    (0..3).map(|i| (x[i] - y[i]).powi(2)).sum::<f32>()
-                };
-                d(a).total_cmp(&d(b))
-            })
-            .copied();
-        assert_eq!(nearest, Some(Colour::DarkBluishGrey));
+        let read = RoomLight::default().colour(albedo(Colour::DarkBluishGrey) * 1.2);
+        assert_eq!(read, Colour::DarkBluishGrey);
     }
 
     /// [`GAIN_SD`] is what the `randomized` world's rooms show: the root mean square over 200
