@@ -30,6 +30,8 @@ const ON_A_BRICK: f32 = 0.5;
 /// An observed pixel shows what the twin draws there when their heights agree within this many
 /// layers (a hand or an unplanned brick does not).
 const SAME_HEIGHT: f32 = 0.3;
+/// A rendered channel darker than this (a deep shadow) gives no ratio worth taking.
+const DARKEST_RENDERED: f32 = 0.005;
 /// The share of the plate's pixels that must show it for its colour to be measured.
 const MIN_SHARE: f32 = 0.1;
 
@@ -75,9 +77,7 @@ impl Surroundings {
         let linear =
             |view: &PlateView, c: usize, i: usize| srgb_unit_to_linear(view.colour[c * n * n + i]);
         let mut ratios: [Vec<f32>; 3] = Default::default();
-        let mut plate_pixels = 0usize;
         for i in (0..n * n).filter(|&i| on_plate(i)) {
-            plate_pixels += 1;
             let (Some(o), Some(t)) = (seen.top[i], drawn.top[i]) else {
                 continue;
             };
@@ -85,13 +85,14 @@ impl Surroundings {
                 continue;
             }
             let rendered = [0, 1, 2].map(|c| linear(&drawn, c, i));
-            if rendered.iter().any(|&v| v < 0.005) {
+            if rendered.iter().any(|&v| v < DARKEST_RENDERED) {
                 continue;
             }
             for (c, ratio) in ratios.iter_mut().enumerate() {
                 ratio.push(linear(&seen, c, i) / rendered[c]);
             }
         }
+        let plate_pixels = (plate.width * plate.depth) as usize * PIXELS_PER_STUD.pow(2);
         if (ratios[0].len() as f32) < MIN_SHARE * plate_pixels as f32 {
             return default;
         }
