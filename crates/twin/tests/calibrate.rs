@@ -30,8 +30,8 @@ fn calibrated(world: &World, seed: u64, origin: Corner) -> Option<(f64, f64, boo
         &options,
     )
     .ok()?;
-    let truth = demo.real().camera.pose;
-    let (at_origin, _) = misplacement(&found.camera.pose, &truth, Plate::STANDARD);
+    let truth = demo.real().camera;
+    let (at_origin, _) = misplacement(&found.camera, &truth, Plate::STANDARD);
     let (mm, deg) = misplacement_up_to_corner(&found, &truth, Plate::STANDARD);
     Some((mm, deg, (at_origin - mm).abs() < 1e-6))
 }

@@ -9,12 +9,15 @@
 //! 4. **Lattice**: the studs' 8 mm repetition in the heights over the top places the grid to a
 //!    fraction of a millimetre and turns it to a fraction of a degree; the top's plane is
 //!    refitted between the studs.
-//! 5. **Origin**: a square plate looks the same from four corners; the corner of stud cell
+//! 5. **Refinement**: the depth a camera would read of the plate and its studs, pixel by
+//!    pixel, against the still depth: pose and focal length moved to where they agree best.
+//! 6. **Origin**: a square plate looks the same from four corners; the corner of stud cell
 //!    (0, 0) is the one [`Corner`] names as seen in the image.
 
 mod lattice;
 mod outline;
 mod plane;
+mod refine;
 
 use std::str::FromStr;
 
@@ -107,6 +110,10 @@ pub struct Calibration {
     /// RMS height of the points between the studs about the plate's plane, mm (depth noise
     /// and any warp of the plate).
     pub plane_rms_mm: f64,
+    /// RMS disagreement between the still depth and the depth the found camera would read of
+    /// the plate and its studs, mm, each pixel's counted up to three noise deviations: how well
+    /// the lattice fits.
+    pub lattice_rms_mm: f64,
     /// How clearly the studs repeat (0: not seen; about 0.5 for clean depth).
     pub lattice_contrast: f64,
     /// How many of the plate's four edges were in view.
@@ -115,8 +122,8 @@ pub struct Calibration {
     pub plate_points: usize,
 }
 
-/// Per pixel, the median of the frames' depth returns (metres; 0 where fewer than half the
-/// frames have one).
+/// Per pixel, the median of the frames' depth returns (metres; 0 where fewer than a quarter
+/// of the frames, or fewer than two, have one).
 pub fn still_depth(frames: &[RgbdFrame], depth_unit_m: f64) -> Vec<f64> {
     let Some(first) = frames.first() else {
         return Vec::new();
@@ -126,11 +133,18 @@ pub fn still_depth(frames: &[RgbdFrame], depth_unit_m: f64) -> Vec<f64> {
         .map(|i| {
             values.clear();
             values.extend(frames.iter().map(|f| f.depth[i]).filter(|&d| d > 0));
-            if values.len() * 2 < frames.len() {
+            // A dark table returns in some frames only; a quarter of them (two at least)
+            // still make a median steadier than one frame's return.
+            if values.len() < 2 || values.len() * 4 < frames.len() {
                 return 0.0;
             }
             values.sort_unstable();
-            f64::from(values[values.len() / 2]) * depth_unit_m
+            let n = values.len();
+            // An even count's median is the middle pair's mean: the upper one alone reads
+            // every pixel deeper by half the gap between them, a bias the size of the noise
+            // over the count.
+            let middle = (f64::from(values[(n - 1) / 2]) + f64::from(values[n / 2])) / 2.0;
+            middle * depth_unit_m
         })
         .collect()
 }
@@ -157,7 +171,10 @@ pub fn calibrate(
         found = fit(&depth, &k, options)?;
     }
     let (mut calibration, _) = found;
-    calibration.focal_scale = k.fx / intrinsics.fx;
+    let (camera, lattice_rms_mm) = refine::refined(&depth, &calibration.camera, options.plate);
+    calibration.camera = camera;
+    calibration.lattice_rms_mm = lattice_rms_mm;
+    calibration.focal_scale = camera.intrinsics.fx / intrinsics.fx;
     Ok(calibration)
 }
 
@@ -185,7 +202,8 @@ fn fit(
         f64::from(options.plate.depth),
     ) * STUD_PITCH;
     let reach = size.length();
-    let outline = outline::find(&near_top(&points, &top, &frame, reach), size)?;
+    let cell = outline::cell_size(median_depth(&points), k, top.normal());
+    let outline = outline::find(&near_top(&points, &top, &frame, reach), size, cell)?;
     let (d1, d2) = outline::axes(outline.angle);
     let corner = d1 * outline.corner.x + d2 * outline.corner.y;
     let samples = inside(&points, &top, &frame, outline.angle, corner, size);
@@ -209,6 +227,7 @@ fn fit(
             pose,
         },
         plane_rms_mm,
+        lattice_rms_mm: f64::NAN,
         lattice_contrast: grid.contrast,
         edges_seen: outline.edges_seen,
         plate_points: samples.len(),
@@ -224,31 +243,39 @@ pub fn corner_poses(calibration: &Calibration, plate: Plate) -> Vec<Pose> {
     corner_candidates(&calibration.camera.pose, size)
 }
 
-/// How far `found` puts the plate from where `truth` has it: the largest displacement of the
-/// plate's centre and corners (mm, how far a brick would be misplaced) and the angle between
-/// the two (degrees).
-pub fn misplacement(found: &Pose, truth: &Pose, plate: Plate) -> (f64, f64) {
+/// How far the `found` camera puts what the `truth` camera sees of the plate: for the plate's
+/// centre and corners, the point the found camera reads from the pixel and depth the true
+/// camera sees it at, against the point itself. The largest such displacement (mm, how far a
+/// brick would be misplaced) and the angle between the two poses (degrees).
+pub fn misplacement(found: &Camera, truth: &Camera, plate: Plate) -> (f64, f64) {
     let size = DVec2::new(f64::from(plate.width), f64::from(plate.depth)) * STUD_PITCH;
     let worst = [[0.5, 0.5], [0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
         .iter()
-        .map(|[x, y]| {
+        .filter_map(|[x, y]| {
             let p = DVec3::new(x * size.x, y * size.y, 0.0);
-            (found.to_plate(truth.to_camera(p)) - p).length()
+            let (u, v, depth) = truth.project(p)?;
+            Some((found.unproject(u, v, depth) - p).length())
         })
         .fold(0.0, f64::max);
-    (worst * 1e3, found.angle_to(truth).to_degrees())
+    (worst * 1e3, found.pose.angle_to(&truth.pose).to_degrees())
 }
 
 /// [`misplacement`] of the calibration's nearest corner pose to `truth` (the corner is the
 /// user's choice: a square plate looks the same from all four).
 pub fn misplacement_up_to_corner(
     calibration: &Calibration,
-    truth: &Pose,
+    truth: &Camera,
     plate: Plate,
 ) -> (f64, f64) {
     corner_poses(calibration, plate)
-        .iter()
-        .map(|pose| misplacement(pose, truth, plate))
+        .into_iter()
+        .map(|pose| {
+            let found = Camera {
+                pose,
+                ..calibration.camera
+            };
+            misplacement(&found, truth, plate)
+        })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .expect("four corners")
 }

@@ -4,9 +4,21 @@
 use glam::{DVec2, DVec3};
 
 use super::plane::Plane;
+use crate::camera::Intrinsics;
 
-/// Grid cell of the outline's raster, metres.
-const CELL: f64 = 0.002;
+/// The outline's raster cell holds about this many pixels' footprint on the plane: one
+/// pixel's depth is too noisy to tell plate from table at a metre, a few pixels' mean is not.
+const PIXELS_PER_CELL: f64 = 4.0;
+
+/// The smallest raster cell, metres.
+const MIN_CELL: f64 = 0.002;
+
+/// The raster's cell for a plane at `depth` metres whose normal (camera frame) is `normal`,
+/// seen through `k`, metres.
+pub(super) fn cell_size(depth: f64, k: &Intrinsics, normal: DVec3) -> f64 {
+    let footprint = depth * depth / (k.fx * k.fy * normal.z.abs().max(0.2));
+    (PIXELS_PER_CELL * footprint).sqrt().max(MIN_CELL)
+}
 
 /// Coordinates on the plate's plane: `origin + s · e1 + t · e2`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,9 +82,9 @@ const STEP_SPLIT: f64 = -0.0016;
 
 /// Finds the outline of a plate `size` metres (along the first and second edge) from the
 /// in-plane coordinates of points near its top and the table, each with its height above
-/// the top.
-pub(super) fn find(points: &[(DVec2, f64)], size: DVec2) -> Result<Outline, String> {
-    let boundary = boundary_points(points);
+/// the top, rastered in cells of `cell` metres.
+pub(super) fn find(points: &[(DVec2, f64)], size: DVec2, cell: f64) -> Result<Outline, String> {
+    let boundary = boundary_points(points, cell);
     let plate: Vec<DVec2> = points
         .iter()
         .filter(|(_, h)| *h > STEP_SPLIT)
@@ -87,7 +99,7 @@ pub(super) fn find(points: &[(DVec2, f64)], size: DVec2) -> Result<Outline, Stri
     }
     let score = |angle: f64| {
         let (d1, d2) = axes(angle);
-        peakiness(&boundary, d1) + peakiness(&boundary, d2)
+        peakiness(&boundary, d1, cell) + peakiness(&boundary, d2, cell)
     };
     let coarse = (0..180)
         .map(|i| f64::from(i) * 0.5f64.to_radians())
@@ -99,8 +111,8 @@ pub(super) fn find(points: &[(DVec2, f64)], size: DVec2) -> Result<Outline, Stri
         .expect("angles")
         .rem_euclid(std::f64::consts::FRAC_PI_2);
     let (d1, d2) = axes(angle);
-    let (c1, seen1) = low_edge(plate, &boundary, d1, size.x)?;
-    let (c2, seen2) = low_edge(plate, &boundary, d2, size.y)?;
+    let (c1, seen1) = low_edge(plate, &boundary, d1, size.x, cell)?;
+    let (c2, seen2) = low_edge(plate, &boundary, d2, size.y, cell)?;
     Ok(Outline {
         angle,
         corner: DVec2::new(c1, c2),
@@ -111,7 +123,7 @@ pub(super) fn find(points: &[(DVec2, f64)], size: DVec2) -> Result<Outline, Stri
 /// Where plate cells border table cells: the mean position of each such cell's points. A
 /// cell is the plate's when its points' mean height is above half the step (one point's
 /// depth is too noisy to tell far from the camera; a cell's mean is not).
-fn boundary_points(points: &[(DVec2, f64)]) -> Vec<DVec2> {
+fn boundary_points(points: &[(DVec2, f64)], cell: f64) -> Vec<DVec2> {
     let (lo, hi) = points.iter().fold(
         (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
         |(lo, hi), (p, _)| (lo.min(*p), hi.max(*p)),
@@ -119,7 +131,7 @@ fn boundary_points(points: &[(DVec2, f64)]) -> Vec<DVec2> {
     if !lo.is_finite() {
         return Vec::new();
     }
-    let dims = ((hi - lo) / CELL).ceil().as_uvec2() + 1;
+    let dims = ((hi - lo) / cell).ceil().as_uvec2() + 1;
     let (w, h) = (dims.x as usize, dims.y as usize);
     if w * h > 4_000_000 {
         return Vec::new();
@@ -128,7 +140,7 @@ fn boundary_points(points: &[(DVec2, f64)]) -> Vec<DVec2> {
     let mut sums = vec![DVec2::ZERO; w * h];
     let mut heights = vec![0.0f64; w * h];
     for (p, height) in points {
-        let q = ((*p - lo) / CELL).as_uvec2();
+        let q = ((*p - lo) / cell).as_uvec2();
         let i = q.y as usize * w + q.x as usize;
         counts[i] += 1;
         sums[i] += *p;
@@ -241,11 +253,11 @@ fn largest_region(seen: &[Seen], w: usize, h: usize) -> Vec<usize> {
 
 /// How sharply `points` pile up along `direction` (sum of squared counts per bin): an edge
 /// seen along it makes a tall bin.
-fn peakiness(points: &[DVec2], direction: DVec2) -> f64 {
+fn peakiness(points: &[DVec2], direction: DVec2, cell: f64) -> f64 {
     let mut bins = std::collections::HashMap::<i64, u32>::new();
     for p in points {
         *bins
-            .entry((p.dot(direction) / CELL).floor() as i64)
+            .entry((p.dot(direction) / cell).floor() as i64)
             .or_default() += 1;
     }
     bins.values().map(|&c| f64::from(c) * f64::from(c)).sum()
@@ -259,30 +271,31 @@ fn low_edge(
     boundary: &[DVec2],
     direction: DVec2,
     length: f64,
+    cell: f64,
 ) -> Result<(f64, usize), String> {
     let along: Vec<f64> = boundary.iter().map(|p| p.dot(direction)).collect();
     let min = along.iter().copied().fold(f64::INFINITY, f64::min);
     let bins =
-        ((along.iter().copied().fold(f64::NEG_INFINITY, f64::max) - min) / CELL) as usize + 1;
+        ((along.iter().copied().fold(f64::NEG_INFINITY, f64::max) - min) / cell) as usize + 1;
     let mut counts = vec![0u32; bins + 2];
     along
         .iter()
-        .for_each(|s| counts[((s - min) / CELL) as usize + 1] += 1);
+        .for_each(|s| counts[((s - min) / cell) as usize + 1] += 1);
     let smooth: Vec<u32> = (0..bins)
         .map(|i| counts[i] + counts[i + 1] + counts[i + 2])
         .collect();
-    let enough = (0.15 * length / CELL) as u32;
+    let enough = (0.15 * length / cell) as u32;
     let mut peaks: Vec<(u32, f64)> = (0..bins)
         .filter(|&i| {
             let c = smooth[i];
             c >= enough && (i == 0 || smooth[i - 1] <= c) && (i + 1 == bins || smooth[i + 1] < c)
         })
         .map(|i| {
-            let centre = min + (i as f64 + 0.5) * CELL;
+            let centre = min + (i as f64 + 0.5) * cell;
             let near: Vec<f64> = along
                 .iter()
                 .copied()
-                .filter(|s| (s - centre).abs() < 0.003)
+                .filter(|s| (s - centre).abs() < 1.5 * cell)
                 .collect();
             (
                 smooth[i],
@@ -299,7 +312,7 @@ fn low_edge(
         .max_by_key(|(a, b)| a.0 + b.0);
     if let Some((low, high)) = pair {
         // Boundary cells lie half a cell inside the plate on both sides.
-        let estimate = ((low.1 - CELL / 2.0) + (high.1 + CELL / 2.0 - length)) / 2.0;
+        let estimate = ((low.1 - cell / 2.0) + (high.1 + cell / 2.0 - length)) / 2.0;
         return Ok((estimate, 2));
     }
     let Some(&(_, edge)) = peaks.first() else {
@@ -316,8 +329,8 @@ fn low_edge(
             .count()
     };
     if on_side(edge, edge + length) >= on_side(edge - length, edge) {
-        Ok((edge - CELL / 2.0, 1))
+        Ok((edge - cell / 2.0, 1))
     } else {
-        Ok((edge + CELL / 2.0 - length, 1))
+        Ok((edge + cell / 2.0 - length, 1))
     }
 }

@@ -150,10 +150,12 @@ fn report(calibration: &Calibration, output: &Path, picture: &Path) {
     let centre = pose.to_camera(DVec3::ZERO);
     println!(
         "calibrated: camera {:.3} m from the plate's origin corner; {} of 4 edges in view, \
-         stud contrast {:.2}, plate top RMS {:.2} mm between the studs ({} points)",
+         stud contrast {:.2}, lattice fit RMS {:.2} mm, plate top RMS {:.2} mm between the \
+         studs ({} points)",
         centre.length(),
         calibration.edges_seen,
         calibration.lattice_contrast,
+        calibration.lattice_rms_mm,
         calibration.plane_rms_mm,
         calibration.plate_points
     );
