@@ -50,14 +50,25 @@ fn the_default_set_up_calibrates_to_its_true_camera_with_the_origin_at_the_top_r
 }
 
 #[test]
-fn randomized_set_ups_calibrate_within_a_millimetre_and_a_fifth_of_a_degree() {
+fn randomized_set_ups_calibrate_within_a_fifth_of_a_millimetre() {
     let world = World::named("randomized").unwrap();
     let results: Vec<_> = (700..708)
         .filter_map(|seed| calibrated(&world, seed, Corner::TopLeft))
         .collect();
     assert!(results.len() >= 7, "{} of 8 calibrated", results.len());
     for (mm, deg, _) in results {
-        assert!(mm < 1.0 && deg < 0.2, "{mm} mm, {deg}°");
+        assert!(mm < 0.2 && deg < 0.05, "{mm} mm, {deg}°");
+    }
+}
+
+/// Far (0.8–0.9 m) and oblique (45–52°): the studs' phase alone leans towards the camera by
+/// up to 2 mm there; compared pixel by pixel with the plate they are within a millimetre.
+#[test]
+fn heldout_set_ups_calibrate_within_a_millimetre_and_a_fifth_of_a_degree() {
+    let world = World::named("heldout").unwrap();
+    for seed in 6010..6016 {
+        let (mm, deg, _) = calibrated(&world, seed, Corner::TopLeft).expect("calibrates");
+        assert!(mm < 1.0 && deg < 0.2, "seed {seed}: {mm} mm, {deg}°");
     }
 }
 

@@ -8,6 +8,9 @@ use lego::catalogue::STUD_PITCH;
 
 use super::outline::axes;
 
+/// Samples the direction search reads, at most (a sum over this many already peaks sharply).
+const DIRECTION_SAMPLES: usize = 20_000;
+
 /// A point on the plate's top: in-plane coordinates and height above the plane, metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Sample {
@@ -72,6 +75,22 @@ pub(super) fn place(samples: &[Sample], angle: f64, corner: DVec2, search: f64) 
         corner,
         contrast: (s1.length() + s2.length()) / 2.0 / n / (spread / n).max(1e-12),
     }
+}
+
+/// The grid's direction (angle from `e1` in [0, π/2)) where the studs repeat most strongly,
+/// whatever the plate's border says: every half degree, then climbed.
+pub(super) fn direction(samples: &[Sample]) -> f64 {
+    let stride = samples.len().div_ceil(DIRECTION_SAMPLES).max(1);
+    let few: Vec<Sample> = samples.iter().step_by(stride).copied().collect();
+    let strength = |a: f64| {
+        let ([s1, s2], _) = fundamentals(&few, a, DVec2::ZERO, STUD_PITCH);
+        s1.length() + s2.length()
+    };
+    let coarse = (0..180)
+        .map(|i| f64::from(i) * 0.5f64.to_radians())
+        .max_by(|a, b| strength(*a).total_cmp(&strength(*b)))
+        .expect("angles");
+    climb(coarse, 0.25f64.to_radians(), 1e-4, strength).rem_euclid(std::f64::consts::FRAC_PI_2)
 }
 
 /// How much larger the grid's period looks than a stud pitch: the scale the camera's stated

@@ -35,6 +35,12 @@ use plane::Plane;
 /// it for the studs to be counted from the border.
 const SNAP_AGREEMENT: f64 = 0.7;
 
+/// The studs' contrast below which they do not show (noise alone sums to about 0.01).
+const MIN_CONTRAST: f64 = 0.05;
+
+/// Points on each side of an edge for the edge to be judged when the studs are counted.
+const SNAP_POINTS: usize = 50;
+
 /// Still frames at a recording's start calibration reads, unless told otherwise: a second at
 /// 10 frames/s, a third of one at 30 (the median of that many returns is steady).
 pub const STILL_FRAMES: usize = 10;
@@ -203,16 +209,33 @@ fn fit(
     ) * STUD_PITCH;
     let reach = size.length();
     let cell = outline::cell_size(median_depth(&points), k, top.normal());
-    let outline = outline::find(&near_top(&points, &top, &frame, reach), size, cell)?;
-    let (d1, d2) = outline::axes(outline.angle);
-    let corner = d1 * outline.corner.x + d2 * outline.corner.y;
-    let samples = inside(&points, &top, &frame, outline.angle, corner, size);
-    let coarse = lattice::place(&samples, outline.angle, corner, 0.5f64.to_radians());
+    let near = near_top(&points, &top, &frame, reach);
+    let placed = |outline: &outline::Outline| {
+        let (d1, d2) = outline::axes(outline.angle);
+        let corner = d1 * outline.corner.x + d2 * outline.corner.y;
+        let samples = inside(&points, &top, &frame, outline.angle, corner, size);
+        lattice::place(&samples, outline.angle, corner, 0.5f64.to_radians())
+    };
+    let (outline, coarse) = match outline::find(&near, size, cell, None) {
+        Ok(outline) if placed(&outline).contrast >= MIN_CONTRAST => (outline, placed(&outline)),
+        _ => {
+            // Where the view cuts the plate, the border's lines can mislead; the studs' own
+            // repetition tells the edges' direction as well.
+            let on_top: Vec<Sample> = near
+                .iter()
+                .filter(|(_, height)| *height > -PLATE_STEP_M / 2.0)
+                .map(|&(at, height)| Sample { at, height })
+                .collect();
+            let angle = lattice::direction(&on_top);
+            let outline = outline::find(&near, size, cell, Some(angle))?;
+            (outline, placed(&outline))
+        }
+    };
     let (top, plane_rms_mm) = between_studs(&points, &top, &frame, &coarse, size)?;
     let frame = PlaneFrame::on(&top);
     let samples = inside(&points, &top, &frame, coarse.angle, coarse.corner, size);
     let grid = lattice::place(&samples, coarse.angle, coarse.corner, 0.1f64.to_radians());
-    if grid.contrast < 0.05 {
+    if grid.contrast < MIN_CONTRAST {
         return Err(format!(
             "the studs do not show in the depth (contrast {:.2}): the plate is too far or the depth too noisy",
             grid.contrast
@@ -386,9 +409,11 @@ fn near_top(points: &[DVec3], top: &Plane, frame: &PlaneFrame, reach: f64) -> Ve
         .collect()
 }
 
-/// The lattice moved by the whole number of pitches along each edge direction that best puts
-/// the plate's top inside its outline and the table outside: the phase places the grid only
-/// modulo a pitch, and an edge seen at a slant can be a few millimetres off.
+/// The lattice moved by the whole number of pitches (up to a plate's length) along each edge
+/// direction that best puts the plate's top inside its outline and the table outside, judged
+/// at the edges whose both sides are in view: the phase places the grid only modulo a pitch,
+/// an edge seen at a slant can be a few millimetres off, and where only one edge along a
+/// direction shows, the outline can take its far side for its near one.
 fn snap_to_edges(
     mut grid: lattice::Lattice,
     near: &[(DVec2, f64)],
@@ -400,25 +425,43 @@ fn snap_to_edges(
         let score = |k: i32| {
             let low = f64::from(k) * STUD_PITCH;
             let high = low + length;
-            let (mut right, mut seen) = (0usize, 0usize);
+            // Per edge: points a pitch inside it and two outside (the plate's far edge hides
+            // the table behind it for up to a pitch), how many of each, and how many read as
+            // the plate's top inside and as the table outside.
+            let mut edges = [[0usize; 4]; 2];
+            let beyond = 2.0 * STUD_PITCH;
             for (p, h) in near {
                 let rel = *p - grid.corner;
                 let (a, b) = (rel.dot(d), rel.dot(across));
                 if !(0.0..width).contains(&b) {
                     continue;
                 }
-                let inside =
-                    (low..low + STUD_PITCH).contains(&a) || (high - STUD_PITCH..high).contains(&a);
-                let outside =
-                    (low - STUD_PITCH..low).contains(&a) || (high..high + STUD_PITCH).contains(&a);
-                if inside || outside {
-                    seen += 1;
-                    right += usize::from((*h > split) == inside);
+                let band = [
+                    ((low..low + STUD_PITCH).contains(&a), (low - beyond..low).contains(&a)),
+                    ((high - STUD_PITCH..high).contains(&a), (high..high + beyond).contains(&a)),
+                ];
+                for (edge, (inside, outside)) in edges.iter_mut().zip(band) {
+                    if inside || outside {
+                        let side = usize::from(outside);
+                        edge[side] += 1;
+                        edge[2 + side] += usize::from((*h > split) == inside);
+                    }
                 }
             }
-            right as f64 / seen.max(1) as f64
+            // An edge is judged only where both its sides are in view (where the view cuts
+            // the plate, the inside alone would agree with any count), each side counting
+            // the same however many points it has.
+            let judged: Vec<f64> = edges
+                .iter()
+                .filter(|[inside, outside, ..]| *inside >= SNAP_POINTS && *outside >= SNAP_POINTS)
+                .map(|[inside, outside, right_in, right_out]| {
+                    (*right_in as f64 / *inside as f64 + *right_out as f64 / *outside as f64) / 2.0
+                })
+                .collect();
+            judged.iter().sum::<f64>() / judged.len().max(1) as f64
         };
-        let best = (-12..=12)
+        let pitches = (length / STUD_PITCH).round() as i32;
+        let best = (-pitches..=pitches)
             .max_by(|a, b| score(*a).total_cmp(&score(*b)).then(b.abs().cmp(&a.abs())))
             .unwrap_or(0);
         // Half the labels agree by chance; an edge seen agrees nine in ten.

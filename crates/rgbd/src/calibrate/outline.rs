@@ -82,8 +82,14 @@ const STEP_SPLIT: f64 = -0.0016;
 
 /// Finds the outline of a plate `size` metres (along the first and second edge) from the
 /// in-plane coordinates of points near its top and the table, each with its height above
-/// the top, rastered in cells of `cell` metres.
-pub(super) fn find(points: &[(DVec2, f64)], size: DVec2, cell: f64) -> Result<Outline, String> {
+/// the top, rastered in cells of `cell` metres; the edges run `along` that angle from `e1`
+/// when it is known, else where the border's cells line up best.
+pub(super) fn find(
+    points: &[(DVec2, f64)],
+    size: DVec2,
+    cell: f64,
+    along: Option<f64>,
+) -> Result<Outline, String> {
     let boundary = boundary_points(points, cell);
     let plate: Vec<DVec2> = points
         .iter()
@@ -97,19 +103,10 @@ pub(super) fn find(points: &[(DVec2, f64)], size: DVec2, cell: f64) -> Result<Ou
             boundary.len()
         ));
     }
-    let score = |angle: f64| {
-        let (d1, d2) = axes(angle);
-        peakiness(&boundary, d1, cell) + peakiness(&boundary, d2, cell)
+    let angle = match along {
+        Some(angle) => angle.rem_euclid(std::f64::consts::FRAC_PI_2),
+        None => edges_direction(&boundary, cell),
     };
-    let coarse = (0..180)
-        .map(|i| f64::from(i) * 0.5f64.to_radians())
-        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
-        .expect("angles");
-    let angle = (-25..=25)
-        .map(|i| coarse + f64::from(i) * 0.02f64.to_radians())
-        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
-        .expect("angles")
-        .rem_euclid(std::f64::consts::FRAC_PI_2);
     let (d1, d2) = axes(angle);
     let (c1, seen1) = low_edge(plate, &boundary, d1, size.x, cell)?;
     let (c2, seen2) = low_edge(plate, &boundary, d2, size.y, cell)?;
@@ -118,6 +115,23 @@ pub(super) fn find(points: &[(DVec2, f64)], size: DVec2, cell: f64) -> Result<Ou
         corner: DVec2::new(c1, c2),
         edges_seen: seen1 + seen2,
     })
+}
+
+/// The angle from `e1` in [0, π/2) along which the border's cells line up best.
+fn edges_direction(boundary: &[DVec2], cell: f64) -> f64 {
+    let score = |angle: f64| {
+        let (d1, d2) = axes(angle);
+        peakiness(boundary, d1, cell) + peakiness(boundary, d2, cell)
+    };
+    let coarse = (0..180)
+        .map(|i| f64::from(i) * 0.5f64.to_radians())
+        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
+        .expect("angles");
+    (-25..=25)
+        .map(|i| coarse + f64::from(i) * 0.02f64.to_radians())
+        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
+        .expect("angles")
+        .rem_euclid(std::f64::consts::FRAC_PI_2)
 }
 
 /// Where plate cells border table cells: the mean position of each such cell's points. A

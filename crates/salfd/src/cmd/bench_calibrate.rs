@@ -67,31 +67,6 @@ pub fn run(args: Args) -> Result<()> {
                     (demo.real().camera.intrinsics.fx / demo.calibration().intrinsics.fx - 1.0)
                         * 100.0
                 );
-                if std::env::var("CAL_DIAG").is_ok() {
-                    let pose = rgbd::calibrate::corner_poses(&found, plan.plate)
-                        .into_iter()
-                        .min_by(|a, b| {
-                            let m = |p: &rgbd::Pose| {
-                                rgbd::calibrate::misplacement(
-                                    &rgbd::Camera { pose: *p, ..found.camera },
-                                    &truth,
-                                    plan.plate,
-                                )
-                                .0
-                            };
-                            m(a).total_cmp(&m(b))
-                        })
-                        .unwrap();
-                    let cam = rgbd::Camera { pose, ..found.camera };
-                    for (x, y) in [(0.5, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
-                        let p = glam::DVec3::new(x * 0.384, y * 0.384, 0.0);
-                        let (u, v, d) = truth.project(p).unwrap();
-                        let e = (cam.unproject(u, v, d) - p) * 1e3;
-                        print!("  ({x},{y}): [{:+.2} {:+.2} {:+.2}]", e.x, e.y, e.z);
-                    }
-                    let cpos = truth.pose.translation;
-                    println!("  cam at [{:.3} {:.3} {:.3}]", cpos.x, cpos.y, cpos.z);
-                }
                 mm.push(e_mm);
                 deg.push(e_deg);
             }
