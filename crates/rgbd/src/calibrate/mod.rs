@@ -437,8 +437,14 @@ fn snap_to_edges(
                     continue;
                 }
                 let band = [
-                    ((low..low + STUD_PITCH).contains(&a), (low - beyond..low).contains(&a)),
-                    ((high - STUD_PITCH..high).contains(&a), (high..high + beyond).contains(&a)),
+                    (
+                        (low..low + STUD_PITCH).contains(&a),
+                        (low - beyond..low).contains(&a),
+                    ),
+                    (
+                        (high - STUD_PITCH..high).contains(&a),
+                        (high..high + beyond).contains(&a),
+                    ),
                 ];
                 for (edge, (inside, outside)) in edges.iter_mut().zip(band) {
                     if inside || outside {

@@ -191,7 +191,9 @@ fn plate_hit(o: DVec3, d: DVec3, plate: Plate) -> f64 {
     let r = STUD_DIAMETER / 2.0;
     let cells = |a: f64, b: f64, n: u32| {
         let low = ((a.min(b) - r) / STUD_PITCH).floor().max(0.0) as i64;
-        let high = ((a.max(b) + r) / STUD_PITCH).floor().min(f64::from(n) - 1.0) as i64;
+        let high = ((a.max(b) + r) / STUD_PITCH)
+            .floor()
+            .min(f64::from(n) - 1.0) as i64;
         low..=high
     };
     let mut hit = base;
