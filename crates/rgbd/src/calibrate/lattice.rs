@@ -105,18 +105,33 @@ pub(super) fn pitch_scale(samples: &[Sample], lattice: &Lattice) -> f64 {
 }
 
 /// The value near `start` where `f` peaks: steps of `step`, halved whenever neither
-/// neighbour is higher, down to `finest`.
-fn climb(start: f64, mut step: f64, finest: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let mut best = start;
+/// neighbour is higher, down to `finest` (each value's `f` read once per step).
+pub(super) fn climb(start: f64, mut step: f64, finest: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let mut best = (start, f(start));
     while step > finest {
-        let candidates = [best - step, best, best + step];
-        best = candidates
+        let higher = [best.0 - step, best.0 + step]
             .into_iter()
-            .max_by(|a, b| f(*a).total_cmp(&f(*b)))
-            .expect("candidates");
-        if best == candidates[1] {
+            .map(|v| (v, f(v)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("two neighbours");
+        if higher.1 > best.1 {
+            best = higher;
+        } else {
             step /= 2.0;
         }
     }
-    best
+    best.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::climb;
+
+    #[test]
+    fn climbing_finds_a_peak_and_stops_where_nothing_rises() {
+        let peak = climb(0.0, 1.0, 1e-6, |v| -(v - 0.3).powi(2));
+        assert!((peak - 0.3).abs() < 1e-5, "{peak}");
+        // Studs that do not show make every direction equally weak: the search must end.
+        assert_eq!(climb(0.5, 1.0, 1e-6, |_| 0.0), 0.5);
+    }
 }

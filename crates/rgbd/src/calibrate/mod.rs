@@ -129,7 +129,7 @@ pub struct Calibration {
 }
 
 /// Per pixel, the median of the frames' depth returns (metres; 0 where fewer than a quarter
-/// of the frames, or fewer than two, have one).
+/// of the frames, or fewer than two of several, have one).
 pub fn still_depth(frames: &[RgbdFrame], depth_unit_m: f64) -> Vec<f64> {
     let Some(first) = frames.first() else {
         return Vec::new();
@@ -139,9 +139,9 @@ pub fn still_depth(frames: &[RgbdFrame], depth_unit_m: f64) -> Vec<f64> {
         .map(|i| {
             values.clear();
             values.extend(frames.iter().map(|f| f.depth[i]).filter(|&d| d > 0));
-            // A dark table returns in some frames only; a quarter of them (two at least)
-            // still make a median steadier than one frame's return.
-            if values.len() < 2 || values.len() * 4 < frames.len() {
+            // A dark table returns in some frames only; a quarter of them (two at least, of
+            // several frames) still make a median steadier than one frame's return.
+            if values.len() < frames.len().div_ceil(4).max(frames.len().min(2)) {
                 return 0.0;
             }
             values.sort_unstable();

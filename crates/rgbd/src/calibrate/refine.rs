@@ -13,6 +13,7 @@ use lego::Plate;
 use lego::catalogue::{STUD_DIAMETER, STUD_HEIGHT, STUD_PITCH};
 use rayon::prelude::*;
 
+use super::lattice::climb;
 use crate::camera::{Camera, Pose};
 
 /// Pixels compared, at most (every n-th pixel of the plate's, evenly).
@@ -108,7 +109,7 @@ pub(super) fn refined(depth: &[f64], found: &Camera, plate: Plate) -> (Camera, f
     for _ in 0..3 {
         for i in 0..Change::PARAMETERS {
             let (first, finest) = Change::steps(i);
-            let value = climb(best.get(i), first, finest, |v| cost(&best.with(i, v)));
+            let value = climb(best.get(i), first, finest, |v| -cost(&best.with(i, v)));
             best = best.with(i, value);
         }
     }
@@ -229,23 +230,4 @@ fn stud_hit(o: DVec3, d: DVec3, c: (f64, f64), r: f64, top: f64, base: f64) -> f
     } else {
         base
     }
-}
-
-/// The value near `start` where `f` is least: steps of `step`, halved whenever neither
-/// neighbour is lower, down to `finest`.
-fn climb(start: f64, mut step: f64, finest: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let mut best = (start, f(start));
-    while step > finest {
-        let lower = [best.0 - step, best.0 + step]
-            .into_iter()
-            .map(|v| (v, f(v)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .expect("two neighbours");
-        if lower.1 < best.1 {
-            best = lower;
-        } else {
-            step /= 2.0;
-        }
-    }
-    best.0
 }
