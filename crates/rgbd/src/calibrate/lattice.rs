@@ -6,7 +6,7 @@
 use glam::DVec2;
 use lego::catalogue::STUD_PITCH;
 
-use super::outline::axes;
+use super::outline::{axes, strongest_half_degree};
 
 /// Samples the direction search reads, at most (a sum over this many already peaks sharply).
 const DIRECTION_SAMPLES: usize = 20_000;
@@ -86,10 +86,7 @@ pub(super) fn direction(samples: &[Sample]) -> f64 {
         let ([s1, s2], _) = fundamentals(&few, a, DVec2::ZERO, STUD_PITCH);
         s1.length() + s2.length()
     };
-    let coarse = (0..180)
-        .map(|i| f64::from(i) * 0.5f64.to_radians())
-        .max_by(|a, b| strength(*a).total_cmp(&strength(*b)))
-        .expect("angles");
+    let coarse = strongest_half_degree(strength);
     climb(coarse, 0.25f64.to_radians(), 1e-4, strength).rem_euclid(std::f64::consts::FRAC_PI_2)
 }
 

@@ -198,7 +198,8 @@ fn fit(
             points.len()
         ));
     }
-    let noise = 0.0015 + 0.004 * median_depth(&points).powi(2);
+    let typical_depth = median_depth(&points);
+    let noise = 0.0015 + 0.004 * typical_depth.powi(2);
     let dominant = plane::dominant(&points, (2.0 * noise).max(0.003), 300)
         .ok_or("no plane in the depth: is the plate in view?")?;
     let top = plate_top(&points, dominant)?;
@@ -208,7 +209,7 @@ fn fit(
         f64::from(options.plate.depth),
     ) * STUD_PITCH;
     let reach = size.length();
-    let cell = outline::cell_size(median_depth(&points), k, top.normal());
+    let cell = outline::cell_size(typical_depth, k, top.normal());
     let near = near_top(&points, &top, &frame, reach);
     let placed = |outline: &outline::Outline| {
         let (d1, d2) = outline::axes(outline.angle);
@@ -216,8 +217,9 @@ fn fit(
         let samples = inside(&points, &top, &frame, outline.angle, corner, size);
         lattice::place(&samples, outline.angle, corner, 0.5f64.to_radians())
     };
-    let (outline, coarse) = match outline::find(&near, size, cell, None) {
-        Ok(outline) if placed(&outline).contrast >= MIN_CONTRAST => (outline, placed(&outline)),
+    let first = outline::find(&near, size, cell, None).map(|outline| (outline, placed(&outline)));
+    let (outline, coarse) = match first {
+        Ok((outline, grid)) if grid.contrast >= MIN_CONTRAST => (outline, grid),
         _ => {
             // Where the view cuts the plate, the border's lines can mislead; the studs' own
             // repetition tells the edges' direction as well.
@@ -467,15 +469,16 @@ fn snap_to_edges(
             judged.iter().sum::<f64>() / judged.len().max(1) as f64
         };
         let pitches = (length / STUD_PITCH).round() as i32;
-        let best = (-pitches..=pitches)
-            .max_by(|a, b| score(*a).total_cmp(&score(*b)).then(b.abs().cmp(&a.abs())))
-            .unwrap_or(0);
+        let (best, agreement) = (-pitches..=pitches)
+            .map(|k| (k, score(k)))
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.abs().cmp(&a.0.abs())))
+            .unwrap_or((0, 0.0));
         // Half the labels agree by chance; an edge seen agrees nine in ten.
-        if score(best) < SNAP_AGREEMENT {
+        if agreement < SNAP_AGREEMENT {
             return Err(format!(
                 "the plate's border and its studs disagree along one edge ({:.0} % of the \
                  points there agree): the studs cannot be counted from the edge",
-                score(best) * 100.0
+                agreement * 100.0
             ));
         }
         grid.corner += d * (f64::from(best) * STUD_PITCH);

@@ -117,16 +117,21 @@ pub(super) fn find(
     })
 }
 
+/// Of the angles every half degree in [0, π/2), the one `score` rates highest.
+pub(super) fn strongest_half_degree(score: impl Fn(f64) -> f64) -> f64 {
+    (0..180)
+        .map(|i| f64::from(i) * 0.5f64.to_radians())
+        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
+        .expect("angles")
+}
+
 /// The angle from `e1` in [0, π/2) along which the border's cells line up best.
 fn edges_direction(boundary: &[DVec2], cell: f64) -> f64 {
     let score = |angle: f64| {
         let (d1, d2) = axes(angle);
         peakiness(boundary, d1, cell) + peakiness(boundary, d2, cell)
     };
-    let coarse = (0..180)
-        .map(|i| f64::from(i) * 0.5f64.to_radians())
-        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
-        .expect("angles");
+    let coarse = strongest_half_degree(score);
     (-25..=25)
         .map(|i| coarse + f64::from(i) * 0.02f64.to_radians())
         .max_by(|a, b| score(*a).total_cmp(&score(*b)))

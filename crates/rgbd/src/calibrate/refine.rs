@@ -5,7 +5,7 @@
 //!
 //! The lattice's phase sums the heights wherever the camera sees them. Seen obliquely, a stud
 //! hides the top behind it and shows its near side: the heights are sampled unevenly and the
-//! phase leans towards the camera, by up to a millimetre at 50° of tilt. Comparing each pixel
+//! phase leans towards the camera, by up to 2 mm at 50° of tilt. Comparing each pixel
 //! with what that pixel would see has no such lean.
 
 use glam::{DMat3, DVec3};
@@ -14,7 +14,7 @@ use lego::catalogue::{STUD_DIAMETER, STUD_HEIGHT, STUD_PITCH};
 use rayon::prelude::*;
 
 use super::lattice::climb;
-use crate::camera::{Camera, Pose};
+use crate::camera::{Camera, Pose, plate_centre};
 
 /// Pixels compared, at most (every n-th pixel of the plate's, evenly).
 const MAX_PIXELS: usize = 60_000;
@@ -25,7 +25,7 @@ const TRUNCATE_SIGMAS: f64 = 3.0;
 /// One pixel with depth: its ray in the camera frame at unit focal scale, and the depth read.
 #[derive(Clone, Copy)]
 struct Pixel {
-    /// `((u − cx) / fx, (v − cy) / fy)` of the stated intrinsics.
+    /// `((u − cx) / fx, (v − cy) / fy)` through the camera the search starts from.
     ray: (f64, f64),
     depth: f64,
 }
@@ -91,11 +91,7 @@ impl Change {
 /// The camera whose view of a plate agrees best with `depth` (metres per pixel, 0 where none),
 /// near `found`; with the truncated RMS of the depth's disagreement (mm).
 pub(super) fn refined(depth: &[f64], found: &Camera, plate: Plate) -> (Camera, f64) {
-    let centre = DVec3::new(
-        f64::from(plate.width) * STUD_PITCH / 2.0,
-        f64::from(plate.depth) * STUD_PITCH / 2.0,
-        0.0,
-    );
+    let centre = plate_centre(plate);
     let pixels = plate_pixels(depth, found, plate);
     if pixels.len() < 1000 {
         return (*found, f64::NAN);
@@ -147,12 +143,14 @@ fn plate_pixels(depth: &[f64], camera: &Camera, plate: Plate) -> Vec<Pixel> {
     all.into_iter().step_by(stride).collect()
 }
 
-/// The ray of `pixel` through `camera` (whose focal length may differ from the stated one the
-/// pixel's ray was taken with, by `scale`): origin and direction in the plate frame, the
-/// direction's camera-frame depth component 1.
-fn plate_ray(pixel: &Pixel, camera: &Camera, scale: f64) -> (DVec3, DVec3) {
+/// How much deeper `pixel` reads than what `camera` would read of the plate there, metres
+/// (negative: shallower); `scale` is the camera's focal length against the one the pixel's
+/// ray was taken with.
+fn residual(pixel: &Pixel, camera: &Camera, scale: f64, plate: Plate) -> f64 {
+    // The ray in the plate frame, its camera-frame depth component 1.
     let d = DVec3::new(pixel.ray.0 / scale, pixel.ray.1 / scale, 1.0);
-    (camera.pose.translation, camera.pose.rotation * d)
+    let hit = plate_hit(camera.pose.translation, camera.pose.rotation * d, plate);
+    pixel.depth - hit
 }
 
 /// The sum over `pixels` of the squared disagreement between their depth and what `camera`
@@ -161,10 +159,7 @@ fn plate_ray(pixel: &Pixel, camera: &Camera, scale: f64) -> (DVec3, DVec3) {
 fn disagreement(pixels: &[Pixel], camera: &Camera, scale: f64, plate: Plate, limit: f64) -> f64 {
     pixels
         .par_iter()
-        .map(|p| {
-            let (o, d) = plate_ray(p, camera, scale);
-            (p.depth - plate_hit(o, d, plate)).abs().min(limit).powi(2)
-        })
+        .map(|p| residual(p, camera, scale, plate).abs().min(limit).powi(2))
         .sum()
 }
 
@@ -173,10 +168,7 @@ fn disagreement(pixels: &[Pixel], camera: &Camera, scale: f64, plate: Plate, lim
 fn robust_sigma(pixels: &[Pixel], camera: &Camera, plate: Plate) -> f64 {
     let mut deviations: Vec<f64> = pixels
         .iter()
-        .map(|p| {
-            let (o, d) = plate_ray(p, camera, 1.0);
-            (p.depth - plate_hit(o, d, plate)).abs()
-        })
+        .map(|p| residual(p, camera, 1.0, plate).abs())
         .collect();
     let middle = deviations.len() / 2;
     let (_, median, _) = deviations.select_nth_unstable_by(middle, f64::total_cmp);
@@ -200,9 +192,8 @@ fn plate_hit(o: DVec3, d: DVec3, plate: Plate) -> f64 {
     let mut hit = base;
     for i in cells(enter.x, leave.x, plate.width) {
         for j in cells(enter.y, leave.y, plate.depth) {
-            let c = (i as f64 + 0.5, j as f64 + 0.5);
-            let (cx, cy) = (c.0 * STUD_PITCH, c.1 * STUD_PITCH);
-            hit = hit.min(stud_hit(o, d, (cx, cy), r, top, base));
+            let centre = ((i as f64 + 0.5) * STUD_PITCH, (j as f64 + 0.5) * STUD_PITCH);
+            hit = hit.min(stud_hit(o, d, centre, r, top, base));
         }
     }
     hit
