@@ -1,12 +1,19 @@
 //! Colour registered to depth: a camera whose colour sensor sits beside its depth sensor, at
 //! another resolution and with lens distortion, delivers colour that is not pixel-aligned to
-//! depth. Each depth pixel's point is moved into the colour sensor's frame by the extrinsics,
-//! projected through the colour intrinsics and distortion, and the colour there sampled
-//! bilinearly — what the RealSense SDK's `align` to depth does.
+//! depth. Each depth pixel's point is moved into the colour sensor's frame by the extrinsics
+//! and projected through the colour intrinsics and distortion ([`projection`]), as the RealSense
+//! SDK's `align` to depth does; then, beyond what the SDK does, the colour is averaged over the
+//! pixel's footprint, and beyond the colour sensor's view along its border ([`sampling`]).
+
+mod projection;
+mod sampling;
 
 use glam::{DMat3, DVec3};
 
-use crate::camera::{DEPTH_UNIT_M, Intrinsics};
+use crate::camera::Intrinsics;
+use projection::Projection;
+use rayon::prelude::*;
+use sampling::FootprintImage;
 
 /// A lens distortion model, as the RealSense SDK names it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,81 +100,35 @@ impl ColourSensor {
 }
 
 /// The colour image `colour` (the sensor's size, RGB8) registered to a depth image of `depth`
-/// intrinsics: RGB8 at the depth image's size. A pixel outside the colour sensor's view takes
-/// the colour at the nearest point of the sensor's image border (a colour sensor's view is
-/// narrower than the depth sensor's, and a band of repeated table reads as table to the
-/// learner where a black band would read as something in view); a pixel without a depth
-/// return takes the depth of the nearest return to its left in its row (or the frame's mean
-/// depth), so the plate's colour stays where depth drops out.
+/// intrinsics: RGB8 at the depth image's size.
+///
+/// - Each depth pixel is registered through the mean of the depth returns around it (steady
+///   where returns drop out or fly at a brick's edge) and takes the colour over its footprint
+///   in the colour image (a finer colour sensor is averaged, not point-sampled).
+/// - Where the colour sensor looks past a brick's edge from its side and cannot see what lies
+///   just behind it, the pixel takes the brick's colour, as the SDK's `align` gives it.
+/// - A pixel beyond the colour sensor's view takes the colour of the nearest stretch of the
+///   sensor's image border, smoothed along it (a colour sensor's view is narrower than the
+///   depth sensor's; a band of repeated table reads as table to the learner where a black band
+///   would read as something in view).
 pub fn register_colour(
     colour: &[u8],
     sensor: &ColourSensor,
     depth: &[u16],
     depth_k: &Intrinsics,
 ) -> Vec<u8> {
-    let (w, h) = (depth_k.width as usize, depth_k.height as usize);
-    let mean = mean_return(depth);
     let k = &sensor.intrinsics;
-    // A depth pixel's point is z (x_n, y_n, 1), so in the colour sensor it is
-    // z (x_n R₀ + y_n R₁ + R₂) + t: per row y_n R₁ + R₂, per column x_n R₀.
-    let columns: Vec<DVec3> = (0..w)
-        .map(|u| sensor.rotation.x_axis * ((u as f64 - depth_k.cx) / depth_k.fx))
-        .collect();
-    let mut out = vec![0; 3 * w * h];
-    for (v, (depth_row, out_row)) in depth
-        .chunks_exact(w)
-        .zip(out.chunks_exact_mut(3 * w))
+    let footprints = FootprintImage::new(colour, k, [k.fx / depth_k.fx, k.fy / depth_k.fy]);
+    let projection = Projection::new(sensor, depth, depth_k);
+    let mut out = vec![0; depth.len() * 3];
+    out.par_chunks_mut(3 * depth_k.width as usize)
         .enumerate()
-    {
-        let row = sensor.rotation.y_axis * ((v as f64 - depth_k.cy) / depth_k.fy)
-            + sensor.rotation.z_axis;
-        let mut last = mean;
-        for ((&counts, column), pixel) in depth_row
-            .iter()
-            .zip(&columns)
-            .zip(out_row.chunks_exact_mut(3))
-        {
-            if counts > 0 {
-                last = f64::from(counts) * DEPTH_UNIT_M;
-            }
-            let q = (row + *column) * last + sensor.translation;
-            if q.z <= 0.0 {
-                continue;
-            }
-            let (xd, yd) = sensor.distortion.distort(q.x / q.z, q.y / q.z);
-            pixel.copy_from_slice(&sample(colour, k, xd * k.fx + k.cx, yd * k.fy + k.cy));
-        }
-    }
+        .for_each(|(v, row)| {
+            projection.row(v, |u, centre| {
+                row[3 * u..3 * u + 3].copy_from_slice(&footprints.colour_at(centre));
+            });
+        });
     out
-}
-
-fn mean_return(depth: &[u16]) -> f64 {
-    let (sum, n) = depth
-        .iter()
-        .filter(|&&d| d > 0)
-        .fold((0u64, 0u64), |(s, n), &d| (s + u64::from(d), n + 1));
-    if n == 0 {
-        1.0
-    } else {
-        sum as f64 / n as f64 * DEPTH_UNIT_M
-    }
-}
-
-/// Bilinear sample of an RGB8 image at `(x, y)`, clamped to the image.
-#[inline]
-fn sample(colour: &[u8], k: &Intrinsics, x: f64, y: f64) -> [u8; 3] {
-    let (w, h) = (k.width as usize, k.height as usize);
-    let (x, y) = (x.clamp(0.0, (w - 1) as f64), y.clamp(0.0, (h - 1) as f64));
-    let (x0, y0) = (x as usize, y as usize);
-    let (dx, dy) = (3 * usize::from(x0 + 1 < w), 3 * w * usize::from(y0 + 1 < h));
-    let (fx, fy) = ((x - x0 as f64) as f32, (y - y0 as f64) as f32);
-    let i = 3 * (y0 * w + x0);
-    let (top, bottom) = (&colour[i..i + dx + 3], &colour[i + dy..i + dy + dx + 3]);
-    [0, 1, 2].map(|c| {
-        let t = f32::from(top[c]) + (f32::from(top[dx + c]) - f32::from(top[c])) * fx;
-        let b = f32::from(bottom[c]) + (f32::from(bottom[dx + c]) - f32::from(bottom[c])) * fx;
-        (t + (b - t) * fy + 0.5) as u8
-    })
 }
 
 #[cfg(test)]
