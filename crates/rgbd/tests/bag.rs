@@ -100,6 +100,11 @@ fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
         for u in 8..56u32 {
             let x = (f64::from(u) - depth_k.cx) / depth_k.fx * z;
             let got = f64::from(read.colour_at(u, v)[0]);
+            if !(12.0..243.0).contains(&wall(x)) {
+                // Within two colour pixels of where the wall's colour clips, a footprint's
+                // mean is not the linear colour at its centre.
+                continue;
+            }
             assert!(
                 (got - wall(x)).abs() <= 1.5,
                 "pixel ({u}, {v}): {got} vs {}",
