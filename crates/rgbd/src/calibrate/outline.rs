@@ -119,10 +119,16 @@ pub(super) fn find(
 
 /// Of the angles every half degree in [0, π/2), the one `score` rates highest.
 pub(super) fn strongest_half_degree(score: impl Fn(f64) -> f64) -> f64 {
-    (0..180)
-        .map(|i| f64::from(i) * 0.5f64.to_radians())
-        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
+    highest((0..180).map(|i| f64::from(i) * 0.5f64.to_radians()), score)
+}
+
+/// Of `angles`, the one `score` rates highest (the last of equals), each scored once.
+fn highest(angles: impl Iterator<Item = f64>, score: impl Fn(f64) -> f64) -> f64 {
+    angles
+        .map(|a| (a, score(a)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
         .expect("angles")
+        .0
 }
 
 /// The angle from `e1` in [0, π/2) along which the border's cells line up best.
@@ -132,11 +138,8 @@ fn edges_direction(boundary: &[DVec2], cell: f64) -> f64 {
         peakiness(boundary, d1, cell) + peakiness(boundary, d2, cell)
     };
     let coarse = strongest_half_degree(score);
-    (-25..=25)
-        .map(|i| coarse + f64::from(i) * 0.02f64.to_radians())
-        .max_by(|a, b| score(*a).total_cmp(&score(*b)))
-        .expect("angles")
-        .rem_euclid(std::f64::consts::FRAC_PI_2)
+    let fine = (-25..=25).map(|i| coarse + f64::from(i) * 0.02f64.to_radians());
+    highest(fine, score).rem_euclid(std::f64::consts::FRAC_PI_2)
 }
 
 /// Where plate cells border table cells: the mean position of each such cell's points. A
