@@ -200,11 +200,14 @@ pub fn run_trial(
             ..DemoOptions::new(plate)
         },
     );
-    let frames = recorded_frames(&demo, options.colour_sensor);
+    let stated = demo.calibration().intrinsics;
     let camera = match options.calibrate {
-        true => self_calibrated(&demo, recorded_frames(&demo, options.colour_sensor)),
+        true => self_calibrated(&demo, recorded_frames(&demo, options.colour_sensor, stated)),
         false => Ok(*demo.calibration()),
     };
+    // Registered through the depth intrinsics as calibrated, as a bag's colour is read.
+    let depth_k = camera.as_ref().map_or(stated, |camera| camera.intrinsics);
+    let frames = recorded_frames(&demo, options.colour_sensor, depth_k);
     let mut learners: Vec<(Method, Result<Learner, String>, f64)> = options
         .methods
         .iter()
@@ -214,7 +217,10 @@ pub fn run_trial(
                 ..options.learn
             };
             let learner = camera.clone().and_then(|camera| {
-                let info = RecordingInfo::new(camera, demo.options().fps, demo.len(), plate);
+                let info = RecordingInfo {
+                    colour_sensor: options.colour_sensor,
+                    ..RecordingInfo::new(camera, demo.options().fps, demo.len(), plate)
+                };
                 match (method.uses_networks(), nets) {
                     (false, _) => Learner::baseline(&info, learn).map_err(|e| e.to_string()),
                     (true, Some(nets)) => {
@@ -290,15 +296,15 @@ pub fn run_trial(
 
 /// The demonstration's frames as its recording holds them: the twin's colour aligned to depth,
 /// or with `sensor`, colour from that sensor registered to each frame's depth through the
-/// stated intrinsics (as a RealSense bag's colour is read).
+/// depth intrinsics `depth_k` (as a RealSense bag's colour is read).
 fn recorded_frames(
     demo: &Demonstration,
     sensor: Option<ColourSensor>,
+    depth_k: rgbd::Intrinsics,
 ) -> Box<dyn Iterator<Item = DemoFrame> + '_> {
     let Some(sensor) = sensor else {
         return Box::new(demo.frames());
     };
-    let depth_k = demo.calibration().intrinsics;
     let (mut renderer, mut g) = (Renderer::new(), GBuffer::default());
     Box::new(demo.frames().map(move |mut frame| {
         let index = frame.label.index;

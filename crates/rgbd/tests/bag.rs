@@ -56,50 +56,54 @@ fn a_recording_written_as_a_bag_reads_back_frame_for_frame() {
     }
 }
 
-#[test]
-fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
-    let root = tempfile::tempdir().unwrap();
+/// The wall's distance from the camera, metres.
+const WALL_Z: f64 = 0.5;
+/// Where the colour sensor sits, in the depth sensor's frame.
+const BASELINE: DVec3 = DVec3::new(0.015, 0.0, 0.0);
+
+/// The colour of the wall at its point x (depth-sensor coordinates, metres).
+fn wall(x: f64) -> f64 {
+    (128.0 + x * 1000.0).clamp(0.0, 255.0)
+}
+
+/// Writes a bag of two frames of a flat wall [`WALL_Z`] away, its colour a function of the
+/// wall's x coordinate ([`wall`]), seen by a 64x48 depth sensor and a 128x72 colour sensor
+/// [`BASELINE`] beside it; returns the depth sensor's stated intrinsics.
+fn write_wall_bag(path: &std::path::Path) -> Intrinsics {
     let depth_k = Intrinsics::l515(64, 48);
     let colour_k = Intrinsics::l515(128, 72);
-    let baseline = DVec3::new(0.015, 0.0, 0.0);
     let sensor = ColourSensor {
         intrinsics: colour_k,
         distortion: Distortion::None,
         rotation: DMat3::IDENTITY,
-        translation: baseline,
+        translation: BASELINE,
     };
-    // A flat wall 0.5 m away, its colour a function of the wall's x coordinate.
-    let z = 0.5;
-    let wall = |x: f64| (128.0 + x * 1000.0).clamp(0.0, 255.0);
-    let depth = vec![(z / rgbd::camera::DEPTH_UNIT_M) as u16; 64 * 48];
+    let depth = vec![(WALL_Z / rgbd::camera::DEPTH_UNIT_M) as u16; 64 * 48];
     let colour: Vec<u8> = (0..72 * 128)
         .flat_map(|i| {
             let u = f64::from(i % 128);
-            let x = (u - colour_k.cx) / colour_k.fx * z - baseline.x;
+            let x = (u - colour_k.cx) / colour_k.fx * WALL_Z - BASELINE.x;
             [wall(x) as u8, 10, 20]
         })
         .collect();
-    let path = root.path().join("offset.bag");
     let streams = BagStreams {
         depth: depth_k,
         colour: sensor,
         fps: 30.0,
     };
-    let mut writer = RealSenseWriter::create(&path, streams, Compression::Lz4).unwrap();
+    let mut writer = RealSenseWriter::create(path, streams, Compression::Lz4).unwrap();
     writer.push(&depth, &colour).unwrap();
     writer.push(&depth, &colour).unwrap();
     writer.finish().unwrap();
-    let bag = Recording::open_uncalibrated(&path, 15.0, Plate::STANDARD).unwrap();
-    assert_eq!(bag.info.camera.intrinsics, depth_k);
-    // Its colour is registered through depth, so a reader takes whole frames.
-    assert!(bag.colour_needs_depth());
-    let read = bag.read_frame(1).unwrap();
-    assert_eq!(read.colour, bag.read_colour(1).unwrap().colour);
-    assert_eq!(read.depth, bag.read_depth(1).unwrap());
+    depth_k
+}
+
+/// Asserts that `frame`'s colour is the wall's where a depth pixel of intrinsics `k` sees it.
+fn assert_shows_the_wall_through(frame: &RgbdFrame, k: &Intrinsics) {
     for v in 0..48u32 {
         for u in 8..56u32 {
-            let x = (f64::from(u) - depth_k.cx) / depth_k.fx * z;
-            let got = f64::from(read.colour_at(u, v)[0]);
+            let x = (f64::from(u) - k.cx) / k.fx * WALL_Z;
+            let got = f64::from(frame.colour_at(u, v)[0]);
             if !(12.0..243.0).contains(&wall(x)) {
                 // Within two colour pixels of where the wall's colour clips, a footprint's
                 // mean is not the linear colour at its centre.
@@ -112,6 +116,42 @@ fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
             );
         }
     }
+}
+
+#[test]
+fn colour_from_an_offset_sensor_at_another_resolution_registers_to_depth() {
+    let root = tempfile::tempdir().unwrap();
+    let path = root.path().join("offset.bag");
+    let depth_k = write_wall_bag(&path);
+    let bag = Recording::open_uncalibrated(&path, 15.0, Plate::STANDARD).unwrap();
+    assert_eq!(bag.info.camera.intrinsics, depth_k);
+    assert!(bag.info.colour_sensor.is_some());
+    // Its colour is registered through depth, so a reader takes whole frames.
+    assert!(bag.colour_needs_depth());
+    let read = bag.read_frame(1).unwrap();
+    assert_eq!(read.colour, bag.read_colour(1).unwrap().colour);
+    assert_eq!(read.depth, bag.read_depth(1).unwrap());
+    assert_shows_the_wall_through(&read, &depth_k);
+}
+
+#[test]
+fn colour_is_registered_through_the_focal_length_calibration_found() {
+    let root = tempfile::tempdir().unwrap();
+    let path = root.path().join("offset.bag");
+    let stated = write_wall_bag(&path);
+    // Calibration found the depth sensor's focal length 5 % longer than the bag states: a
+    // depth pixel sees another point of the wall, which has another colour.
+    let mut found = Camera::default_for(Plate::STANDARD);
+    found.intrinsics = Intrinsics {
+        fx: stated.fx * 1.05,
+        fy: stated.fy * 1.05,
+        ..stated
+    };
+    let bag = Recording::open_uncalibrated(&path, 15.0, Plate::STANDARD)
+        .unwrap()
+        .with_camera(found);
+    assert_shows_the_wall_through(&bag.read_frame(1).unwrap(), &found.intrinsics);
+    assert_shows_the_wall_through(&bag.read_colour(1).unwrap(), &found.intrinsics);
 }
 
 #[test]

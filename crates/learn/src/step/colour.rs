@@ -242,8 +242,9 @@ mod tests {
                 &Surroundings::default(),
                 &mut renderer,
             );
-            let observing = vision::patch::register(&first, &twin_empty, &calibration, plan.plate)
-                .corrected(&calibration);
+            let observing =
+                vision::patch::register(&first, &twin_empty, &calibration, plan.plate, None)
+                    .corrected(&calibration);
             let surroundings = Surroundings::seen(&first, &twin_empty, &observing, plan.plate);
             let last = demo.frame(demo.len() - 1).rgbd;
             let origin = [16, 16];

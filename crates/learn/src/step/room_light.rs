@@ -271,7 +271,7 @@ mod tests {
                     &mut Renderer::new(),
                 );
                 let observed = demo.frame(0).rgbd;
-                let camera = vision::patch::register(&observed, &twin, &calibration, plate)
+                let camera = vision::patch::register(&observed, &twin, &calibration, plate, None)
                     .corrected(&calibration);
                 let found = Surroundings::seen(&observed, &twin, &camera, plate).plate_albedo;
                 let truth = demo.room().plate_albedo;

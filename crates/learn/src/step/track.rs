@@ -10,6 +10,7 @@
 //! step's keyframe before.
 
 use lego::{Plate, Structure};
+use rgbd::bag::ColourSensor;
 use rgbd::{Camera, RecordingInfo, RgbdFrame};
 use twin::Renderer;
 use vision::patch::Surroundings;
@@ -20,6 +21,8 @@ use crate::keyframes::Keyframe;
 pub(crate) struct CameraTrack {
     calibration: Camera,
     plate: Plate,
+    /// The colour sensor whose view the comparisons keep to, where colour was registered.
+    colour: Option<ColourSensor>,
     /// The twin's render of the first keyframe's state, in the twin's own surroundings.
     twin: RgbdFrame,
     /// The newest keyframe registered: its frame and its camera.
@@ -35,11 +38,19 @@ impl CameraTrack {
             &Surroundings::default(),
             &mut Renderer::new(),
         );
-        let camera = vision::patch::register(&keyframe.rgbd, &twin, &info.camera, info.plate)
-            .corrected(&info.camera);
+        let colour = info.colour_sensor;
+        let camera = vision::patch::register(
+            &keyframe.rgbd,
+            &twin,
+            &info.camera,
+            info.plate,
+            colour.as_ref(),
+        )
+        .corrected(&info.camera);
         CameraTrack {
             calibration: info.camera,
             plate: info.plate,
+            colour,
             twin,
             newest: (keyframe.frame, camera),
         }
@@ -53,8 +64,13 @@ impl CameraTrack {
     /// The camera `keyframe` is read through.
     pub(crate) fn camera(&mut self, keyframe: &Keyframe) -> Camera {
         if self.newest.0 != keyframe.frame {
-            let registration =
-                vision::patch::register(&keyframe.rgbd, &self.twin, &self.calibration, self.plate);
+            let registration = vision::patch::register(
+                &keyframe.rgbd,
+                &self.twin,
+                &self.calibration,
+                self.plate,
+                self.colour.as_ref(),
+            );
             self.newest = (keyframe.frame, registration.corrected(&self.calibration));
         }
         self.newest.1
@@ -128,6 +144,7 @@ mod tests {
             depth_unit_m: 0.00025,
             camera: *demo.calibration(),
             plate,
+            colour_sensor: None,
         };
         let keyframe = |frame: usize| Keyframe {
             frame,

@@ -111,6 +111,12 @@ impl RealSenseBag {
         self.pairs.is_empty()
     }
 
+    /// The colour sensor its colour is registered from; `None` where the colour stream is
+    /// aligned to depth already.
+    pub fn colour_sensor(&self) -> Option<ColourSensor> {
+        (!self.colour_is_aligned()).then_some(self.colour)
+    }
+
     /// True when the colour stream is aligned to depth already; else reading a frame's colour
     /// registers it through that frame's depth.
     pub fn colour_is_aligned(&self) -> bool {
@@ -126,24 +132,36 @@ impl RealSenseBag {
         depth_pixels(&image, &k, unit).map_err(|m| self.bad(index, m))
     }
 
-    /// Frame `index`'s colour registered to its depth: RGB8 at the depth image's size.
-    pub fn read_colour(&self, index: usize) -> Result<Vec<u8>, RgbdError> {
-        self.read_colour_with(index, None)
+    /// Frame `index`'s colour registered to its depth, RGB8 at the depth image's size: each
+    /// depth pixel's point found through `depth_k`, the depth sensor's intrinsics as calibrated
+    /// (the bag's own, or a calibration's: a focal length 1 % off moves the colour against depth
+    /// by up to 3 pixels at the image's edge, which reads as the camera a stud off).
+    pub fn read_colour(&self, index: usize, depth_k: &Intrinsics) -> Result<Vec<u8>, RgbdError> {
+        self.read_colour_with(index, None, depth_k)
     }
 
-    /// Frame `index`'s registered colour and its depth, each read once.
-    pub fn read_frame(&self, index: usize) -> Result<(Vec<u8>, Vec<u16>), RgbdError> {
+    /// Frame `index`'s registered colour ([`RealSenseBag::read_colour`]) and its depth, each read
+    /// once.
+    pub fn read_frame(
+        &self,
+        index: usize,
+        depth_k: &Intrinsics,
+    ) -> Result<(Vec<u8>, Vec<u16>), RgbdError> {
         let depth = self.read_depth(index)?;
-        Ok((self.read_colour_with(index, Some(&depth))?, depth))
+        Ok((self.read_colour_with(index, Some(&depth), depth_k)?, depth))
     }
 
     /// Frame `index`'s registered colour, registered through `depth` where the caller has
     /// read it already.
-    fn read_colour_with(&self, index: usize, depth: Option<&[u16]>) -> Result<Vec<u8>, RgbdError> {
+    fn read_colour_with(
+        &self,
+        index: usize,
+        depth: Option<&[u16]>,
+        depth_k: &Intrinsics,
+    ) -> Result<Vec<u8>, RgbdError> {
         let bytes = self.reader.read(&self.pairs[index].1)?;
         let image = Image::decode(&bytes).map_err(|m| self.bad(index, m))?;
         let rgb = colour_pixels(&image, &self.colour.intrinsics).map_err(|m| self.bad(index, m))?;
-        let depth_k = self.depth.info.intrinsics;
         if self.colour_is_aligned() {
             return Ok(rgb);
         }
@@ -155,7 +173,7 @@ impl RealSenseBag {
                 &read
             }
         };
-        Ok(register_colour(&rgb, &self.colour, depth, &depth_k))
+        Ok(register_colour(&rgb, &self.colour, depth, depth_k))
     }
 
     fn bad(&self, index: usize, message: String) -> RgbdError {

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::bounds;
 use super::json::{PlateJson, PoseJson, RecordingJson};
 use super::write::write_json_atomically;
+use crate::bag::ColourSensor;
 use crate::camera::{Camera, DEPTH_UNIT_M, Intrinsics, Pose};
 use crate::error::RgbdError;
 
@@ -79,6 +80,10 @@ pub struct RecordingInfo {
     pub camera: Camera,
     /// The plate's size.
     pub plate: Plate,
+    /// The colour sensor whose colour was registered to depth (a RealSense bag's), whose view
+    /// may be narrower than the depth sensor's; `None` where colour is aligned to depth (a
+    /// directory's frames, as Open3D's recorder aligns them).
+    pub colour_sensor: Option<ColourSensor>,
 }
 
 impl RecordingInfo {
@@ -121,6 +126,7 @@ impl RecordingInfo {
             depth_unit_m: json.depth_unit_m,
             camera,
             plate,
+            colour_sensor: None,
         })
     }
 
@@ -138,6 +144,7 @@ impl RecordingInfo {
             depth_unit_m: DEPTH_UNIT_M,
             camera,
             plate,
+            colour_sensor: None,
         }
     }
 }

@@ -11,7 +11,7 @@ use super::json::RecordingJson;
 use super::layout::{
     COLOUR_DIR, DEPTH_DIR, INTRINSIC_FILE, IntrinsicJson, RECORDING_FILE, RecordingInfo,
 };
-use crate::bag::RealSenseBag;
+use crate::bag::{ColourSensor, RealSenseBag};
 use crate::camera::{Camera, Intrinsics};
 use crate::error::RgbdError;
 use crate::frame::RgbdFrame;
@@ -127,7 +127,10 @@ impl Recording {
         let (intrinsics, frames) = frames_of(path)?;
         let recording_path = calibration_path(path);
         let json: RecordingJson = read_json(&recording_path)?;
-        let info = RecordingInfo::from_json(json, intrinsics, &recording_path)?;
+        let info = RecordingInfo {
+            colour_sensor: frames.colour_sensor(),
+            ..RecordingInfo::from_json(json, intrinsics, &recording_path)?
+        };
         let count = frames.len();
         if count != info.frames {
             return Err(RgbdError::malformed(
@@ -158,7 +161,10 @@ impl Recording {
         };
         Ok(Recording {
             path: path.to_path_buf(),
-            info: RecordingInfo::new(camera, fps, frames.len(), plate),
+            info: RecordingInfo {
+                colour_sensor: frames.colour_sensor(),
+                ..RecordingInfo::new(camera, fps, frames.len(), plate)
+            },
             frames,
         })
     }
@@ -190,7 +196,7 @@ impl Recording {
     pub fn read_frame(&self, index: usize) -> Result<RgbdFrame, RgbdError> {
         if let Frames::Bag(bag) = &self.frames {
             let k = &self.info.camera.intrinsics;
-            let (colour, depth) = bag.read_frame(index)?;
+            let (colour, depth) = bag.read_frame(index, k)?;
             return Ok(RgbdFrame {
                 width: k.width,
                 height: k.height,
@@ -222,7 +228,7 @@ impl Recording {
                 return Ok(RgbdFrame {
                     width: k.width,
                     height: k.height,
-                    colour: bag.read_colour(index)?,
+                    colour: bag.read_colour(index, k)?,
                     depth,
                 });
             }
@@ -260,6 +266,15 @@ impl Frames {
         match self {
             Frames::Files { colour, .. } => colour.len(),
             Frames::Bag(bag) => bag.len(),
+        }
+    }
+
+    /// The colour sensor whose colour is registered to depth as frames are read, where the
+    /// frames' colour is not aligned to depth.
+    fn colour_sensor(&self) -> Option<ColourSensor> {
+        match self {
+            Frames::Files { .. } => None,
+            Frames::Bag(bag) => bag.colour_sensor(),
         }
     }
 

@@ -20,6 +20,7 @@
 use glam::DVec3;
 use lego::Plate;
 use lego::catalogue::STUD_PITCH;
+use rgbd::bag::ColourSensor;
 use rgbd::{Camera, RgbdFrame};
 
 use super::view::{Crop, Grid};
@@ -56,12 +57,16 @@ impl Registration {
 }
 
 /// Registers `observed` (a frame of the real camera) against `twin` (the twin's render of the
-/// same state through `calibration`).
+/// same state through `calibration`). With `colour` (the sensor whose colour was registered to
+/// the observation's depth), only what it sees is compared: beyond its view the observation
+/// holds the border's colour carried outward, without the edges the twin draws there, and the
+/// plate's far edge missing from one side of the comparison pulls the shift off by a stud.
 pub fn register(
     observed: &RgbdFrame,
     twin: &RgbdFrame,
     calibration: &Camera,
     plate: Plate,
+    colour: Option<&ColourSensor>,
 ) -> Registration {
     let side = (f64::from(plate.width.max(plate.depth)) + 2.0 * MARGIN_STUDS) as usize;
     let grid = Grid {
@@ -69,9 +74,10 @@ pub fn register(
         side: side * PIXELS_PER_STUD,
         pixels_per_stud: PIXELS_PER_STUD,
     };
+    let seen = colour.map(|sensor| seen_cells(&grid, calibration, sensor));
     let edges = |frame: &RgbdFrame| {
         let (colour, ..) = grid.splat(frame, Crop::default(), calibration);
-        standardised_edges(&colour, grid.side)
+        standardised_edges(&colour, grid.side, seen.as_deref())
     };
     let (o, t) = (edges(observed), edges(twin));
     let n = grid.side as i64;
@@ -250,10 +256,44 @@ pub fn shifted_image(calibration: &Camera, shift: [f64; 2]) -> Camera {
     camera
 }
 
+/// Cells of the registration's grid this far from what the colour sensor does not see are
+/// left out too: a cell's edge reads the cells two either side of it (the blur and the
+/// gradient), and the calibration places the view's border within half a stud.
+const UNSEEN_MARGIN_CELLS: usize = 2;
+
+/// Per cell of `grid`, whether `sensor` sees the plate point there through `calibration`,
+/// with [`UNSEEN_MARGIN_CELLS`] of margin.
+fn seen_cells(grid: &Grid, calibration: &Camera, sensor: &ColourSensor) -> Vec<bool> {
+    let n = grid.side;
+    let metres = STUD_PITCH / grid.pixels_per_stud as f64;
+    let sees: Vec<bool> = (0..n * n)
+        .map(|i| {
+            let cell = [i % n, i / n].map(|c| c as f64 + 0.5);
+            let p = DVec3::new(
+                grid.min[0] * STUD_PITCH + cell[0] * metres,
+                grid.min[1] * STUD_PITCH + cell[1] * metres,
+                0.0,
+            );
+            sensor.sees(calibration.pose.to_camera(p))
+        })
+        .collect();
+    let r = UNSEEN_MARGIN_CELLS;
+    (0..n * n)
+        .map(|i| {
+            let (x, y) = (i % n, i / n);
+            let rows = y.saturating_sub(r)..(y + r + 1).min(n);
+            let columns = x.saturating_sub(r)..(x + r + 1).min(n);
+            rows.into_iter()
+                .all(|yy| columns.clone().all(|xx| sees[yy * n + xx]))
+        })
+        .collect()
+}
+
 /// The edges of a `[3, n, n]` colour grid: the magnitude of its luminance's gradient (central
 /// differences after a 3x3 box blur, which keeps the sensor's pixel noise from reading as
-/// edges; 0 on the border), shifted and scaled to mean 0 and variance 1.
-fn standardised_edges(colour: &[f32], n: usize) -> Vec<f32> {
+/// edges; 0 on the border), shifted and scaled to mean 0 and variance 1 over the cells `seen`
+/// (all where `None`), and 0 on the others, which then weigh nothing in a correlation.
+fn standardised_edges(colour: &[f32], n: usize, seen: Option<&[bool]>) -> Vec<f32> {
     let plane = n * n;
     let luma: Vec<f32> = (0..plane)
         .map(|i| 0.299 * colour[i] + 0.587 * colour[plane + i] + 0.114 * colour[2 * plane + i])
@@ -280,10 +320,22 @@ fn standardised_edges(colour: &[f32], n: usize) -> Vec<f32> {
             (gx * gx + gy * gy).sqrt()
         })
         .collect();
-    let mean = edges.iter().sum::<f32>() / plane as f32;
-    let var = edges.iter().map(|v| (v - mean).powi(2)).sum::<f32>() / plane as f32;
+    let seen = |i: usize| seen.is_none_or(|s| s[i]);
+    let counted = (0..plane).filter(|&i| seen(i)).count().max(1) as f32;
+    let mean = (0..plane)
+        .filter(|&i| seen(i))
+        .map(|i| edges[i])
+        .sum::<f32>()
+        / counted;
+    let var = (0..plane)
+        .filter(|&i| seen(i))
+        .map(|i| (edges[i] - mean).powi(2))
+        .sum::<f32>()
+        / counted;
     let scale = 1.0 / var.sqrt().max(1e-6);
-    edges.iter_mut().for_each(|v| *v = (*v - mean) * scale);
+    for (i, v) in edges.iter_mut().enumerate() {
+        *v = if seen(i) { (*v - mean) * scale } else { 0.0 };
+    }
     edges
 }
 
@@ -368,7 +420,7 @@ mod tests {
                 &mut renderer,
             );
             let registered =
-                register(&observed, &twin, &calibration, plate).corrected(&calibration);
+                register(&observed, &twin, &calibration, plate, None).corrected(&calibration);
             let (window, crop) = twin_crop(
                 &structure,
                 &calibration,
@@ -456,7 +508,8 @@ mod tests {
                 &Surroundings::default(),
                 &mut renderer,
             );
-            let corrected = register(&observed, &twin, &calibration, plate).corrected(&calibration);
+            let corrected =
+                register(&observed, &twin, &calibration, plate, None).corrected(&calibration);
             for p in [
                 DVec3::new(0.19, 0.19, 0.0),
                 DVec3::new(0.08, 0.3, 0.0),
@@ -483,6 +536,78 @@ mod tests {
             worst(&before) * 1e3,
             mean(&after) * 1e3,
             worst(&after) * 1e3
+        );
+    }
+
+    #[test]
+    fn a_camera_whose_colour_sensor_sees_less_than_depth_is_registered_as_if_aligned() {
+        use rgbd::bag::register::register_colour;
+        use twin::render::RenderOptions;
+        use twin::{DemoOptions, Demonstration};
+        let plate = Plate::STANDARD;
+        let brick = |x, y| Brick::new(BrickKind::B2x4, Colour::Red, x, y, 1, Orientation::AlongX);
+        let structure = Structure::new(plate, vec![brick(20, 20), brick(12, 40)]);
+        // An L515's colour view, 12° narrower than its depth view: the plate's far rows and the
+        // table beyond them hold the border's colour carried outward.
+        let sensor = twin::recording::offset_colour_sensor(1280, 720);
+        let mut renderer = Renderer::new();
+        let mut g = GBuffer::default();
+        let (mut aligned, mut registered) = (Vec::new(), Vec::new());
+        for seed in 0..6 {
+            let demo = Demonstration::new(
+                &structure,
+                DemoOptions {
+                    seed,
+                    ..DemoOptions::new(plate)
+                },
+            );
+            let calibration = *demo.calibration();
+            let real = demo.camera_at(0);
+            let seen = demo.frame(0).rgbd;
+            let colour =
+                demo.colour_with(0, &sensor, &mut renderer, &mut g, RenderOptions::default());
+            // Registered through the depth sensor's focal length as calibration finds it.
+            let unaligned = RgbdFrame {
+                colour: register_colour(&colour, &sensor, &seen.depth, &real.intrinsics),
+                ..seen.clone()
+            };
+            let twin = render_twin(
+                &structure,
+                &calibration,
+                &Surroundings::default(),
+                &mut renderer,
+            );
+            for (frame, colour, errors) in [
+                (&seen, None, &mut aligned),
+                (&unaligned, Some(&sensor), &mut registered),
+            ] {
+                let corrected =
+                    register(frame, &twin, &calibration, plate, colour).corrected(&calibration);
+                for p in [
+                    [8.0, 8.0],
+                    [40.0, 8.0],
+                    [24.0, 24.0],
+                    [8.0, 40.0],
+                    [40.0, 40.0],
+                ] {
+                    let p = DVec3::new(p[0] * STUD_PITCH, p[1] * STUD_PITCH, 0.0);
+                    errors.push((seen_at(p, real, &corrected) - p).truncate().length());
+                }
+            }
+        }
+        let worst = |e: &[f64]| e.iter().cloned().fold(0.0, f64::max);
+        let mean = |e: &[f64]| e.iter().sum::<f64>() / e.len() as f64;
+        // About as well as colour aligned to depth (on average within a tenth of a stud), and
+        // nowhere half a stud off, where a stud would be read as its neighbour.
+        let (tenth, half) = (0.1 * STUD_PITCH, 0.5 * STUD_PITCH);
+        assert!(
+            mean(&registered) < mean(&aligned) + tenth && worst(&registered) < half,
+            "registered colour: mean {:.2} mm, worst {:.2} mm; aligned: mean {:.2} mm, worst \
+             {:.2} mm",
+            mean(&registered) * 1e3,
+            worst(&registered) * 1e3,
+            mean(&aligned) * 1e3,
+            worst(&aligned) * 1e3
         );
     }
 }

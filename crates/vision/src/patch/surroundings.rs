@@ -138,8 +138,8 @@ mod tests {
             &mut Renderer::new(),
         );
         let observed = demo.frame(0).rgbd;
-        let camera =
-            crate::patch::register(&observed, &twin, &calibration, plate).corrected(&calibration);
+        let camera = crate::patch::register(&observed, &twin, &calibration, plate, None)
+            .corrected(&calibration);
         Surroundings::seen(&observed, &twin, &camera, plate).plate_albedo
     }
 

@@ -380,7 +380,7 @@ fn registered(
     };
     let observed = observe(&empty, room, real, sensor, start, renderer, g);
     let twin = render_twin(&empty, calibration, &Surroundings::default(), renderer);
-    let camera = patch::register(&observed, &twin, calibration, plate).corrected(calibration);
+    let camera = patch::register(&observed, &twin, calibration, plate, None).corrected(calibration);
     let surroundings = Surroundings::seen(&observed, &twin, &camera, plate);
     (camera, surroundings)
 }

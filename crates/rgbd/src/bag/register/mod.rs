@@ -90,6 +90,30 @@ impl ColourSensor {
         }
     }
 
+    /// Where its image shows the point `p` (depth-sensor coordinates, metres), colour pixels;
+    /// `None` for a point behind it.
+    pub fn image_point(&self, p: DVec3) -> Option<[f64; 2]> {
+        self.pixel_of(self.rotation * p + self.translation)
+    }
+
+    /// True when its image shows the point `p` (depth-sensor coordinates, metres): a depth pixel
+    /// of `p` takes colour the sensor saw, not the border's colour carried beyond its view.
+    pub fn sees(&self, p: DVec3) -> bool {
+        let k = &self.intrinsics;
+        let [w, h] = [k.width, k.height].map(|n| f64::from(n) - 0.5);
+        self.image_point(p)
+            .is_some_and(|[x, y]| (-0.5..=w).contains(&x) && (-0.5..=h).contains(&y))
+    }
+
+    /// Where its image shows the point `q` (its own coordinates, metres).
+    fn pixel_of(&self, q: DVec3) -> Option<[f64; 2]> {
+        let k = &self.intrinsics;
+        (q.z > 0.0).then(|| {
+            let (xd, yd) = self.distortion.distort(q.x / q.z, q.y / q.z);
+            [xd * k.fx + k.cx, yd * k.fy + k.cy]
+        })
+    }
+
     /// True when its colour is already pixel-aligned to a depth image with `depth` intrinsics.
     pub fn is_aligned_to(&self, depth: &Intrinsics) -> bool {
         self.intrinsics == *depth

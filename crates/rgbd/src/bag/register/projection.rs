@@ -46,7 +46,7 @@ impl Projection<'_> {
     /// Where row `v`'s pixels land: `each` hears of every pixel's column and its point, but
     /// for a point behind the colour sensor.
     pub(super) fn row(&self, v: usize, mut each: impl FnMut(usize, [f64; 2])) {
-        let (sensor, k, w) = (self.sensor, &self.sensor.intrinsics, self.columns.len());
+        let (sensor, w) = (self.sensor, self.columns.len());
         // Per row: y_n R₁ + R₂.
         let row = sensor.rotation.y_axis * ((v as f64 - self.depth_k.cy) / self.depth_k.fy)
             + sensor.rotation.z_axis;
@@ -59,10 +59,8 @@ impl Projection<'_> {
             if z > 0.0 {
                 last = z;
             }
-            let q = (row + *column) * last + sensor.translation;
-            if q.z > 0.0 {
-                let (xd, yd) = sensor.distortion.distort(q.x / q.z, q.y / q.z);
-                each(u, [xd * k.fx + k.cx, yd * k.fy + k.cy]);
+            if let Some(centre) = sensor.pixel_of((row + *column) * last + sensor.translation) {
+                each(u, centre);
             }
         }
     }
