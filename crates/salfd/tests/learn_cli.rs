@@ -187,6 +187,28 @@ fn a_demonstrations_bag_learns_the_plan_its_directory_does() {
 }
 
 #[test]
+fn a_bag_with_colour_from_a_sensor_of_its_own_learns_the_plan() {
+    // An L515's colour: 1280x720 beside the depth sensor, registered to depth as it is read,
+    // through the focal length the bag's own calibration finds.
+    let tmp = tempfile::tempdir().unwrap();
+    let bag = tmp.path().join("rec.bag");
+    let (truth, _) = recording_with(
+        tmp.path(),
+        &["--bag", bag.to_str().unwrap(), "--bag-colour", "1280x720"],
+    );
+    let learned = tmp.path().join("learned.json");
+    let run = salfd(&[
+        "learn",
+        bag.to_str().unwrap(),
+        "-o",
+        learned.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let compare = salfd(&["compare", learned.to_str().unwrap(), &truth]);
+    assert_eq!(compare.status.code(), Some(0), "{}", text(&compare));
+}
+
+#[test]
 fn networks_without_weights_are_refused_with_advice() {
     let tmp = tempfile::tempdir().unwrap();
     let (_, rec) = recording(tmp.path());
