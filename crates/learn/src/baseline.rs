@@ -3,14 +3,19 @@
 //! in studs the brick type and its aspect the orientation; the colour is the mask's lit colour.
 //! Without depth it cannot tell the layer: it projects the mask onto the top of a first-layer
 //! brick and puts the brick on whatever lies under its footprint.
+//!
+//! It reads through the camera the networks' methods read through, so that the comparison is
+//! of the methods and not of their calibration: every keyframe's camera registered against the
+//! twin's render (the stated calibration refined, a knocked camera followed; the step's camera
+//! track).
 
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
-use lego::{Brick, BrickKind, Colour, Occupancy, Orientation};
-use rgbd::Camera;
+use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Structure};
+use rgbd::{Camera, RecordingInfo};
 
 use crate::change::Change;
 use crate::keyframes::Keyframe;
-use crate::step::{StepContext, StepExtractor, StepFinding};
+use crate::step::{CameraTrack, StepContext, StepExtractor, StepFinding};
 
 /// What the baseline read from a change.
 #[derive(Clone, Debug, PartialEq)]
@@ -74,7 +79,8 @@ pub fn kind_of_box(short: i64, long: i64) -> BrickKind {
         .expect("the paper's bricks")
 }
 
-/// The brick the baseline reads from a change on top of `occupancy`, or why it cannot.
+/// The brick the baseline reads from a change seen through `camera` on top of `occupancy`, or
+/// why it cannot.
 pub fn brick_from_change(
     change: &Change,
     camera: &Camera,
@@ -108,25 +114,36 @@ pub fn brick_from_change(
     Ok(brick)
 }
 
-/// The baseline as a step extractor.
-pub struct BaselineSteps;
+/// The baseline as a step extractor, with the camera each keyframe is read through.
+#[derive(Default)]
+pub struct BaselineSteps {
+    track: Option<CameraTrack>,
+}
 
 impl StepExtractor for BaselineSteps {
+    fn first_keyframe(&mut self, keyframe: &Keyframe, info: &RecordingInfo, plan: &Structure) {
+        self.track = Some(CameraTrack::start(keyframe, info, plan));
+    }
+
     /// The baseline sees colour only: keyframes differ when the colour image changed.
     fn extract(
         &mut self,
         _: &Keyframe,
-        _: &Keyframe,
+        after: &Keyframe,
         context: &StepContext,
     ) -> Option<StepFinding> {
-        let brick = brick_from_change(context.change?, &context.info.camera, context.occupancy)
-            .and_then(|b| {
-                if context.occupancy.is_supported(&b) || b.z == 1 {
-                    Ok(b)
-                } else {
-                    Err(format!("{b} would float"))
-                }
-            });
+        let change = context.change?;
+        let camera = match self.track.as_mut() {
+            Some(track) => track.camera(after),
+            None => context.info.camera,
+        };
+        let brick = brick_from_change(change, &camera, context.occupancy).and_then(|b| {
+            if context.occupancy.is_supported(&b) || b.z == 1 {
+                Ok(b)
+            } else {
+                Err(format!("{b} would float"))
+            }
+        });
         Some(StepFinding {
             brick,
             candidates: Vec::new(),

@@ -82,7 +82,7 @@ impl Learner {
             info,
             options,
             Box::new(ChangeScore::for_fps(info.fps)),
-            Box::new(BaselineSteps),
+            Box::new(BaselineSteps::default()),
         )
     }
 

@@ -77,6 +77,30 @@ fn the_baseline_learns_a_flat_plan_exactly() {
 }
 
 #[test]
+fn the_baseline_learns_a_flat_plan_through_a_calibration_off_by_half_a_stud() {
+    // As the networks' methods do, the baseline reads every step through the camera registered
+    // against the twin at its keyframe, not through the calibration as stated.
+    let plan = flat_plan();
+    for seed in [1, 2] {
+        let demo = demo(&plan, seed);
+        let mut info = info_of(&demo);
+        info.camera.pose.translation += glam::DVec3::new(0.004, -0.004, 0.0);
+        let mut learner = Learner::baseline(&info, LearnOptions::new(Method::Baseline)).unwrap();
+        for frame in demo.frames() {
+            learner.push(frame.label.index, frame.rgbd).unwrap();
+        }
+        let learned = learner.finish().unwrap();
+        let comparison = lego::compare::compare(learned.plan().unwrap(), &plan);
+        assert!(
+            comparison.identical(),
+            "seed {seed}: {:?}\nlearned {:?}",
+            comparison.differences,
+            learned.structure.bricks
+        );
+    }
+}
+
+#[test]
 fn an_empty_recording_is_refused() {
     let demo = demo(&flat_plan(), 3);
     let err = baseline(&demo).finish().unwrap_err();

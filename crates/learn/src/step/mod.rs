@@ -28,3 +28,4 @@ mod verify;
 
 pub use choose::NetworkSteps;
 pub use context::{StepContext, StepExtractor, StepFinding};
+pub(crate) use track::CameraTrack;
