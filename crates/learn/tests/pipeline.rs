@@ -55,24 +55,32 @@ fn baseline(demo: &Demonstration) -> Learner {
     Learner::baseline(&info_of(demo), LearnOptions::new(Method::Baseline)).unwrap()
 }
 
+/// The flat plan as the baseline learns demonstration `seed` of it through the calibration
+/// `calibrated` makes of the stated one, asserted exact.
+fn assert_baseline_learns_the_flat_plan(seed: u64, calibrated: impl Fn(&mut RecordingInfo)) {
+    let plan = flat_plan();
+    let demo = demo(&plan, seed);
+    let mut info = info_of(&demo);
+    calibrated(&mut info);
+    let mut learner = Learner::baseline(&info, LearnOptions::new(Method::Baseline)).unwrap();
+    for frame in demo.frames() {
+        learner.push(frame.label.index, frame.rgbd).unwrap();
+    }
+    let learned = learner.finish().unwrap();
+    let comparison = lego::compare::compare(learned.plan().unwrap(), &plan);
+    assert!(
+        comparison.identical(),
+        "seed {seed}: {:?}\nlearned {:?}",
+        comparison.differences,
+        learned.structure.bricks
+    );
+    assert!(learned.keyframes.len() > plan.len());
+}
+
 #[test]
 fn the_baseline_learns_a_flat_plan_exactly() {
-    let plan = flat_plan();
     for seed in [1, 2] {
-        let demo = demo(&plan, seed);
-        let mut learner = baseline(&demo);
-        for frame in demo.frames() {
-            learner.push(frame.label.index, frame.rgbd).unwrap();
-        }
-        let learned = learner.finish().unwrap();
-        let comparison = lego::compare::compare(learned.plan().unwrap(), &plan);
-        assert!(
-            comparison.identical(),
-            "seed {seed}: {:?}\nlearned {:?}",
-            comparison.differences,
-            learned.structure.bricks
-        );
-        assert!(learned.keyframes.len() > plan.len());
+        assert_baseline_learns_the_flat_plan(seed, |_| ());
     }
 }
 
@@ -80,23 +88,10 @@ fn the_baseline_learns_a_flat_plan_exactly() {
 fn the_baseline_learns_a_flat_plan_through_a_calibration_off_by_half_a_stud() {
     // As the networks' methods do, the baseline reads every step through the camera registered
     // against the twin at its keyframe, not through the calibration as stated.
-    let plan = flat_plan();
     for seed in [1, 2] {
-        let demo = demo(&plan, seed);
-        let mut info = info_of(&demo);
-        info.camera.pose.translation += glam::DVec3::new(0.004, -0.004, 0.0);
-        let mut learner = Learner::baseline(&info, LearnOptions::new(Method::Baseline)).unwrap();
-        for frame in demo.frames() {
-            learner.push(frame.label.index, frame.rgbd).unwrap();
-        }
-        let learned = learner.finish().unwrap();
-        let comparison = lego::compare::compare(learned.plan().unwrap(), &plan);
-        assert!(
-            comparison.identical(),
-            "seed {seed}: {:?}\nlearned {:?}",
-            comparison.differences,
-            learned.structure.bricks
-        );
+        assert_baseline_learns_the_flat_plan(seed, |info| {
+            info.camera.pose.translation += glam::DVec3::new(0.004, -0.004, 0.0);
+        });
     }
 }
 
