@@ -21,6 +21,7 @@
 //! "one layer up" is the same number everywhere).
 
 mod change;
+mod edges;
 mod register;
 mod surroundings;
 mod twin_view;
