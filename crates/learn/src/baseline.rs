@@ -7,7 +7,8 @@
 //! It reads through the camera the networks' methods read through, so that the comparison is
 //! of the methods and not of their calibration: every keyframe's camera registered against the
 //! twin's render (the stated calibration refined, a knocked camera followed; the step's camera
-//! track).
+//! track). That registration lays the colour image on the plate through the depth; the step
+//! itself is read from colour alone.
 
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Structure};
