@@ -17,7 +17,7 @@ use crate::change::{Change, plate_pixels};
 use crate::error::LearnError;
 use crate::keyframes::{ChangeScore, Keyframe, KeyframeStream, NetScore, OperatingScore};
 use crate::learned::{KeyframeRecord, Learned, StepRecord};
-use crate::options::{LearnOptions, Method};
+use crate::options::{KeyframeJudge, LearnOptions, Method};
 use crate::step::{NetworkSteps, StepContext, StepExtractor};
 use crate::thumbnail::Thumbnail;
 
@@ -94,12 +94,16 @@ impl Learner {
     ) -> Result<Learner, LearnError> {
         match options.method {
             Method::Baseline => Learner::baseline(info, options),
-            Method::Lfd | Method::Salfd => Learner::new(
-                info,
-                options,
-                Box::new(NetScore::new(nets.keyframe.clone(), info.fps)),
-                Box::new(NetworkSteps::new(nets.clone(), info, options.method)),
-            ),
+            Method::Lfd | Method::Salfd => {
+                let score: Box<dyn OperatingScore + Send> = match options.keyframes {
+                    KeyframeJudge::Method => {
+                        Box::new(NetScore::new(nets.keyframe.clone(), info.fps))
+                    }
+                    KeyframeJudge::Differencing => Box::new(ChangeScore::for_fps(info.fps)),
+                };
+                let steps = NetworkSteps::new(nets.clone(), info, options.method);
+                Learner::new(info, options, score, Box::new(steps))
+            }
         }
     }
 

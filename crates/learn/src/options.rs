@@ -44,6 +44,18 @@ impl Method {
 /// the truth (a 1x6 one stud off where a 1x8 went).
 pub const DELTA_S: f32 = 0.95;
 
+/// Which judge finds a recording's keyframes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum KeyframeJudge {
+    /// The method's own: the keyframe network for LfD and SaLfD, frame differencing for the
+    /// baseline.
+    #[default]
+    Method,
+    /// Frame differencing (the baseline's change judge) for every method: what the keyframe
+    /// network buys, in an ablation.
+    Differencing,
+}
+
 /// Everything that tunes learning.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LearnOptions {
@@ -55,17 +67,20 @@ pub struct LearnOptions {
     pub filter: SlidingFilter,
     /// How changes between keyframes are found.
     pub change: ChangeOptions,
+    /// Which judge finds the keyframes.
+    pub keyframes: KeyframeJudge,
 }
 
 impl LearnOptions {
     /// The defaults for `method`: δ_s = [`DELTA_S`], the default sliding filter and change
-    /// detection.
+    /// detection, the method's own keyframe judge.
     pub fn new(method: Method) -> LearnOptions {
         LearnOptions {
             method,
             delta_s: DELTA_S,
             filter: SlidingFilter::default(),
             change: ChangeOptions::default(),
+            keyframes: KeyframeJudge::Method,
         }
     }
 }

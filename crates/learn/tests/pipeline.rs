@@ -227,12 +227,33 @@ fn networks() -> &'static vision::Networks {
 }
 
 fn learned_with(method: Method, demo: &Demonstration) -> learn::Learned {
-    let mut learner =
-        Learner::for_method(&info_of(demo), LearnOptions::new(method), networks()).unwrap();
+    learned_with_options(LearnOptions::new(method), demo)
+}
+
+fn learned_with_options(options: LearnOptions, demo: &Demonstration) -> learn::Learned {
+    let mut learner = Learner::for_method(&info_of(demo), options, networks()).unwrap();
     for frame in demo.frames() {
         learner.push(frame.label.index, frame.rgbd).unwrap();
     }
     learner.finish().unwrap()
+}
+
+#[test]
+fn the_keyframe_networks_ablation_finds_the_baselines_keyframes() {
+    // With frame differencing as the judge, LfD reads the steps between the keyframes the
+    // baseline finds: the ablation changes the judge and nothing else.
+    let demo = demo(&flat_plan(), 1);
+    let frames = |learned: &learn::Learned| -> Vec<usize> {
+        learned.keyframes.iter().map(|k| k.frame).collect()
+    };
+    let differencing = LearnOptions {
+        keyframes: learn::KeyframeJudge::Differencing,
+        ..LearnOptions::new(Method::Lfd)
+    };
+    let ablated = learned_with_options(differencing, &demo);
+    let baseline = learned_with(Method::Baseline, &demo);
+    assert_eq!(frames(&ablated), frames(&baseline));
+    assert_ne!(frames(&learned_with(Method::Lfd, &demo)), frames(&baseline));
 }
 
 #[test]

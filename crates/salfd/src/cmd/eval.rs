@@ -5,9 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use learn::LearnOptions;
 use learn::Method;
 use learn::eval::{EvalOptions, Task, evaluate, markdown, overall, page, read_tasks, summarise};
+use learn::{KeyframeJudge, LearnOptions};
 use lego::generate::{GenerateOptions, random_plan_between};
 use twin::SensorProfile;
 use vision::Networks;
@@ -17,6 +17,15 @@ use super::outputs::writable_parent;
 use super::ranges::{parse_count, parse_delta_s};
 use super::render::parse_size;
 use super::world_arg::read_world;
+
+/// `--keyframes`: which judge finds the keyframes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Keyframes {
+    /// Each method's own.
+    Method,
+    /// Frame differencing, for every method.
+    Differencing,
+}
 
 /// Arguments of `salfd eval`.
 #[derive(clap::Args)]
@@ -63,6 +72,10 @@ pub struct Args {
     /// Verification threshold.
     #[arg(long, default_value_t = learn::DELTA_S, value_parser = parse_delta_s)]
     delta_s: f32,
+    /// Which judge finds the keyframes: each method's own (the keyframe network for lfd and
+    /// salfd), or frame differencing for every method (the keyframe network's ablation).
+    #[arg(long, value_enum, default_value_t = Keyframes::Method)]
+    keyframes: Keyframes,
     /// Network weights directory instead of the embedded weights.
     #[arg(long)]
     weights: Option<PathBuf>,
@@ -147,6 +160,10 @@ pub fn run(args: Args) -> Result<ExitCode> {
         seed: args.seed,
         learn: LearnOptions {
             delta_s: args.delta_s,
+            keyframes: match args.keyframes {
+                Keyframes::Method => KeyframeJudge::Method,
+                Keyframes::Differencing => KeyframeJudge::Differencing,
+            },
             ..LearnOptions::new(Method::Salfd)
         },
     };
