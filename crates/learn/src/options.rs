@@ -69,11 +69,14 @@ pub struct LearnOptions {
     pub change: ChangeOptions,
     /// Which judge finds the keyframes.
     pub keyframes: KeyframeJudge,
+    /// Whether a step of the networks' methods also considers every brick resting where the
+    /// depth rose (off: the extractor's ranked candidates alone, an ablation).
+    pub depth_candidates: bool,
 }
 
 impl LearnOptions {
     /// The defaults for `method`: δ_s = [`DELTA_S`], the default sliding filter and change
-    /// detection, the method's own keyframe judge.
+    /// detection, the method's own keyframe judge, candidates from the depth.
     pub fn new(method: Method) -> LearnOptions {
         LearnOptions {
             method,
@@ -81,6 +84,7 @@ impl LearnOptions {
             filter: SlidingFilter::default(),
             change: ChangeOptions::default(),
             keyframes: KeyframeJudge::Method,
+            depth_candidates: true,
         }
     }
 }

@@ -239,6 +239,27 @@ fn learned_with_options(options: LearnOptions, demo: &Demonstration) -> learn::L
 }
 
 #[test]
+fn without_depth_candidates_a_step_weighs_the_extractors_candidates_alone() {
+    // The ablation of the step's rise: no candidate comes from, or is weighed by, where the
+    // depth rose.
+    let demo = demo(&flat_plan(), 1);
+    let weighed = |learned: &learn::Learned| {
+        learned
+            .steps
+            .iter()
+            .flat_map(|s| &s.candidates)
+            .filter(|c| c.fit.is_some())
+            .count()
+    };
+    let ablated = LearnOptions {
+        depth_candidates: false,
+        ..LearnOptions::new(Method::Lfd)
+    };
+    assert_eq!(weighed(&learned_with_options(ablated, &demo)), 0);
+    assert!(weighed(&learned_with(Method::Lfd, &demo)) > 0);
+}
+
+#[test]
 fn the_keyframe_networks_ablation_finds_the_baselines_keyframes() {
     // With frame differencing as the judge, LfD reads the steps between the keyframes the
     // baseline finds: the ablation changes the judge and nothing else.

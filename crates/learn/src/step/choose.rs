@@ -220,7 +220,9 @@ impl StepExtractor for NetworkSteps {
             // noise beside a tall structure, not a brick.
             return None;
         }
-        propose::from_depth(&mut candidates, &seen.heads, &seen.rise, context);
+        if context.options.depth_candidates {
+            propose::from_depth(&mut candidates, &seen.heads, &seen.rise, context);
+        }
         match self.verifier.as_mut() {
             None => Some(first_placeable(candidates)),
             Some(verifier) => verified(verifier, candidates, &seen, (before, after), context),

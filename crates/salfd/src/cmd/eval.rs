@@ -27,6 +27,13 @@ enum Keyframes {
     Differencing,
 }
 
+/// `--ablate`: a rule of the networks' methods that can be switched off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Rule {
+    /// The candidates resting where the depth rose (the step's rise), beside the extractor's.
+    DepthCandidates,
+}
+
 /// Arguments of `salfd eval`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -76,6 +83,9 @@ pub struct Args {
     /// salfd), or frame differencing for every method (the keyframe network's ablation).
     #[arg(long, value_enum, default_value_t = Keyframes::Method)]
     keyframes: Keyframes,
+    /// Rules of the networks' methods to switch off, comma-separated, for an ablation.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    ablate: Vec<Rule>,
     /// Network weights directory instead of the embedded weights.
     #[arg(long)]
     weights: Option<PathBuf>,
@@ -164,6 +174,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 Keyframes::Method => KeyframeJudge::Method,
                 Keyframes::Differencing => KeyframeJudge::Differencing,
             },
+            depth_candidates: !args.ablate.contains(&Rule::DepthCandidates),
             ..LearnOptions::new(Method::Salfd)
         },
     };
