@@ -213,7 +213,7 @@ impl Recording {
     /// depth: the colour is registered through it); [`Recording::read_frame`] then costs no more
     /// than [`Recording::read_colour`].
     pub fn colour_needs_depth(&self) -> bool {
-        matches!(&self.frames, Frames::Bag(bag) if !bag.colour_is_aligned())
+        self.frames.colour_sensor().is_some()
     }
 
     /// Reads frame `index`'s colour image only; its depth reads 0 (no return) everywhere. For
