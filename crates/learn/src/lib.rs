@@ -27,5 +27,5 @@ pub use change::ChangeOptions;
 pub use error::LearnError;
 pub use learned::{CandidateRecord, KeyframeRecord, Learned, Skip, StepRecord};
 pub use learner::{DepthFill, Learner, learn_recording};
-pub use options::{DELTA_S, KeyframeJudge, LearnOptions, Method};
+pub use options::{DELTA_S, KeyframeJudge, LearnOptions, Method, Rules};
 pub use thumbnail::Thumbnail;

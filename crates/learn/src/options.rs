@@ -69,14 +69,51 @@ pub struct LearnOptions {
     pub change: ChangeOptions,
     /// Which judge finds the keyframes.
     pub keyframes: KeyframeJudge,
-    /// Whether a step of the networks' methods also considers every brick resting where the
-    /// depth rose (off: the extractor's ranked candidates alone, an ablation).
+    /// The rules a step of the networks' methods applies beside the networks.
+    pub rules: Rules,
+}
+
+/// The rules a step of the networks' methods applies beside the networks, each of which an
+/// ablation switches off to show what it buys ([`Rules::ALL`]: every one, the default).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Rules {
+    /// Every brick resting where the depth rose is a candidate too (off: the extractor's
+    /// ranked candidates alone).
     pub depth_candidates: bool,
+    /// The window's calibration is registered against the twin's render of the plan so far
+    /// (off: the depth is read through the plate-wide registration alone).
+    pub window_registration: bool,
+    /// The brick taken duels its rivals in shape on the observed depth (SaLfD; off: the
+    /// verifier's choice stands).
+    pub duels: bool,
+    /// The brick taken gets the colour its top shows against the twin's render (SaLfD; off:
+    /// the verifier's colour stands).
+    pub colour_from_top: bool,
+    /// That colour is read under the room's light as the bricks read so far show it (off:
+    /// under the first keyframe's light).
+    pub room_light: bool,
+}
+
+impl Rules {
+    /// Every rule on.
+    pub const ALL: Rules = Rules {
+        depth_candidates: true,
+        window_registration: true,
+        duels: true,
+        colour_from_top: true,
+        room_light: true,
+    };
+}
+
+impl Default for Rules {
+    fn default() -> Rules {
+        Rules::ALL
+    }
 }
 
 impl LearnOptions {
     /// The defaults for `method`: δ_s = [`DELTA_S`], the default sliding filter and change
-    /// detection, the method's own keyframe judge, candidates from the depth.
+    /// detection, the method's own keyframe judge, every rule.
     pub fn new(method: Method) -> LearnOptions {
         LearnOptions {
             method,
@@ -84,7 +121,7 @@ impl LearnOptions {
             filter: SlidingFilter::default(),
             change: ChangeOptions::default(),
             keyframes: KeyframeJudge::Method,
-            depth_candidates: true,
+            rules: Rules::ALL,
         }
     }
 }

@@ -2,7 +2,7 @@
 //! are refused with a message saying what was found.
 
 use learn::{LearnError, Method};
-use learn::{LearnOptions, Learner};
+use learn::{LearnOptions, Learner, Rules};
 use lego::{Brick, BrickKind, Colour, Orientation, Plate, Structure};
 use rgbd::{RecordingInfo, RgbdFrame};
 use twin::{DemoOptions, Demonstration};
@@ -252,7 +252,10 @@ fn without_depth_candidates_a_step_weighs_the_extractors_candidates_alone() {
             .count()
     };
     let ablated = LearnOptions {
-        depth_candidates: false,
+        rules: Rules {
+            depth_candidates: false,
+            ..Rules::ALL
+        },
         ..LearnOptions::new(Method::Lfd)
     };
     assert_eq!(weighed(&learned_with_options(ablated, &demo)), 0);

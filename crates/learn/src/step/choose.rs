@@ -148,16 +148,18 @@ impl NetworkSteps {
         let heads = self.nets.extractor.read(&patch_before, &patch_after);
         let (plan_view, window_before) = match self.verifier.as_mut() {
             Some(verifier) => {
-                let (view, camera) = verifier.plan_patch_registered(
+                let (view, registered) = verifier.plan_patch_registered(
                     context.plan,
                     origin,
                     &before.rgbd,
                     &camera_before,
                 );
-                (Some(view), camera)
+                let rules = &context.options.rules;
+                (Some(view), registered.filter(|_| rules.window_registration))
             }
-            None => (None, camera_before),
+            None => (None, None),
         };
+        let window_before = window_before.unwrap_or(camera_before);
         let window_after = carried(&window_before, &camera_before, &camera_after);
         let (depth_before, depth_after) = (
             view(&before.rgbd, &window_before),
@@ -220,7 +222,7 @@ impl StepExtractor for NetworkSteps {
             // noise beside a tall structure, not a brick.
             return None;
         }
-        if context.options.depth_candidates {
+        if context.options.rules.depth_candidates {
             propose::from_depth(&mut candidates, &seen.heads, &seen.rise, context);
         }
         match self.verifier.as_mut() {
@@ -286,7 +288,7 @@ fn verified(
     let duelled = seen
         .plan_view
         .as_ref()
-        .filter(|_| !seen.rise.is_empty())
+        .filter(|_| context.options.rules.duels && !seen.rise.is_empty())
         .and_then(|plan_view| {
             rivals::won(
                 verifier,
@@ -300,9 +302,13 @@ fn verified(
     if let Some(won) = duelled {
         (chosen, unsure) = (won, unsure_of(won));
     }
-    if let Some(recoloured) =
-        colour::recoloured(verifier, &mut candidates, chosen.0, context, observed)
-    {
+    let recoloured = context
+        .options
+        .rules
+        .colour_from_top
+        .then(|| colour::recoloured(verifier, &mut candidates, chosen.0, context, observed))
+        .flatten();
+    if let Some(recoloured) = recoloured {
         (chosen, unsure) = (recoloured, unsure_of(recoloured));
     }
     Some(taken_finding(verifier, candidates, chosen, unsure, context))

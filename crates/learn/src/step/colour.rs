@@ -138,8 +138,13 @@ pub(crate) fn recoloured(
 ) -> Option<Scored> {
     let taken = &candidates[chosen];
     let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
-    let (colour, albedo) = read(&observed.window, &twin, &taken.brick, verifier.light())?;
-    verifier.light_mut().record(albedo);
+    let colour = if context.options.rules.room_light {
+        let (colour, albedo) = read(&observed.window, &twin, &taken.brick, verifier.light())?;
+        verifier.light_mut().record(albedo);
+        colour
+    } else {
+        RoomLight::unfitted_colour(albedo_seen(&observed.window, &twin, &taken.brick)?)
+    };
     if colour == taken.brick.colour {
         return None;
     }

@@ -76,6 +76,13 @@ impl RoomLight {
         Colour::ALL[fit.nearest(&albedo.to_array(), fit.best()).0]
     }
 
+    /// The palette colour nearest to `albedo` under the first keyframe's light, the room's
+    /// light not fitted (what the fit buys, in an ablation).
+    pub fn unfitted_colour(albedo: Vec3) -> Colour {
+        let fit = Fit::new(Vec::new());
+        Colour::ALL[fit.nearest(&albedo.to_array(), [0.0; 3]).0]
+    }
+
     /// The fit over the last [`EVIDENCE`] bricks, the last of them `also`.
     fn fit(&self, also: Vec3) -> Fit {
         let recent = self.albedos.len().saturating_sub(EVIDENCE - 1);
@@ -239,6 +246,19 @@ mod tests {
         // first keyframe's: the prior takes the light as it was.
         let read = RoomLight::default().colour(albedo(Colour::DarkBluishGrey) * 1.2);
         assert_eq!(read, Colour::DarkBluishGrey);
+    }
+
+    #[test]
+    fn unfitted_the_colour_is_the_nearest_under_the_first_keyframes_light() {
+        // Every palette colour reads as itself at the first keyframe's light; a brighter room
+        // is not taken out without the fit (the ablation shows what the fit buys).
+        for colour in Colour::ALL {
+            assert_eq!(RoomLight::unfitted_colour(albedo(colour)), colour);
+        }
+        assert_ne!(
+            RoomLight::unfitted_colour(albedo(Colour::DarkBluishGrey) * 2.5),
+            Colour::DarkBluishGrey
+        );
     }
 
     /// [`GAIN_SD`] is what the `randomized` world's rooms show: the root mean square over 200

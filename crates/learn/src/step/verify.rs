@@ -145,15 +145,15 @@ impl TwinVerifier {
     /// The twin's view of the window at `origin` of `plan` and the camera the `observed` frame
     /// of that state is best unprojected through there: the calibration with its image moved
     /// to where the observation shows what the twin draws ([`vision::patch::register_image`],
-    /// searched around where `guess` shows the window's middle), or `guess` itself where the
-    /// images do not correlate well enough.
+    /// searched around where `guess` shows the window's middle), or `None` where the images do
+    /// not correlate well enough (`guess` stands).
     pub fn plan_patch_registered(
         &mut self,
         plan: &Structure,
         origin: [u32; 2],
         observed: &RgbdFrame,
         guess: &Camera,
-    ) -> (PlateView, Camera) {
+    ) -> (PlateView, Option<Camera>) {
         let (frame, crop) = vision::patch::twin_crop(
             plan,
             &self.camera,
@@ -177,9 +177,7 @@ impl TwinVerifier {
             .and_then(|((gu, gv, _), (tu, tv, _))| {
                 vision::patch::register_image(observed, &frame, crop, [gu - tu, gv - tv])
             });
-        let camera = shift.map_or(*guess, |shift| {
-            vision::patch::shifted_image(&self.camera, shift)
-        });
+        let camera = shift.map(|shift| vision::patch::shifted_image(&self.camera, shift));
         (view, camera)
     }
 

@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use learn::Method;
 use learn::eval::{EvalOptions, Task, evaluate, markdown, overall, page, read_tasks, summarise};
-use learn::{KeyframeJudge, LearnOptions};
+use learn::{KeyframeJudge, LearnOptions, Rules};
 use lego::generate::{GenerateOptions, random_plan_between};
 use twin::SensorProfile;
 use vision::Networks;
@@ -32,6 +32,26 @@ enum Keyframes {
 enum Rule {
     /// The candidates resting where the depth rose (the step's rise), beside the extractor's.
     DepthCandidates,
+    /// The window's calibration registered against the twin's render of the plan so far.
+    WindowRegistration,
+    /// The brick taken duelling its rivals in shape on the observed depth (SaLfD).
+    Duels,
+    /// The brick taken in the colour its top shows against the twin (SaLfD).
+    ColourFromTop,
+    /// That colour read under the room's light as the bricks read so far show it.
+    RoomLight,
+}
+
+/// The rules on, `ablated` switched off.
+fn rules_without(ablated: &[Rule]) -> Rules {
+    let on = |rule| !ablated.contains(&rule);
+    Rules {
+        depth_candidates: on(Rule::DepthCandidates),
+        window_registration: on(Rule::WindowRegistration),
+        duels: on(Rule::Duels),
+        colour_from_top: on(Rule::ColourFromTop),
+        room_light: on(Rule::RoomLight),
+    }
 }
 
 /// Arguments of `salfd eval`.
@@ -174,7 +194,7 @@ pub fn run(args: Args) -> Result<ExitCode> {
                 Keyframes::Method => KeyframeJudge::Method,
                 Keyframes::Differencing => KeyframeJudge::Differencing,
             },
-            depth_candidates: !args.ablate.contains(&Rule::DepthCandidates),
+            rules: rules_without(&args.ablate),
             ..LearnOptions::new(Method::Salfd)
         },
     };
