@@ -29,6 +29,22 @@ pub enum Colour {
     MediumLime,
 }
 
+/// The colours LEGO baseplates come in, sRGB as LDraw's LDConfig gives them: green, bright
+/// green, blue, light and dark bluish grey, tan, dark tan, sand green, white and black. A
+/// user's plate is one of them, which tells the room's light from the plate's colour.
+pub const BASEPLATE_RGB: [[u8; 3]; 10] = [
+    [0x00, 0x85, 0x2B],
+    [0x58, 0xAB, 0x41],
+    [0x1E, 0x5A, 0xA8],
+    [0xA0, 0xA5, 0xA9],
+    [0x6C, 0x6E, 0x68],
+    [0xE4, 0xCD, 0x9E],
+    [0x95, 0x8A, 0x73],
+    [0xA0, 0xBC, 0xAC],
+    [0xF4, 0xF4, 0xF4],
+    [0x1B, 0x2A, 0x34],
+];
+
 impl Colour {
     /// Every palette colour, in LDraw code order.
     pub const ALL: [Colour; 11] = [

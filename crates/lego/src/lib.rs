@@ -23,7 +23,7 @@ mod verdict;
 
 pub use brick::{Brick, Orientation, PressSide, StepMeta};
 pub use catalogue::BrickKind;
-pub use colour::Colour;
+pub use colour::{BASEPLATE_RGB, Colour};
 pub use occupancy::Occupancy;
 pub use structure::{Plate, Structure};
 pub use verdict::{Fall, Verdict, validate, validate_with_progress};

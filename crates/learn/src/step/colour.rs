@@ -7,22 +7,25 @@
 //! twin's nominal (white) light the render of the brick gives that irradiance pixel by pixel,
 //! shadows included. The room differs from the twin by the light's intensity, ambient and tint
 //! and by the camera's exposure and white balance: a gain per channel, the median ratio of
-//! observed to rendered colour over the window's pixels where the plan so far and the
-//! observation agree, takes them out. The twin draws the plate in the colour the recording's
+//! observed to rendered colour over the window's plate pixels where the plan so far and the
+//! observation agree, takes them out (the plate, not the bricks' tops, which may carry a
+//! highlight the twin does not draw). The twin draws the plate in the colour the recording's
 //! first keyframe shows ([`vision::patch::Surroundings`]), so the gain is how far the light and
 //! the camera moved since then. Each pixel of the brick's top then estimates its albedo under
 //! the first keyframe's light; the per-channel median over them is the brick's. Over that
-//! albedo, the room's light as the bricks read so far show it ([`super::room_light`]) leaves
-//! the palette colour nearest in log space (ratios, as light scales colours). The brick a step
-//! takes gets that colour ([`recoloured`]).
+//! albedo, the room's light and the lamp's highlight as the plate and the bricks read so far
+//! show them ([`super::room_light`]) leave the palette colour nearest in log space (ratios, as
+//! light scales colours). The brick a step takes gets that colour ([`recoloured`]).
 
 use glam::Vec3;
+use lego::catalogue::BRICK_HEIGHT;
 use lego::{Brick, Colour};
 use rgbd::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
 use vision::patch::PlateView;
 
 use super::context::StepContext;
-use super::room_light::RoomLight;
+use super::highlight::TopGeometry;
+use super::room_light::{RoomLight, TopReading};
 use super::verify::{Observed, Scored, TwinVerifier, scored};
 use crate::learned::CandidateRecord;
 
@@ -34,6 +37,9 @@ const MIN_TOP_PIXELS: usize = 6;
 const MIN_REFERENCE_PIXELS: usize = 32;
 /// A pixel's twin and observed heights agree within this many layers, for the gain.
 const SAME_HEIGHT: f32 = 0.3;
+/// The twin's pixels below this height (layers) show the plate: the gain is read there, as
+/// bricks' tops may carry a highlight the twin does not draw.
+const PLATE_LEVEL: f32 = 0.3;
 /// A pixel shows the brick's top in the twin's render when its height is within these layers
 /// of the top (its studs read up to 0.17 over it) ...
 const TWIN_TOP: [f32; 2] = [-0.25, 0.5];
@@ -42,22 +48,33 @@ const TWIN_TOP: [f32; 2] = [-0.25, 0.5];
 const OBSERVED_TOP: [f32; 2] = [-0.6, 0.8];
 
 /// The palette colour of `brick`'s top as `observed` shows it, judged against `twin`, the
-/// twin's view of the same window with `brick` placed (in whatever colour), under the room's
-/// `light` as the bricks read so far show it; and the albedo read there under the first
-/// keyframe's light. `None` when too little of its top is seen.
+/// twin's view of the same window with `brick` placed (in whatever colour), seen from
+/// `camera_at` (plate frame, metres), under the room's `light` as the bricks read so far show
+/// it; and the top as read. `None` when too little of its top is seen.
 pub fn read(
     observed: &PlateView,
     twin: &PlateView,
     brick: &Brick,
+    camera_at: Vec3,
     light: &RoomLight,
-) -> Option<(Colour, Vec3)> {
-    let albedo = albedo_seen(observed, twin, brick)?;
-    Some((light.colour(albedo), albedo))
+) -> Option<(Colour, TopReading)> {
+    let (albedo, irradiance) = albedo_seen(observed, twin, brick)?;
+    let [x, y, z] = brick.centre_m().map(|v| v as f32);
+    let top = Vec3::new(x, y, z + BRICK_HEIGHT as f32 / 2.0);
+    let reading = TopReading {
+        albedo,
+        geometry: TopGeometry {
+            view: (camera_at - top).normalize_or_zero(),
+            irradiance,
+        },
+    };
+    Some((light.colour(&reading), reading))
 }
 
 /// The linear albedo `observed` shows over `brick`'s top (median per channel), the gain since
-/// the first keyframe taken out; `None` with fewer than [`MIN_TOP_PIXELS`] top pixels.
-fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<Vec3> {
+/// the first keyframe taken out, and the light falling there in the twin's render (median);
+/// `None` with fewer than [`MIN_TOP_PIXELS`] top pixels.
+fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<(Vec3, f32)> {
     let n = observed.studs * observed.pixels_per_stud;
     let linear = |view: &PlateView, i: usize| {
         Vec3::from_array([0, 1, 2].map(|c| srgb_unit_to_linear(view.colour[c * n * n + i])))
@@ -68,6 +85,7 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
     let within = |h: f32, [below, above]: [f32; 2]| h > top + below && h < top + above;
     let mut reference = Vec::new();
     let mut samples = Vec::new();
+    let mut irradiances = Vec::new();
     let brick_luma = srgb_to_linear_rgb(brick.colour.rgb()).dot(LUMA);
     for i in 0..n * n {
         let (Some(seen), Some(rendered)) = (observed.top[i], twin.top[i]) else {
@@ -80,9 +98,14 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
                 let irradiance = t.dot(LUMA) / brick_luma.max(1e-4);
                 if irradiance > 0.05 {
                     samples.push(o / irradiance);
+                    irradiances.push(irradiance);
                 }
             }
-        } else if !near(i) && (seen - rendered).abs() < SAME_HEIGHT && t.min_element() > 0.005 {
+        } else if !near(i)
+            && rendered < PLATE_LEVEL
+            && (seen - rendered).abs() < SAME_HEIGHT
+            && t.min_element() > 0.005
+        {
             reference.push(o / t);
         }
     }
@@ -94,7 +117,9 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
     } else {
         median(&mut reference)
     };
-    Some(median(&mut samples) / gain)
+    let middle = irradiances.len() / 2;
+    let (_, irradiance, _) = irradiances.select_nth_unstable_by(middle, f32::total_cmp);
+    Some((median(&mut samples) / gain, *irradiance))
 }
 
 /// Whether pixel `i` of `view`'s grid lies on `brick`'s footprint shrunk by `inset` pixels on
@@ -139,11 +164,18 @@ pub(crate) fn recoloured(
     let taken = &candidates[chosen];
     let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
     let colour = if context.options.rules.room_light {
-        let (colour, albedo) = read(&observed.window, &twin, &taken.brick, verifier.light())?;
-        verifier.light_mut().record(albedo);
+        let camera_at = verifier.camera().pose.translation.as_vec3();
+        let (colour, reading) = read(
+            &observed.window,
+            &twin,
+            &taken.brick,
+            camera_at,
+            verifier.light(),
+        )?;
+        verifier.light_mut().record(reading);
         colour
     } else {
-        RoomLight::unfitted_colour(albedo_seen(&observed.window, &twin, &taken.brick)?)
+        RoomLight::unfitted_colour(albedo_seen(&observed.window, &twin, &taken.brick)?.0)
     };
     if colour == taken.brick.colour {
         return None;
@@ -255,13 +287,15 @@ mod tests {
             let origin = [16, 16];
             let observed = PlateView::of(&last, &observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
             let mut light = RoomLight::default();
+            light.set_plate(surroundings.plate_albedo);
             for (i, truth) in plan.bricks.iter().enumerate() {
                 let mut wrong = plan.clone();
                 wrong.bricks[i].colour = confused(truth.colour);
                 let twin = twin_patch(&wrong, &calibration, &surroundings, origin, &mut renderer);
-                let found = read(&observed, &twin, &wrong.bricks[i], &light);
-                if let Some((_, albedo)) = found {
-                    light.record(albedo);
+                let camera_at = calibration.pose.translation.as_vec3();
+                let found = read(&observed, &twin, &wrong.bricks[i], camera_at, &light);
+                if let Some((_, reading)) = found {
+                    light.record(reading);
                 }
                 assert_eq!(
                     found.map(|(colour, _)| colour),
@@ -289,11 +323,24 @@ mod tests {
         let mut unseen = twin.clone();
         unseen.top.iter_mut().for_each(|t| *t = None);
         assert_eq!(
-            read(&unseen, &twin, &plan.bricks[1], &RoomLight::default()),
+            read(
+                &unseen,
+                &twin,
+                &plan.bricks[1],
+                Vec3::Z,
+                &RoomLight::default()
+            ),
             None
         );
         assert_eq!(
-            read(&twin, &twin, &plan.bricks[1], &RoomLight::default()).map(|r| r.0),
+            read(
+                &twin,
+                &twin,
+                &plan.bricks[1],
+                Vec3::Z,
+                &RoomLight::default()
+            )
+            .map(|r| r.0),
             Some(Colour::Yellow)
         );
     }

@@ -16,9 +16,13 @@
 
 mod choose;
 mod colour;
+#[cfg(test)]
+mod colour_reads;
 mod context;
 mod depth_only;
 mod duel;
+mod highlight;
+mod palette_fit;
 mod propose;
 mod rise;
 mod rivals;

@@ -1,79 +1,73 @@
-//! The room's light against the twin's, from the bricks read so far.
+//! The room's light against the twin's, from the plate and the bricks read so far.
 //!
 //! A brick's top gives its albedo times the room's gain (light and camera) relative to the
 //! first keyframe's, which the twin's plate was taken from ([`vision::patch::Surroundings`]).
 //! One surface cannot tell its colour from the light on it: a dark grey brick under a bright
 //! lamp reads as a light grey one under a dim lamp. But every brick is one of the palette's
-//! colours, so the gain that puts the bricks read so far nearest to palette colours is the
-//! room's ([`RoomLight::gain`]). Per channel in log space, as light scales colours:
+//! colours and the plate one of the colours baseplates come in, so the gain that puts them
+//! nearest to those colours is the room's ([`super::palette_fit`]). The last [`EVIDENCE`]
+//! bricks read are the evidence, so a step costs the same in any plan.
 //!
-//! cost(g) = Σᵢ min(d²(aᵢ e⁻ᵍ, palette), cap) + (σₙ / σ_g)² |g|²
-//!
-//! where d is a brick's log distance to its nearest palette colour, capped (a brick misread
-//! beside a shadow or a hand should not pull the light), and the prior keeps the gain near one
-//! when the bricks cannot tell (one brick, or bricks of one grey). The minimum is found by
-//! alternating: each brick takes its nearest palette colour under the gain, then each channel's
-//! gain is the best for those colours (a 1-D search), from several starting brightnesses. The
-//! last [`EVIDENCE`] bricks read are the evidence, so a step costs the same in any plan.
+//! Glossy tops under the key light's mirror image read paler than their colour: the lamp's
+//! highlight ([`super::highlight`]) is searched for where the bricks come nearest to palette
+//! colours with it taken out, and kept only when it lowers the cost by more than its
+//! parameters' worth (the Bayesian information criterion: a highlight of four parameters is
+//! not bought with one brick's misreading), and only from more bricks than it has parameters.
 
 use glam::Vec3;
 use lego::Colour;
-use rgbd::colour::srgb_to_linear_rgb;
 
-/// Added to linear values before taking logs: a channel a colour lacks (yellow's blue) is then
-/// compared in absolute terms, not as a ratio of two noisy near-zeros.
-const DARK: f32 = 0.02;
-/// The spread of the room's log gain per channel at the first keyframe against the twin's
-/// nominal light: the root mean square over 200 rooms of the `randomized` world
-/// (`room_gain_prior_is_the_randomized_worlds` measures it).
-const GAIN_SD: f32 = 0.36;
-/// The spread of a read brick's log albedo about its palette colour (its moulding's shade,
-/// the sensor's noise, what the gain estimate leaves).
-const READ_SD: f32 = 0.1;
-/// The log gains searched per channel.
-const GAIN_RANGE: f32 = 1.2;
-/// Steps of the 1-D search's coarse pass over that range, and of its fine pass over one coarse
-/// step either side of the best (under a hundredth of a log unit).
-const GAIN_STEPS: usize = 25;
+use super::highlight::{Highlight, TopGeometry};
+use super::palette_fit::{DARK, Fit, READ_SD, least};
+
 /// The bricks read last that the gain is fitted to: three numbers need few, and a step's cost
 /// stays the same however big the plan grows.
 const EVIDENCE: usize = 64;
-/// The starting brightnesses (log gain on every channel) the alternation starts from.
-const STARTS: [f32; 5] = [-0.6, -0.3, 0.0, 0.3, 0.6];
-/// Rounds of the alternation at most (it settles in two or three).
-const ROUNDS: usize = 12;
+/// The highlight's parameters: the lamp's direction (two), the lobe's sharpness and strength.
+const HIGHLIGHT_PARAMETERS: usize = 4;
+/// Rounds of searching the highlight under the gain, then fitting the gain without it.
+const HIGHLIGHT_ROUNDS: usize = 2;
 
-/// The palette's colours in log space, with [`DARK`] added.
-fn palette_logs() -> Vec<[f32; 3]> {
-    Colour::ALL
-        .iter()
-        .map(|c| log(srgb_to_linear_rgb(c.rgb())))
-        .collect()
-}
-
-/// `v` in log space, with [`DARK`] added.
-fn log(v: Vec3) -> [f32; 3] {
-    (v + Vec3::splat(DARK)).to_array().map(f32::ln)
+/// A brick's top as read: its albedo under the first keyframe's light and where it lies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopReading {
+    /// The linear albedo read, under the first keyframe's light.
+    pub albedo: Vec3,
+    /// Where the top lies for the lamp's highlight.
+    pub geometry: TopGeometry,
 }
 
 /// The bricks' tops read so far, for the room's light.
 #[derive(Debug, Clone, Default)]
 pub struct RoomLight {
-    /// Each brick's albedo as read under the first keyframe's light.
-    albedos: Vec<Vec3>,
+    readings: Vec<TopReading>,
+    /// The plate's linear albedo as the first keyframe shows it, once seen.
+    plate: Option<Vec3>,
 }
 
 impl RoomLight {
-    /// Remembers a brick's albedo as read under the first keyframe's light.
-    pub fn record(&mut self, albedo: Vec3) {
-        self.albedos.push(albedo);
+    /// Takes the plate's colour as the first keyframe shows it into the evidence.
+    pub fn set_plate(&mut self, albedo: Vec3) {
+        self.plate = Some(albedo);
     }
 
-    /// The palette colour of a brick whose albedo under the first keyframe's light is
-    /// `albedo`, under the room's light as the bricks read so far and this one show it.
-    pub fn colour(&self, albedo: Vec3) -> Colour {
-        let fit = self.fit(albedo);
-        Colour::ALL[fit.nearest(&albedo.to_array(), fit.best()).0]
+    /// Remembers a brick's top as read.
+    pub fn record(&mut self, reading: TopReading) {
+        self.readings.push(reading);
+    }
+
+    /// The palette colour of a brick whose top reads `reading`, under the room's light and
+    /// highlight as the bricks read so far and this one show them.
+    pub fn colour(&self, reading: &TopReading) -> Colour {
+        let recent = self.readings.len().saturating_sub(EVIDENCE - 1);
+        let readings: Vec<TopReading> = self.readings[recent..]
+            .iter()
+            .chain(std::iter::once(reading))
+            .copied()
+            .collect();
+        let (fit, gain) = solve(&readings, self.plate);
+        let last = fit.albedos.last().expect("the reading itself");
+        Colour::ALL[fit.nearest(last, gain).0]
     }
 
     /// The palette colour nearest to `albedo` under the first keyframe's light, the room's
@@ -82,160 +76,106 @@ impl RoomLight {
         let fit = Fit::new(Vec::new());
         Colour::ALL[fit.nearest(&albedo.to_array(), [0.0; 3]).0]
     }
-
-    /// The fit over the last [`EVIDENCE`] bricks, the last of them `also`.
-    fn fit(&self, also: Vec3) -> Fit {
-        let recent = self.albedos.len().saturating_sub(EVIDENCE - 1);
-        let albedos = self.albedos[recent..]
-            .iter()
-            .chain(std::iter::once(&also))
-            .map(|a| a.to_array())
-            .collect();
-        Fit::new(albedos)
-    }
 }
 
-/// The item of `items` of least `cost` and that cost, each item's cost evaluated once; of
-/// items as cheap, the first.
-fn least<T>(items: impl Iterator<Item = T>, cost: impl Fn(&T) -> f32) -> Option<(T, f32)> {
-    items
-        .map(|item| {
-            let c = cost(&item);
-            (item, c)
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// The cost of gains for a set of albedos.
-struct Fit {
-    albedos: Vec<[f32; 3]>,
-    palette: Vec<[f32; 3]>,
-    cap: f32,
-    prior: f32,
-}
-
-impl Fit {
-    fn new(albedos: Vec<[f32; 3]>) -> Fit {
-        let palette = palette_logs();
-        Fit {
-            albedos,
-            cap: nearest_pair(&palette).powi(2) / 4.0,
-            palette,
-            prior: (READ_SD / GAIN_SD).powi(2),
-        }
+/// The fit of the room's gain to `readings` (their albedos with the highlight taken out, where
+/// one pays for itself) and that gain. The highlight is searched under the gain the matte fit
+/// gives, each taking its colours anew: a lamp whose lobe covers the plate pales every brick,
+/// and the matte fit alone takes the paler colours. The plate, `plate` where seen, is matte.
+fn solve(readings: &[TopReading], plate: Option<Vec3>) -> (Fit, [f32; 3]) {
+    let matte = Fit::new(readings.iter().map(|r| r.albedo.to_array()).collect()).with_plate(plate);
+    let gain = matte.best();
+    let matte_cost = matte.cost(gain);
+    if readings.len() <= HIGHLIGHT_PARAMETERS {
+        return (matte, gain);
     }
-
-    /// The log gain of least cost over the alternations from each of [`STARTS`].
-    fn best(&self) -> [f32; 3] {
-        least(STARTS.iter().map(|&b| self.settle([b; 3])), |g| {
-            self.cost(*g)
-        })
-        .map_or([0.0; 3], |(g, _)| g)
-    }
-
-    /// Squared log distance of albedo `a` under gain `g` to palette colour `p`.
-    fn distance(a: &[f32; 3], g: [f32; 3], p: &[f32; 3]) -> f32 {
-        (0..3)
-            .map(|c| (Self::channel(a[c], g[c]) - p[c]).powi(2))
-            .sum()
-    }
-
-    /// Channel value `a` under log gain `g`, in log space.
-    fn channel(a: f32, g: f32) -> f32 {
-        (a * (-g).exp() + DARK).ln()
-    }
-
-    /// The palette colour nearest to `a` under `g`, and its squared log distance.
-    fn nearest(&self, a: &[f32; 3], g: [f32; 3]) -> (usize, f32) {
-        least(0..self.palette.len(), |&i| {
-            Self::distance(a, g, &self.palette[i])
-        })
-        .unwrap_or((0, f32::INFINITY))
-    }
-
-    /// The total cost of gain `g`.
-    fn cost(&self, g: [f32; 3]) -> f32 {
-        let data: f32 = self
-            .albedos
-            .iter()
-            .map(|a| self.nearest(a, g).1.min(self.cap))
-            .sum();
-        data + self.prior * g.iter().map(|v| v * v).sum::<f32>()
-    }
-
-    /// The alternation from `start` until the colours stop changing.
-    fn settle(&self, start: [f32; 3]) -> [f32; 3] {
-        let mut g = start;
-        let mut colours: Vec<usize> = Vec::new();
-        for _ in 0..ROUNDS {
-            let now: Vec<usize> = self.albedos.iter().map(|a| self.nearest(a, g).0).collect();
-            if now == colours {
-                break;
-            }
-            colours = now;
-            g = [0, 1, 2].map(|c| self.channel_gain(c, &colours));
-        }
-        g
-    }
-
-    /// The best log gain of channel `c` for the albedos taken as `colours`.
-    fn channel_gain(&self, c: usize, colours: &[usize]) -> f32 {
-        let cost = |g: &f32| -> f32 {
-            let data: f32 = self
-                .albedos
+    let penalty = HIGHLIGHT_PARAMETERS as f32 * (readings.len() as f32).ln() * READ_SD * READ_SD;
+    let mut best = (matte_cost, matte, gain);
+    let mut under = gain;
+    for _ in 0..HIGHLIGHT_ROUNDS {
+        let scale = Vec3::from_array(under.map(f32::exp));
+        let without = |lamp: &Highlight| -> Vec<[f32; 3]> {
+            readings
                 .iter()
-                .zip(colours)
-                .map(|(a, &k)| {
-                    (Self::channel(a[c], *g) - self.palette[k][c])
-                        .powi(2)
-                        .min(self.cap)
+                .map(|r| {
+                    (r.albedo - scale * lamp.on(&r.geometry))
+                        .max(Vec3::splat(DARK / 10.0))
+                        .to_array()
                 })
-                .sum();
-            data + self.prior * g * g
+                .collect()
         };
-        let best_of = |low: f32, high: f32| {
-            let grid =
-                (0..GAIN_STEPS).map(|i| low + (high - low) * i as f32 / (GAIN_STEPS - 1) as f32);
-            least(grid, cost).map_or(0.0, |(g, _)| g)
+        let cost = |lamp: &Highlight| best.1.data_cost(&without(lamp), under);
+        let Some((coarse, _)) = least(Highlight::searched(), cost) else {
+            break;
         };
-        let step = 2.0 * GAIN_RANGE / (GAIN_STEPS - 1) as f32;
-        let coarse = best_of(-GAIN_RANGE, GAIN_RANGE);
-        best_of(coarse - step, coarse + step)
-    }
-}
-
-/// The smallest log distance between two palette colours.
-fn nearest_pair(palette: &[[f32; 3]]) -> f32 {
-    let mut best = f32::INFINITY;
-    for (i, a) in palette.iter().enumerate() {
-        for b in &palette[i + 1..] {
-            let d: f32 = (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f32>().sqrt();
-            best = best.min(d);
+        let lamp = least(coarse.around().chain([coarse]), cost).map_or(coarse, |(l, _)| l);
+        let lit = Fit::new(without(&lamp)).with_plate(plate);
+        under = lit.best();
+        let cost = lit.cost(under) + penalty;
+        if cost < best.0 {
+            best = (cost, lit, under);
         }
     }
-    best
+    (best.1, best.2)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lego::{Plate, Structure};
-    use rayon::prelude::*;
-    use twin::{DemoOptions, Demonstration, Renderer, World};
-    use vision::patch::Surroundings;
+    use rgbd::colour::srgb_to_linear_rgb;
 
     fn albedo(colour: Colour) -> Vec3 {
         srgb_to_linear_rgb(colour.rgb())
     }
 
+    /// A top at plate position `(x, y)` (metres) reading `albedo`, seen by a camera above the
+    /// plate's near edge.
+    fn reading(albedo: Vec3, x: f32, y: f32) -> TopReading {
+        let camera = Vec3::new(0.19, -0.35, 0.55);
+        TopReading {
+            albedo,
+            geometry: TopGeometry {
+                view: (camera - Vec3::new(x, y, 0.01)).normalize(),
+                irradiance: 0.8,
+            },
+        }
+    }
+
+    /// The colours of a plan of 16 bricks.
+    const COLOURS: [Colour; 16] = [
+        Colour::Red,
+        Colour::Yellow,
+        Colour::Blue,
+        Colour::White,
+        Colour::Black,
+        Colour::Green,
+        Colour::DarkBluishGrey,
+        Colour::LightBluishGrey,
+        Colour::Orange,
+        Colour::Pink,
+        Colour::MediumLime,
+        Colour::Red,
+        Colour::Blue,
+        Colour::Black,
+        Colour::White,
+        Colour::Yellow,
+    ];
+
     #[test]
     fn bricks_of_several_colours_give_the_rooms_gain() {
         let room = Vec3::new(1.45, 1.3, 1.1);
-        let mut light = RoomLight::default();
-        for colour in [Colour::Red, Colour::Yellow, Colour::Blue, Colour::White] {
-            light.record(albedo(colour) * room);
-        }
-        let found = Vec3::from_array(light.fit(albedo(Colour::DarkBluishGrey) * room).best()).exp();
+        let readings: Vec<TopReading> = [
+            Colour::Red,
+            Colour::Yellow,
+            Colour::Blue,
+            Colour::White,
+            Colour::DarkBluishGrey,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| reading(albedo(c) * room, 0.05 * i as f32, 0.1))
+        .collect();
+        let found = Vec3::from_array(solve(&readings, None).1).exp();
         let off = (found / room).to_array().map(|r| r.ln().abs());
         assert!(off.iter().all(|&d| d < 0.08), "found {found}, room {room}");
     }
@@ -244,66 +184,73 @@ mod tests {
     fn one_brick_keeps_the_gain_near_one() {
         // The brick is dark bluish grey under a brighter light or something nearby under the
         // first keyframe's: the prior takes the light as it was.
-        let read = RoomLight::default().colour(albedo(Colour::DarkBluishGrey) * 1.2);
+        let read =
+            RoomLight::default().colour(&reading(albedo(Colour::DarkBluishGrey) * 1.2, 0.2, 0.2));
         assert_eq!(read, Colour::DarkBluishGrey);
     }
 
-    #[test]
-    fn unfitted_the_colour_is_the_nearest_under_the_first_keyframes_light() {
-        // Every palette colour reads as itself at the first keyframe's light; a brighter room
-        // is not taken out without the fit (the ablation shows what the fit buys).
-        for colour in Colour::ALL {
-            assert_eq!(RoomLight::unfitted_colour(albedo(colour)), colour);
-        }
-        assert_ne!(
-            RoomLight::unfitted_colour(albedo(Colour::DarkBluishGrey) * 2.5),
-            Colour::DarkBluishGrey
-        );
+    /// Each of [`COLOURS`] placed in turn over the plate under `room`'s gain and `highlight`,
+    /// read as the pipeline does: the colours found.
+    fn read_in_turn(room: Vec3, highlight: &Highlight) -> Vec<Colour> {
+        let mut light = RoomLight::default();
+        seen_tops(room, highlight)
+            .into_iter()
+            .map(|top| {
+                let found = light.colour(&top);
+                light.record(top);
+                found
+            })
+            .collect()
     }
 
-    /// [`GAIN_SD`] is what the `randomized` world's rooms show: the root mean square over 200
-    /// of them of the log ratio, per channel, of the plate's colour found at the first keyframe
-    /// to its true albedo (the room's light and camera against the twin's nominal light).
-    /// Channels a plate lacks (a blue plate's red) say nothing and are left out. Ignored in
-    /// the default run (a minute in release: `cargo test --release -p learn -- --ignored`).
-    #[test]
-    #[ignore]
-    fn room_gain_prior_is_the_randomized_worlds() {
-        let world = World::named("randomized").expect("a named world");
-        let plate = Plate::STANDARD;
-        let empty = Structure::new(plate, Vec::new());
-        let logs: Vec<f32> = (0..200u64)
-            .into_par_iter()
-            .flat_map_iter(|seed| {
-                let demo = Demonstration::new(
-                    &empty,
-                    DemoOptions {
-                        seed: 9000 + seed,
-                        world: world.clone(),
-                        ..DemoOptions::new(plate)
-                    },
-                );
-                let calibration = *demo.calibration();
-                let twin = vision::patch::render_twin(
-                    &empty,
-                    &calibration,
-                    &Surroundings::default(),
-                    &mut Renderer::new(),
-                );
-                let observed = demo.frame(0).rgbd;
-                let camera = vision::patch::register(&observed, &twin, &calibration, plate, None)
-                    .corrected(&calibration);
-                let found = Surroundings::seen(&observed, &twin, &camera, plate).plate_albedo;
-                let truth = demo.room().plate_albedo;
-                (0..3)
-                    .filter(move |&c| truth[c] > 0.01)
-                    .map(move |c| (found[c] / truth[c]).ln())
+    /// The tops of [`COLOURS`] on a 4 x 4 grid over the plate as `room`'s gain and
+    /// `highlight` show them.
+    fn seen_tops(room: Vec3, highlight: &Highlight) -> Vec<TopReading> {
+        COLOURS
+            .iter()
+            .enumerate()
+            .map(|(i, &colour)| {
+                let (x, y) = (0.05 + 0.09 * (i % 4) as f32, 0.05 + 0.09 * (i / 4) as f32);
+                let geometry = reading(Vec3::ZERO, x, y).geometry;
+                let seen = (albedo(colour) + Vec3::splat(highlight.on(&geometry))) * room;
+                reading(seen, x, y)
             })
-            .collect();
-        let rms = (logs.iter().map(|v| v * v).sum::<f32>() / logs.len() as f32).sqrt();
-        assert!(
-            (rms / GAIN_SD - 1.0).abs() < 0.1,
-            "measured {rms}, GAIN_SD {GAIN_SD}"
+            .collect()
+    }
+
+    #[test]
+    fn matte_bricks_are_read_without_a_highlight() {
+        let found = read_in_turn(
+            Vec3::new(1.3, 1.1, 0.8),
+            &Highlight::of_lamp(Vec3::Z, 1.0, 0.0),
         );
+        assert_eq!(found, COLOURS);
+    }
+
+    #[test]
+    fn a_lamps_highlight_is_taken_out_once_the_bricks_show_it() {
+        // The lamp's mirror image falls on the middle of the plate: tops there read paler.
+        let room = Vec3::new(1.2, 1.0, 0.9);
+        let lamp = Highlight::of_lamp(Vec3::new(0.0, 0.6, 0.8), 128.0, 0.3);
+        let found = read_in_turn(room, &lamp);
+        // Twice as many bricks as the highlight has parameters show it.
+        let shown = 2 * HIGHLIGHT_PARAMETERS;
+        assert_eq!(found[shown..], COLOURS[shown..], "{found:?}");
+        // The same tops fitted as matte: the gain alone cannot take the highlight out.
+        let matte = Fit::new(
+            seen_tops(room, &lamp)
+                .iter()
+                .map(|r| r.albedo.to_array())
+                .collect(),
+        );
+        let gain = matte.best();
+        let matte_wrong = matte
+            .albedos
+            .iter()
+            .zip(COLOURS)
+            .skip(shown)
+            .filter(|(a, c)| Colour::ALL[matte.nearest(a, gain).0] != *c)
+            .count();
+        assert!(matte_wrong >= 3, "matte misreads {matte_wrong}");
     }
 }

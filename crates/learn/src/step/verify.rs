@@ -66,6 +66,7 @@ impl TwinVerifier {
     /// Draws the twin's plate as `surroundings` have it from now on (the colour the recording's
     /// first keyframe shows).
     pub fn set_surroundings(&mut self, surroundings: Surroundings) {
+        self.light.set_plate(surroundings.plate_albedo);
         self.surroundings = surroundings;
     }
 
@@ -77,6 +78,11 @@ impl TwinVerifier {
     /// The room's light, to record a brick read.
     pub(crate) fn light_mut(&mut self) -> &mut RoomLight {
         &mut self.light
+    }
+
+    /// The camera the twin renders through (the plate-wide registration).
+    pub(crate) fn camera(&self) -> &Camera {
+        &self.camera
     }
 
     /// The similarity s in [0, 1] to the `observed` view of `plan` with each of `candidates`

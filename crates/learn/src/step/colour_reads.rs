@@ -1,0 +1,150 @@
+//! How often a top reads its own colour, per world: the colour stage alone, each brick read
+//! through the camera that recorded it, in a still frame after it was placed, against the
+//! twin's view of the plan so far with the brick in a wrong colour, the room's light read from
+//! the plate and the bricks before it as the pipeline does.
+
+use lego::Structure;
+use lego::generate::{GenerateOptions, random_plan_between};
+use rayon::prelude::*;
+use twin::demo::Phase;
+use twin::{DemoOptions, Demonstration, Renderer, World};
+use vision::patch::{
+    PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings, render_twin, twin_patch,
+};
+
+use super::colour::read;
+use super::room_light::RoomLight;
+
+/// Tops counted.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+struct Tally {
+    /// Bricks placed.
+    tops: usize,
+    /// Tops seen well enough to read.
+    read: usize,
+    /// Tops read in their own colour.
+    right: usize,
+}
+
+impl std::ops::Add for Tally {
+    type Output = Tally;
+    fn add(self, other: Tally) -> Tally {
+        Tally {
+            tops: self.tops + other.tops,
+            read: self.read + other.read,
+            right: self.right + other.right,
+        }
+    }
+}
+
+/// The tops of random plan `plan_seed` (8 to 20 bricks) demonstrated in `world` with
+/// `demo_seed`, read in turn.
+fn reads(world: &World, plan_seed: u64, demo_seed: u64) -> Tally {
+    let options = GenerateOptions {
+        max_layers: 7,
+        ..GenerateOptions::default()
+    };
+    let plan = random_plan_between(plan_seed, 8..=20, &options).expect("a random plan");
+    let demo = Demonstration::new(
+        &plan,
+        DemoOptions {
+            seed: demo_seed,
+            world: world.clone(),
+            ..DemoOptions::new(plan.plate)
+        },
+    );
+    let mut renderer = Renderer::new();
+    let empty = Structure::new(plan.plate, Vec::new());
+    let first_camera = *demo.camera_at(0);
+    let twin_empty = render_twin(
+        &empty,
+        &first_camera,
+        &Surroundings::default(),
+        &mut renderer,
+    );
+    let first = demo.frame(0).rgbd;
+    let surroundings = Surroundings::seen(&first, &twin_empty, &first_camera, plan.plate);
+    let mut light = RoomLight::default();
+    light.set_plate(surroundings.plate_albedo);
+    let mut tally = Tally::default();
+    for (k, brick) in plan.bricks.iter().enumerate() {
+        tally.tops += 1;
+        let Some(still) = (0..demo.len()).rev().find(|&i| {
+            let moment = demo.moment(i);
+            moment.placed == k + 1 && moment.phase == Phase::Still
+        }) else {
+            continue;
+        };
+        let camera = *demo.camera_at(still);
+        let window = |start: u32, extent: u32| {
+            let side = PATCH_STUDS as u32;
+            (start + extent / 2)
+                .saturating_sub(side / 2)
+                .min(plan.plate.width.min(plan.plate.depth) - side)
+        };
+        let origin = [
+            window(brick.x, brick.extent_x()),
+            window(brick.y, brick.extent_y()),
+        ];
+        let frame = demo.frame(still).rgbd;
+        let observed = PlateView::of(&frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let mut so_far = Structure::new(plan.plate, plan.bricks[..=k].to_vec());
+        so_far.bricks[k].colour = wrong(brick.colour);
+        let twin = twin_patch(&so_far, &camera, &surroundings, origin, &mut renderer);
+        let camera_at = camera.pose.translation.as_vec3();
+        if let Some((colour, top)) = read(&observed, &twin, &so_far.bricks[k], camera_at, &light) {
+            light.record(top);
+            tally.read += 1;
+            tally.right += usize::from(colour == brick.colour);
+        }
+    }
+    tally
+}
+
+/// A colour other than `colour` for the twin to show the brick in.
+fn wrong(colour: lego::Colour) -> lego::Colour {
+    use lego::Colour;
+    if colour == Colour::DarkBluishGrey {
+        Colour::LightBluishGrey
+    } else {
+        Colour::DarkBluishGrey
+    }
+}
+
+/// The tops of 200 random plans demonstrated in `world`, plans and demonstrations from
+/// `seeds`.
+fn measured(world: &str, seeds: (u64, u64)) -> Tally {
+    let world = World::named(world).expect("a named world");
+    (0..200u64)
+        .into_par_iter()
+        .map(|i| reads(&world, seeds.0 + i, seeds.1 + i))
+        .reduce(Tally::default, |a, b| a + b)
+}
+
+/// Over 200 random plans a world, the share of tops read and of those read right: at least
+/// 99.5 % in `default`; at least 89 % in `randomized`'s rooms (lamps from warm to daylight,
+/// white balance off, glossy tops), as measured; `heldout` is reported. Ignored in the default run (a few
+/// minutes in release: `cargo test --release -p learn -- --ignored tops_read`).
+#[test]
+#[ignore]
+fn tops_read_their_own_colour_in_every_world() {
+    let seeds = (8_200_000, 82_000);
+    for (world, at_least) in [
+        ("default", Some(0.995)),
+        ("randomized", Some(0.89)),
+        ("heldout", None),
+    ] {
+        let tally = measured(world, seeds);
+        let share = tally.right as f64 / tally.read.max(1) as f64;
+        println!(
+            "{world}: {} tops, {} read, {} right ({:.1} % of those read)",
+            tally.tops,
+            tally.read,
+            tally.right,
+            100.0 * share
+        );
+        if let Some(at_least) = at_least {
+            assert!(share >= at_least, "{world}: {tally:?}");
+        }
+    }
+}
