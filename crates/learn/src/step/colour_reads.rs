@@ -128,7 +128,7 @@ fn measured(world: &str, seeds: (u64, u64)) -> Tally {
 #[test]
 #[ignore]
 fn tops_read_their_own_colour_in_every_world() {
-    let seeds = (8_200_000, 82_000);
+    let seeds = (8_400_000, 84_000);
     for (world, at_least) in [
         ("default", Some(0.995)),
         ("randomized", Some(0.89)),

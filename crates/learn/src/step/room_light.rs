@@ -11,8 +11,9 @@
 //! Glossy tops under the key light's mirror image read paler than their colour: the lamp's
 //! highlight ([`super::highlight`]) is searched for where the bricks come nearest to palette
 //! colours with it taken out, and kept only when it lowers the cost by more than its
-//! parameters' worth (the Bayesian information criterion: a highlight of four parameters is
-//! not bought with one brick's misreading), and only from more bricks than it has parameters.
+//! parameters' worth (the Bayesian information criterion over the bricks' three channels
+//! each: a highlight of four parameters is not bought with one brick's misreading), and only
+//! once two bricks are read (one alone cannot tell its colour from a highlight).
 
 use glam::Vec3;
 use lego::Colour;
@@ -86,10 +87,11 @@ fn solve(readings: &[TopReading], plate: Option<Vec3>) -> (Fit, [f32; 3]) {
     let matte = Fit::new(readings.iter().map(|r| r.albedo.to_array()).collect()).with_plate(plate);
     let gain = matte.best();
     let matte_cost = matte.cost(gain);
-    if readings.len() <= HIGHLIGHT_PARAMETERS {
+    if readings.len() < 2 {
         return (matte, gain);
     }
-    let penalty = HIGHLIGHT_PARAMETERS as f32 * (readings.len() as f32).ln() * READ_SD * READ_SD;
+    let observations = 3.0 * readings.len() as f32;
+    let penalty = HIGHLIGHT_PARAMETERS as f32 * observations.ln() * READ_SD * READ_SD;
     let mut best = (matte_cost, matte, gain);
     let mut under = gain;
     for _ in 0..HIGHLIGHT_ROUNDS {
