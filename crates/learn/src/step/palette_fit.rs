@@ -2,13 +2,14 @@
 //!
 //! Per channel in log space, as light scales colours:
 //!
-//! cost(g) = Σᵢ min(d²(aᵢ e⁻ᵍ, palette), cap) + min(d²(p e⁻ᵍ, plates), cap) + (σₙ / σ_g)² |g|²
+//! cost(g) = Σᵢ min(d²(aᵢ e⁻ᵍ, palette), cap) + min(d²(p e⁻ᵍ, plates), cap) + σₙ² gᵀ M⁻¹ g
 //!
 //! where d is a reading's log distance to its nearest palette colour, capped (a brick misread
 //! beside a shadow or a hand should not pull the light); p, where known, is the baseplate's
 //! colour as the first keyframe shows it, against the colours LEGO baseplates come in; and the
-//! prior keeps the gain near one when the readings cannot tell (one brick, or bricks of one
-//! grey). The minimum is found by alternating: each reading takes its nearest palette colour
+//! prior, of the rooms' measured second moment M ([`GAIN_SECOND_MOMENT`]) and the readings'
+//! spread σₙ ([`READ_SD`]), keeps the gain near one when the readings cannot tell (one brick,
+//! or bricks of one grey) and lets it move most where rooms' light does. The minimum is found by alternating: each reading takes its nearest palette colour
 //! under the gain, then each channel's gain is the best for those colours (a 1-D search), from
 //! several starting brightnesses.
 
