@@ -123,8 +123,8 @@ fn measured(world: &str, seeds: (u64, u64)) -> Tally {
 
 /// Over 200 random plans a world, the share of tops read and of those read right: at least
 /// 99.5 % in `default`; at least 89 % in `randomized`'s rooms (lamps from warm to daylight,
-/// white balance off, glossy tops), as measured; `heldout` is reported. Ignored in the default run (a few
-/// minutes in release: `cargo test --release -p learn -- --ignored tops_read`).
+/// white balance off, glossy tops), as measured; `heldout` is reported. Ignored in the default
+/// run (a few minutes in release: `cargo test --release -p learn -- --ignored tops_read`).
 #[test]
 #[ignore]
 fn tops_read_their_own_colour_in_every_world() {

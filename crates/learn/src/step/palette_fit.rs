@@ -9,9 +9,10 @@
 //! colour as the first keyframe shows it, against the colours LEGO baseplates come in; and the
 //! prior, of the rooms' measured second moment M ([`GAIN_SECOND_MOMENT`]) and the readings'
 //! spread σₙ ([`READ_SD`]), keeps the gain near one when the readings cannot tell (one brick,
-//! or bricks of one grey) and lets it move most where rooms' light does. The minimum is found by alternating: each reading takes its nearest palette colour
-//! under the gain, then each channel's gain is the best for those colours (a 1-D search), from
-//! several starting brightnesses.
+//! or bricks of one grey) and lets it move most where rooms' light does. The minimum is found
+//! by alternating: each reading takes its nearest palette colour under the gain, then each
+//! channel's gain is the best for those colours (a 1-D search), from several starting
+//! brightnesses.
 
 use glam::{Mat3, Vec3};
 use lego::{BASEPLATE_RGB, Colour};
@@ -119,13 +120,6 @@ impl Fit {
         .map_or([0.0; 3], |(g, _)| g)
     }
 
-    /// Squared log distance of albedo `a` under gain `g` to palette colour `p`.
-    fn distance(a: &[f32; 3], g: [f32; 3], p: &[f32; 3]) -> f32 {
-        (0..3)
-            .map(|c| (Self::channel(a[c], g[c]) - p[c]).powi(2))
-            .sum()
-    }
-
     /// Channel value `a` under log gain `g`, in log space.
     fn channel(a: f32, g: f32) -> f32 {
         (a * (-g).exp() + DARK).ln()
@@ -139,8 +133,9 @@ impl Fit {
 
     /// The colour of `colours` nearest to `a` under `g`, and its squared log distance.
     fn nearest_of(colours: &[[f32; 3]], a: &[f32; 3], g: [f32; 3]) -> (usize, f32) {
-        least(0..colours.len(), |&i| Self::distance(a, g, &colours[i]))
-            .unwrap_or((0, f32::INFINITY))
+        let seen: [f32; 3] = std::array::from_fn(|c| Self::channel(a[c], g[c]));
+        let distance = |p: &[f32; 3]| (0..3).map(|c| (seen[c] - p[c]).powi(2)).sum::<f32>();
+        least(0..colours.len(), |&i| distance(&colours[i])).unwrap_or((0, f32::INFINITY))
     }
 
     /// The total cost of gain `g`.
@@ -148,7 +143,7 @@ impl Fit {
         let plate = self.plate.map_or(0.0, |p| {
             Self::nearest_of(&self.plates, &p, g).1.min(self.cap)
         });
-        self.data_cost(&self.albedos, g) + plate + self.prior_cost(g)
+        self.data_cost(self.albedos.iter().copied(), g) + plate + self.prior_cost(g)
     }
 
     /// The prior's cost of log gain `g`.
@@ -158,19 +153,8 @@ impl Fit {
     }
 
     /// The capped distances of `albedos` under gain `g` to their nearest palette colours.
-    pub(super) fn data_cost(&self, albedos: &[[f32; 3]], g: [f32; 3]) -> f32 {
-        albedos
-            .iter()
-            .map(|a| {
-                let seen: [f32; 3] = std::array::from_fn(|c| Self::channel(a[c], g[c]));
-                let nearest = self
-                    .palette
-                    .iter()
-                    .map(|p| (0..3).map(|c| (seen[c] - p[c]).powi(2)).sum::<f32>())
-                    .fold(f32::INFINITY, f32::min);
-                nearest.min(self.cap)
-            })
-            .sum()
+    pub(super) fn data_cost(&self, albedos: impl Iterator<Item = [f32; 3]>, g: [f32; 3]) -> f32 {
+        albedos.map(|a| self.nearest(&a, g).1.min(self.cap)).sum()
     }
 
     /// The alternation from `start` until the colours stop changing.

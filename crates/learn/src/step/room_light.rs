@@ -96,22 +96,19 @@ fn solve(readings: &[TopReading], plate: Option<Vec3>) -> (Fit, [f32; 3]) {
     let mut under = gain;
     for _ in 0..HIGHLIGHT_ROUNDS {
         let scale = Vec3::from_array(under.map(f32::exp));
-        let without = |lamp: &Highlight| -> Vec<[f32; 3]> {
-            readings
-                .iter()
-                .map(|r| {
-                    (r.albedo - scale * lamp.on(&r.geometry))
-                        .max(Vec3::splat(DARK / 10.0))
-                        .to_array()
-                })
-                .collect()
+        let without = |lamp: Highlight| {
+            readings.iter().map(move |r| {
+                (r.albedo - scale * lamp.on(&r.geometry))
+                    .max(Vec3::splat(DARK / 10.0))
+                    .to_array()
+            })
         };
-        let cost = |lamp: &Highlight| best.1.data_cost(&without(lamp), under);
+        let cost = |lamp: &Highlight| best.1.data_cost(without(*lamp), under);
         let Some((coarse, _)) = least(Highlight::searched(), cost) else {
             break;
         };
         let lamp = least(coarse.around().chain([coarse]), cost).map_or(coarse, |(l, _)| l);
-        let lit = Fit::new(without(&lamp)).with_plate(plate);
+        let lit = Fit::new(without(lamp).collect()).with_plate(plate);
         under = lit.best();
         let cost = lit.cost(under) + penalty;
         if cost < best.0 {
