@@ -26,7 +26,7 @@ pub mod networks;
 pub mod patch;
 pub mod ranking;
 pub mod sliding;
-mod statistics;
+pub mod statistics;
 mod tower;
 pub mod training;
 pub mod verify;

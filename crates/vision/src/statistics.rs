@@ -2,7 +2,7 @@
 
 /// The median of `values` (of an even count the upper middle), reordering them; `None` when
 /// empty.
-pub(crate) fn median(values: &mut [f32]) -> Option<f32> {
+pub fn median(values: &mut [f32]) -> Option<f32> {
     if values.is_empty() {
         return None;
     }

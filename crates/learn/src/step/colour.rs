@@ -22,6 +22,7 @@ use lego::catalogue::BRICK_HEIGHT;
 use lego::{Brick, Colour};
 use rgbd::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
 use vision::patch::PlateView;
+use vision::statistics;
 
 use super::context::StepContext;
 use super::highlight::TopGeometry;
@@ -117,9 +118,8 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
     } else {
         median(&mut reference)
     };
-    let middle = irradiances.len() / 2;
-    let (_, irradiance, _) = irradiances.select_nth_unstable_by(middle, f32::total_cmp);
-    Some((median(&mut samples) / gain, *irradiance))
+    let irradiance = statistics::median(&mut irradiances)?;
+    Some((median(&mut samples) / gain, irradiance))
 }
 
 /// Whether pixel `i` of `view`'s grid lies on `brick`'s footprint shrunk by `inset` pixels on

@@ -11,6 +11,7 @@ use glam::DVec3;
 use lego::Brick;
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use vision::patch::PlateView;
+use vision::statistics::median;
 
 /// Pixels where two renders' tops differ by more than this many layers are where the rivals
 /// disagree: a brick's top is a layer over what it covers, the twin's studs 0.17 over its top.
@@ -164,8 +165,7 @@ impl Votes {
         let offset = if offsets.len() < MIN_OFFSET_PIXELS {
             0.0
         } else {
-            let middle = offsets.len() / 2;
-            *offsets.select_nth_unstable_by(middle, f32::total_cmp).1
+            median(&mut offsets).unwrap_or(0.0)
         };
         // Where a top read `offset` layers high appears moved to, in studs: toward the camera
         // along the ground by the rise times the tangent of the ray's angle from the vertical.

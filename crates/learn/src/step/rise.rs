@@ -17,6 +17,7 @@ use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Occupancy, Orientation};
 use rgbd::{Camera, RgbdFrame};
 use vision::patch::PlateView;
+use vision::statistics::median;
 
 /// A cell rose when its height (the median of the tops of the pixels the camera saw in it,
 /// [`PlateView::seen_cells`]) grew by more than this many layers ...
@@ -137,11 +138,7 @@ fn read_high(before: &[Option<[f32; 4]>], plan: &[Option<[f32; 4]>]) -> f32 {
         .filter_map(|(b, p)| Some(b.as_ref()?[3] - p.as_ref()?[3]))
         .filter(|d| d.abs() <= AGREES)
         .collect();
-    if offsets.is_empty() {
-        return 0.0;
-    }
-    let middle = offsets.len() / 2;
-    *offsets.select_nth_unstable_by(middle, f32::total_cmp).1
+    median(&mut offsets).unwrap_or(0.0)
 }
 
 impl Rise {
