@@ -4,19 +4,24 @@
 //! Without depth it cannot tell the layer: it projects the mask onto the top of a first-layer
 //! brick and puts the brick on whatever lies under its footprint.
 //!
-//! It reads through the camera the networks' methods read through, so that the comparison is
-//! of the methods and not of their calibration: every keyframe's camera registered against the
-//! twin's render (the stated calibration refined, a knocked camera followed; the step's camera
-//! track). That registration lays the colour image on the plate through the depth; the step
-//! itself is read from colour alone.
+//! It reads through the camera the networks' methods read through and takes colours as SaLfD
+//! does, so that the comparison is of the methods and not of their calibration or colour
+//! correction: every keyframe's camera registered against the twin's render (the stated
+//! calibration refined, a knocked camera followed; the step's camera track), and the brick it
+//! took given the colour its top shows against the twin's render of it, under the room's light
+//! as its bricks so far show it ([`crate::step`]'s colour stage; its lit colour where the top
+//! cannot be read). Registration and the top's reading lay the colour image on the plate
+//! through the depth; the step itself is read from colour alone.
 
 use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Structure};
-use rgbd::{Camera, RecordingInfo};
+use rgbd::{Camera, RecordingInfo, RgbdFrame};
+use twin::Renderer;
+use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
 
 use crate::change::Change;
 use crate::keyframes::Keyframe;
-use crate::step::{CameraTrack, StepContext, StepExtractor, StepFinding};
+use crate::step::{CameraTrack, RoomLight, StepContext, StepExtractor, StepFinding, top_colour};
 
 /// What the baseline read from a change.
 #[derive(Clone, Debug, PartialEq)]
@@ -115,15 +120,68 @@ pub fn brick_from_change(
     Ok(brick)
 }
 
-/// The baseline as a step extractor, with the camera each keyframe is read through.
+/// The baseline as a step extractor, with the camera each keyframe is read through and what its
+/// bricks' tops are read against.
 #[derive(Default)]
 pub struct BaselineSteps {
     track: Option<CameraTrack>,
+    tops: TwinTops,
+}
+
+/// What a brick's top is read against: the twin, its plate drawn in the colour the recording's
+/// first keyframe shows, and the room's light as the tops read so far show it.
+#[derive(Default)]
+struct TwinTops {
+    surroundings: Surroundings,
+    light: RoomLight,
+    renderer: Renderer,
+}
+
+impl TwinTops {
+    /// `brick` in the colour its top shows in `frame` seen through `camera` against the twin's
+    /// render of `context`'s plan with it; as it is where too little of the top is seen.
+    fn recoloured(
+        &mut self,
+        brick: Brick,
+        (frame, camera): (&RgbdFrame, &Camera),
+        context: &StepContext,
+    ) -> Brick {
+        let origin = vision::patch::patch_over(&brick, context.info.plate);
+        let observed = PlateView::of(frame, camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let mut with_it = context.plan.clone();
+        with_it.bricks.push(brick.clone());
+        let stated = &context.info.camera;
+        let twin = vision::patch::twin_patch(
+            &with_it,
+            stated,
+            &self.surroundings,
+            origin,
+            &mut self.renderer,
+        );
+        let camera_at = stated.pose.translation.as_vec3();
+        let rules = &context.options.rules;
+        let room_light = rules.room_light;
+        match top_colour(
+            (&observed, &twin),
+            &brick,
+            camera_at,
+            &mut self.light,
+            room_light,
+        ) {
+            Some(colour) => Brick { colour, ..brick },
+            None => brick,
+        }
+    }
 }
 
 impl StepExtractor for BaselineSteps {
     fn first_keyframe(&mut self, keyframe: &Keyframe, info: &RecordingInfo, plan: &Structure) {
-        self.track = Some(CameraTrack::start(keyframe, info, plan));
+        let mut track = CameraTrack::start(keyframe, info, plan);
+        self.tops.surroundings = track.surroundings(keyframe);
+        self.tops
+            .light
+            .set_plate(self.tops.surroundings.plate_albedo);
+        self.track = Some(track);
     }
 
     /// The baseline sees colour only: keyframes differ when the colour image changed.
@@ -138,13 +196,21 @@ impl StepExtractor for BaselineSteps {
             Some(track) => track.camera(after),
             None => context.info.camera,
         };
-        let brick = brick_from_change(change, &camera, context.occupancy).and_then(|b| {
-            if context.occupancy.is_supported(&b) || b.z == 1 {
-                Ok(b)
-            } else {
-                Err(format!("{b} would float"))
-            }
-        });
+        let brick = brick_from_change(change, &camera, context.occupancy)
+            .and_then(|b| {
+                if context.occupancy.is_supported(&b) || b.z == 1 {
+                    Ok(b)
+                } else {
+                    Err(format!("{b} would float"))
+                }
+            })
+            .map(|b| {
+                if context.options.rules.colour_from_top {
+                    self.tops.recoloured(b, (&after.rgbd, &camera), context)
+                } else {
+                    b
+                }
+            });
         Some(StepFinding {
             brick,
             candidates: Vec::new(),

@@ -69,12 +69,13 @@ pub struct LearnOptions {
     pub change: ChangeOptions,
     /// Which judge finds the keyframes.
     pub keyframes: KeyframeJudge,
-    /// The rules a step of the networks' methods applies beside the networks.
+    /// The rules a step applies beside what the networks, or the baseline's box, read.
     pub rules: Rules,
 }
 
-/// The rules a step of the networks' methods applies beside the networks, each of which an
-/// ablation switches off to show what it buys ([`Rules::ALL`]: every one, the default).
+/// The rules a step of the networks' methods applies beside the networks (the colour from the
+/// top the baseline's too), each of which an ablation switches off to show what it buys
+/// ([`Rules::ALL`]: every one, the default).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Rules {
     /// Every brick resting where the depth rose is a candidate too (off: the extractor's
@@ -86,8 +87,8 @@ pub struct Rules {
     /// The brick taken duels its rivals in shape on the observed depth (SaLfD; off: the
     /// verifier's choice stands).
     pub duels: bool,
-    /// The brick taken gets the colour its top shows against the twin's render (SaLfD; off:
-    /// the verifier's colour stands).
+    /// The brick taken gets the colour its top shows against the twin's render (SaLfD and the
+    /// baseline; off: the verifier's colour stands, and the baseline's lit colour).
     pub colour_from_top: bool,
     /// That colour is read under the room's light as the bricks read so far show it (off:
     /// under the first keyframe's light).

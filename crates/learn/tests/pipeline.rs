@@ -95,6 +95,79 @@ fn the_baseline_learns_a_flat_plan_through_a_calibration_off_by_half_a_stud() {
     }
 }
 
+/// A flat plan of red and green, dark colours whose lit colour reads near black or dark grey.
+fn dark_colours_plan() -> Structure {
+    let brick = |kind, colour, x, y| Brick::new(kind, colour, x, y, 1, Orientation::AlongY);
+    Structure::new(
+        Plate::STANDARD,
+        vec![
+            brick(BrickKind::B2x4, Colour::Red, 18, 18),
+            brick(BrickKind::B2x2, Colour::Green, 24, 18),
+            brick(BrickKind::B2x4, Colour::Green, 18, 25),
+            brick(BrickKind::B2x2, Colour::Red, 24, 25),
+        ],
+    )
+}
+
+/// The colours the baseline learns from [`dark_colours_plan`] demonstrated with `seed` under the
+/// randomized world's lamps (2,700 to 6,500 K, the white balance 10 % off, 0.7 to 1.4 times
+/// the twin's light), with `rules`.
+fn baselines_colours_under_lamps(seed: u64, rules: Rules) -> Vec<Colour> {
+    let plan = dark_colours_plan();
+    let world = twin::World {
+        light: twin::World::named("randomized").and_then(|w| w.light),
+        ..twin::World::default()
+    };
+    let demo = Demonstration::new(
+        &plan,
+        DemoOptions {
+            seed,
+            world,
+            ..DemoOptions::new(plan.plate)
+        },
+    );
+    let options = LearnOptions {
+        rules,
+        ..LearnOptions::new(Method::Baseline)
+    };
+    let mut learner = Learner::baseline(&info_of(&demo), options).unwrap();
+    for frame in demo.frames() {
+        learner.push(frame.label.index, frame.rgbd).unwrap();
+    }
+    let learned = learner.finish().unwrap();
+    learned
+        .plan()
+        .unwrap()
+        .bricks
+        .iter()
+        .map(|b| b.colour)
+        .collect()
+}
+
+#[test]
+fn the_baseline_reads_dark_colours_under_a_rooms_lamps_as_salfd_does() {
+    // The baseline's bricks take the colour their tops show against the twin, under the room's
+    // light, as SaLfD's do; the lit colour's nearest palette colour takes some for black or
+    // dark grey.
+    let truth: Vec<Colour> = dark_colours_plan()
+        .bricks
+        .iter()
+        .map(|b| b.colour)
+        .collect();
+    let lit = Rules {
+        colour_from_top: false,
+        ..Rules::ALL
+    };
+    let mut mistaken_lit = 0;
+    for seed in 1..=3 {
+        let read = baselines_colours_under_lamps(seed, Rules::ALL);
+        assert_eq!(read, truth, "seed {seed}");
+        let read_lit = baselines_colours_under_lamps(seed, lit);
+        mistaken_lit += read_lit.iter().zip(&truth).filter(|(a, b)| a != b).count();
+    }
+    assert!(mistaken_lit > 0);
+}
+
 #[test]
 fn an_empty_recording_is_refused() {
     let demo = demo(&flat_plan(), 3);

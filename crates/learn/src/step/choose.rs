@@ -4,7 +4,7 @@
 
 use lego::Brick;
 use rgbd::{Camera, RecordingInfo};
-use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
+use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView};
 use vision::ranking::RankingConfig;
 use vision::{HeadOutputs, Networks};
 
@@ -190,14 +190,8 @@ impl StepExtractor for NetworkSteps {
         plan: &lego::Structure,
     ) {
         let mut track = CameraTrack::start(keyframe, info, plan);
-        let camera = track.camera(keyframe);
         if let Some(verifier) = self.verifier.as_mut() {
-            verifier.set_surroundings(Surroundings::seen(
-                &keyframe.rgbd,
-                track.first_twin(),
-                &camera,
-                info.plate,
-            ));
+            verifier.set_surroundings(track.surroundings(keyframe));
         }
         self.track = Some(track);
     }

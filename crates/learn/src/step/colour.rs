@@ -151,6 +151,27 @@ fn median(values: &mut [Vec3]) -> Vec3 {
     }))
 }
 
+/// The palette colour of `brick`'s top as `observed` shows it against `twin` ([`read`]), seen
+/// from `camera_at`: under the room's `light` as the bricks read so far show it, the top then
+/// recorded among them, or with `room_light` off under the first keyframe's light. `None` when
+/// too little of its top is seen.
+pub(crate) fn top_colour(
+    (observed, twin): (&PlateView, &PlateView),
+    brick: &Brick,
+    camera_at: Vec3,
+    light: &mut RoomLight,
+    room_light: bool,
+) -> Option<Colour> {
+    if !room_light {
+        return Some(RoomLight::unfitted_colour(
+            albedo_seen(observed, twin, brick)?.0,
+        ));
+    }
+    let (colour, reading) = read(observed, twin, brick, camera_at, light)?;
+    light.record(reading);
+    Some(colour)
+}
+
 /// The candidate `chosen` in the colour its top shows ([`read`]) and that one's
 /// verification score, when that colour is another: among `candidates` (scored now if it was
 /// not verified), or added to them.
@@ -163,20 +184,14 @@ pub(crate) fn recoloured(
 ) -> Option<Scored> {
     let taken = &candidates[chosen];
     let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
-    let colour = if context.options.rules.room_light {
-        let camera_at = verifier.camera().pose.translation.as_vec3();
-        let (colour, reading) = read(
-            &observed.window,
-            &twin,
-            &taken.brick,
-            camera_at,
-            verifier.light(),
-        )?;
-        verifier.light_mut().record(reading);
-        colour
-    } else {
-        RoomLight::unfitted_colour(albedo_seen(&observed.window, &twin, &taken.brick)?.0)
-    };
+    let camera_at = verifier.camera().pose.translation.as_vec3();
+    let colour = top_colour(
+        (&observed.window, &twin),
+        &taken.brick,
+        camera_at,
+        verifier.light_mut(),
+        context.options.rules.room_light,
+    )?;
     if colour == taken.brick.colour {
         return None;
     }

@@ -31,5 +31,7 @@ mod track;
 mod verify;
 
 pub use choose::NetworkSteps;
+pub(crate) use colour::top_colour;
 pub use context::{StepContext, StepExtractor, StepFinding};
+pub(crate) use room_light::RoomLight;
 pub(crate) use track::CameraTrack;

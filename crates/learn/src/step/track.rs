@@ -56,9 +56,11 @@ impl CameraTrack {
         }
     }
 
-    /// The first keyframe's state as the twin renders it (in the twin's own surroundings).
-    pub(crate) fn first_twin(&self) -> &RgbdFrame {
-        &self.twin
+    /// The surroundings the first keyframe, `keyframe`, shows through its camera: the colour
+    /// of the plate, which the twin then draws its plate in.
+    pub(crate) fn surroundings(&mut self, keyframe: &Keyframe) -> Surroundings {
+        let camera = self.camera(keyframe);
+        Surroundings::seen(&keyframe.rgbd, &self.twin, &camera, self.plate)
     }
 
     /// The camera `keyframe` is read through.

@@ -70,11 +70,6 @@ impl TwinVerifier {
         self.surroundings = surroundings;
     }
 
-    /// The room's light as the bricks read so far show it.
-    pub(crate) fn light(&self) -> &RoomLight {
-        &self.light
-    }
-
     /// The room's light, to record a brick read.
     pub(crate) fn light_mut(&mut self) -> &mut RoomLight {
         &mut self.light

@@ -27,7 +27,7 @@ enum Keyframes {
     Differencing,
 }
 
-/// `--ablate`: a rule of the networks' methods that can be switched off.
+/// `--ablate`: a rule of the methods that can be switched off.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum Rule {
     /// The candidates resting where the depth rose (the step's rise), beside the extractor's.
@@ -36,7 +36,7 @@ enum Rule {
     WindowRegistration,
     /// The brick taken duelling its rivals in shape on the observed depth (SaLfD).
     Duels,
-    /// The brick taken in the colour its top shows against the twin (SaLfD).
+    /// The brick taken in the colour its top shows against the twin (SaLfD and the baseline).
     ColourFromTop,
     /// That colour read under the room's light as the bricks read so far show it.
     RoomLight,
@@ -103,7 +103,7 @@ pub struct Args {
     /// salfd), or frame differencing for every method (the keyframe network's ablation).
     #[arg(long, value_enum, default_value_t = Keyframes::Method)]
     keyframes: Keyframes,
-    /// Rules of the networks' methods to switch off, comma-separated, for an ablation.
+    /// Rules of the methods to switch off, comma-separated, for an ablation.
     #[arg(long, value_enum, value_delimiter = ',')]
     ablate: Vec<Rule>,
     /// Network weights directory instead of the embedded weights.

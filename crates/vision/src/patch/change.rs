@@ -1,6 +1,6 @@
 //! Where the brick went: the patch origin around what changed between two keyframes.
 
-use lego::Plate;
+use lego::{Brick, Plate};
 use rgbd::{Camera, RgbdFrame};
 
 use super::{PATCH_STUDS, PlateView};
@@ -154,16 +154,32 @@ fn centred(group: Vec<usize>, studs: usize, plate: Plate) -> Option<ChangedCells
     let centroid = |axis: &dyn Fn(usize) -> usize| {
         group.iter().map(|&i| axis(i) as f64 + 0.5).sum::<f64>() / group.len() as f64
     };
-    let (cx, cy) = (centroid(&|i| i % studs), centroid(&|i| i / studs));
+    Some(ChangedCells {
+        origin: origin_centred_at([centroid(&|i| i % studs), centroid(&|i| i / studs)], plate),
+        cells: group.len(),
+    })
+}
+
+/// The origin of the patch centred on `brick`'s footprint, kept on the plate.
+pub fn patch_over(brick: &Brick, plate: Plate) -> [u32; 2] {
+    let middle = |start: u32, extent: u32| f64::from(start) + f64::from(extent) / 2.0;
+    origin_centred_at(
+        [
+            middle(brick.x, brick.extent_x()),
+            middle(brick.y, brick.extent_y()),
+        ],
+        plate,
+    )
+}
+
+/// The origin of the patch centred at plate point `[cx, cy]` (studs), kept on the plate.
+fn origin_centred_at([cx, cy]: [f64; 2], plate: Plate) -> [u32; 2] {
     let half = PATCH_STUDS as f64 / 2.0;
     let clamp = |centre: f64, size: u32| {
         let last = f64::from(size.saturating_sub(PATCH_STUDS as u32));
         (centre - half).round().clamp(0.0, last) as u32
     };
-    Some(ChangedCells {
-        origin: [clamp(cx, plate.width), clamp(cy, plate.depth)],
-        cells: group.len(),
-    })
+    [clamp(cx, plate.width), clamp(cy, plate.depth)]
 }
 
 /// The cells of the 8-connected group of `set` cells in a `side` x `side` grid whose cells'

@@ -27,7 +27,7 @@ mod surroundings;
 mod twin_view;
 mod view;
 
-pub use change::{ChangedCells, changed_cells, risen_cells};
+pub use change::{ChangedCells, changed_cells, patch_over, risen_cells};
 pub use register::{Registration, SEARCH_STUDS, register, register_image, shifted_image};
 pub use surroundings::Surroundings;
 pub use twin_view::{render_twin, twin_crop, twin_patch};
