@@ -148,3 +148,65 @@ fn tops_read_their_own_colour_in_every_world() {
         }
     }
 }
+
+/// A part of `heldout` and how to set it back to `randomized`'s ranges (`to`).
+type Factor = (&'static str, fn(&mut World, &World));
+
+/// `heldout`'s parts, each of which [`heldout_tops_one_part_at_a_time`] sets back in turn.
+const HELDOUT_PARTS: [Factor; 8] = [
+    ("camera placement", |w, to| w.camera = to.camera.clone()),
+    ("colour-to-depth registration", |w, to| {
+        w.capture.registration_px = to.capture.registration_px
+    }),
+    ("lights", |w, to| w.light = to.light.clone()),
+    ("gloss and colour variation", |w, to| {
+        w.bricks = to.bricks.clone()
+    }),
+    ("exposure steps", |w, to| {
+        w.capture.exposure_steps = to.capture.exposure_steps;
+        w.capture.exposure_step = to.capture.exposure_step;
+    }),
+    ("JPEG", |w, to| {
+        w.capture.jpeg_probability = to.capture.jpeg_probability;
+        w.capture.jpeg_quality = to.capture.jpeg_quality;
+    }),
+    ("lens distortion", |w, to| {
+        w.capture.distortion_k1 = to.capture.distortion_k1;
+        w.capture.distortion_k2 = to.capture.distortion_k2;
+        w.capture.distortion_p = to.capture.distortion_p;
+    }),
+    ("plate colours", |w, to| w.plate = to.plate.clone()),
+];
+
+/// What makes `heldout`'s tops hard to read: over 60 random plans, `heldout` as it is and with
+/// each of its parts in turn set back to `randomized`'s ranges. The camera's placement (farther
+/// and more tilted: fewer depth points on a top) is the part that costs most. Ignored in the
+/// default run (about ten minutes in release: `cargo test --release -p learn --lib --
+/// --ignored heldout_tops --nocapture`).
+#[test]
+#[ignore]
+fn heldout_tops_one_part_at_a_time() {
+    let (heldout, randomized) = (
+        World::named("heldout").expect("heldout"),
+        World::named("randomized").expect("randomized"),
+    );
+    let tally = |world: &World| {
+        (0..60u64)
+            .into_par_iter()
+            .map(|i| reads(world, 8_600_000 + i, 86_000 + i))
+            .reduce(Tally::default, |a, b| a + b)
+    };
+    let right = |t: Tally| t.right as f64 / t.tops as f64;
+    let as_is = tally(&heldout);
+    println!("heldout: {as_is:?}");
+    let mut gains = Vec::new();
+    for (part, set_back) in HELDOUT_PARTS {
+        let mut world = heldout.clone();
+        set_back(&mut world, &randomized);
+        let t = tally(&world);
+        println!("with randomized's {part}: {t:?}");
+        gains.push((right(t) - right(as_is), part));
+    }
+    let most = gains.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(most.map(|g| g.1), Some("camera placement"), "{gains:?}");
+}
