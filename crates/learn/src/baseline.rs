@@ -17,11 +17,13 @@ use lego::catalogue::{BRICK_HEIGHT, STUD_PITCH};
 use lego::{Brick, BrickKind, Colour, Occupancy, Orientation, Structure};
 use rgbd::{Camera, RecordingInfo, RgbdFrame};
 use twin::Renderer;
-use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
+use vision::patch::Surroundings;
 
 use crate::change::Change;
 use crate::keyframes::Keyframe;
-use crate::step::{CameraTrack, RoomLight, StepContext, StepExtractor, StepFinding, top_colour};
+use crate::step::{
+    CameraTrack, RoomLight, Sight, StepContext, StepExtractor, StepFinding, top_colour,
+};
 
 /// What the baseline read from a change.
 #[derive(Clone, Debug, PartialEq)]
@@ -147,22 +149,26 @@ impl TwinTops {
         context: &StepContext,
     ) -> Brick {
         let origin = vision::patch::patch_over(&brick, context.info.plate);
-        let observed = PlateView::of(frame, camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
         let mut with_it = context.plan.clone();
         with_it.bricks.push(brick.clone());
         let stated = &context.info.camera;
-        let twin = vision::patch::twin_patch(
+        let (rendered, crop) = vision::patch::twin_crop(
             &with_it,
             stated,
             &self.surroundings,
             origin,
             &mut self.renderer,
         );
+        let twin = Sight {
+            frame: &rendered,
+            crop,
+            camera: stated,
+        };
+        let seen = Sight::whole(frame, camera);
         let camera_at = stated.pose.translation.as_vec3();
-        let rules = &context.options.rules;
-        let room_light = rules.room_light;
+        let room_light = context.options.rules.room_light;
         match top_colour(
-            (&observed, &twin),
+            (&seen, &twin),
             &brick,
             camera_at,
             &mut self.light,

@@ -14,6 +14,7 @@ use super::depth_only;
 use super::propose;
 use super::rise::{ROSE, Rise, saw_past};
 use super::rivals;
+use super::top_pixels::Sight;
 use super::track::{CameraTrack, carried};
 use super::verify::{Observed, Scored, TwinVerifier, in_order};
 use crate::keyframes::Keyframe;
@@ -300,7 +301,16 @@ fn verified(
         .options
         .rules
         .colour_from_top
-        .then(|| colour::recoloured(verifier, &mut candidates, chosen.0, context, observed))
+        .then(|| {
+            let seen = Sight::whole(&after.rgbd, &seen.observing[1]);
+            colour::recoloured(
+                verifier,
+                &mut candidates,
+                chosen.0,
+                context,
+                (observed, &seen),
+            )
+        })
         .flatten();
     if let Some(recoloured) = recoloured {
         (chosen, unsure) = (recoloured, unsure_of(recoloured));

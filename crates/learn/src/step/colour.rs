@@ -7,12 +7,12 @@
 //! twin's nominal (white) light the render of the brick gives that irradiance pixel by pixel,
 //! shadows included. The room differs from the twin by the light's intensity, ambient and tint
 //! and by the camera's exposure and white balance: a gain per channel, the median ratio of
-//! observed to rendered colour over the window's plate pixels where the plan so far and the
-//! observation agree, takes them out (the plate, not the bricks' tops, which may carry a
+//! observed to rendered colour over the plate's pixels around the brick where the plan so far
+//! and the observation agree, takes them out (the plate, not the bricks' tops, which may carry a
 //! highlight the twin does not draw). The twin draws the plate in the colour the recording's
 //! first keyframe shows ([`vision::patch::Surroundings`]), so the gain is how far the light and
 //! the camera moved since then. Each pixel of the brick's top then estimates its albedo under
-//! the first keyframe's light; the per-channel median over them is the brick's. Over that
+//! the first keyframe's light (pixels of the image, not of a plate view: [`super::top_pixels`]); the per-channel median over them is the brick's. Over that
 //! albedo, the room's light and the lamp's highlight as the plate and the bricks read so far
 //! show them ([`super::room_light`]) leave the palette colour nearest in log space (ratios, as
 //! light scales colours). The brick a step takes gets that colour ([`recoloured`]).
@@ -20,13 +20,13 @@
 use glam::Vec3;
 use lego::catalogue::BRICK_HEIGHT;
 use lego::{Brick, Colour};
-use rgbd::colour::{LUMA, srgb_to_linear_rgb, srgb_unit_to_linear};
-use vision::patch::PlateView;
+use rgbd::colour::{LUMA, srgb_to_linear_rgb};
 use vision::statistics;
 
 use super::context::StepContext;
 use super::highlight::TopGeometry;
 use super::room_light::{RoomLight, TopReading};
+use super::top_pixels::{self, Place, Sight};
 use super::verify::{Observed, Scored, TwinVerifier, scored};
 use crate::learned::CandidateRecord;
 
@@ -49,12 +49,12 @@ const TWIN_TOP: [f32; 2] = [-0.25, 0.5];
 const OBSERVED_TOP: [f32; 2] = [-0.6, 0.8];
 
 /// The palette colour of `brick`'s top as `observed` shows it, judged against `twin`, the
-/// twin's view of the same window with `brick` placed (in whatever colour), seen from
+/// twin's render of the same window with `brick` placed (in whatever colour), seen from
 /// `camera_at` (plate frame, metres), under the room's `light` as the bricks read so far show
 /// it; and the top as read. `None` when too little of its top is seen.
 pub fn read(
-    observed: &PlateView,
-    twin: &PlateView,
+    observed: &Sight,
+    twin: &Sight,
     brick: &Brick,
     camera_at: Vec3,
     light: &RoomLight,
@@ -75,39 +75,36 @@ pub fn read(
 /// The linear albedo `observed` shows over `brick`'s top (median per channel), the gain since
 /// the first keyframe taken out, and the light falling there in the twin's render (median);
 /// `None` with fewer than [`MIN_TOP_PIXELS`] top pixels.
-fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<(Vec3, f32)> {
-    let n = observed.studs * observed.pixels_per_stud;
-    let linear = |view: &PlateView, i: usize| {
-        Vec3::from_array([0, 1, 2].map(|c| srgb_unit_to_linear(view.colour[c * n * n + i])))
-    };
-    let inside = on_footprint(observed, brick, 1);
-    let near = on_footprint(observed, brick, -1);
+fn albedo_seen(observed: &Sight, twin: &Sight, brick: &Brick) -> Option<(Vec3, f32)> {
     let top = brick.z as f32;
     let within = |h: f32, [below, above]: [f32; 2]| h > top + below && h < top + above;
     let mut reference = Vec::new();
     let mut samples = Vec::new();
     let mut irradiances = Vec::new();
     let brick_luma = srgb_to_linear_rgb(brick.colour.rgb()).dot(LUMA);
-    for i in 0..n * n {
-        let (Some(seen), Some(rendered)) = (observed.top[i], twin.top[i]) else {
-            continue;
-        };
-        let (o, t) = (linear(observed, i), linear(twin, i));
-        if inside(i) {
-            if within(rendered, TWIN_TOP) && within(seen, OBSERVED_TOP) {
-                // Irradiance under the twin's white light: the render's light over the albedo's.
-                let irradiance = t.dot(LUMA) / brick_luma.max(1e-4);
-                if irradiance > 0.05 {
-                    samples.push(o / irradiance);
-                    irradiances.push(irradiance);
+    for (place, pair) in top_pixels::paired(observed, twin, brick) {
+        let (o, t) = (pair.seen, pair.rendered);
+        match place {
+            Place::OnTop => {
+                if within(pair.rendered_height, TWIN_TOP) && within(pair.seen_height, OBSERVED_TOP)
+                {
+                    // Irradiance under the twin's white light: the render's light over the
+                    // albedo's.
+                    let irradiance = t.dot(LUMA) / brick_luma.max(1e-4);
+                    if irradiance > 0.05 {
+                        samples.push(o / irradiance);
+                        irradiances.push(irradiance);
+                    }
                 }
             }
-        } else if !near(i)
-            && rendered < PLATE_LEVEL
-            && (seen - rendered).abs() < SAME_HEIGHT
-            && t.min_element() > 0.005
-        {
-            reference.push(o / t);
+            Place::Around => {
+                if pair.rendered_height < PLATE_LEVEL
+                    && (pair.seen_height - pair.rendered_height).abs() < SAME_HEIGHT
+                    && t.min_element() > 0.005
+                {
+                    reference.push(o / t);
+                }
+            }
         }
     }
     if samples.len() < MIN_TOP_PIXELS {
@@ -120,26 +117,6 @@ fn albedo_seen(observed: &PlateView, twin: &PlateView, brick: &Brick) -> Option<
     };
     let irradiance = statistics::median(&mut irradiances)?;
     Some((median(&mut samples) / gain, irradiance))
-}
-
-/// Whether pixel `i` of `view`'s grid lies on `brick`'s footprint shrunk by `inset` pixels on
-/// every side (grown where negative): edge pixels mix the top with what lies beside it, and
-/// the gain is taken away from the brick, whose rendered colour may be the wrong one.
-fn on_footprint(view: &PlateView, brick: &Brick, inset: i64) -> impl Fn(usize) -> bool {
-    let (n, p) = (
-        (view.studs * view.pixels_per_stud) as i64,
-        view.pixels_per_stud as i64,
-    );
-    let span = |start: u32, extent: u32, origin: u32| {
-        let lo = (i64::from(start) - i64::from(origin)) * p;
-        (lo + inset, lo + i64::from(extent) * p - inset)
-    };
-    let (x0, x1) = span(brick.x, brick.extent_x(), view.origin[0]);
-    let (y0, y1) = span(brick.y, brick.extent_y(), view.origin[1]);
-    move |i| {
-        let (x, y) = (i as i64 % n, i as i64 / n);
-        (x0..x1).contains(&x) && (y0..y1).contains(&y)
-    }
 }
 
 /// The per-channel median of `values`.
@@ -156,7 +133,7 @@ fn median(values: &mut [Vec3]) -> Vec3 {
 /// recorded among them, or with `room_light` off under the first keyframe's light. `None` when
 /// too little of its top is seen.
 pub(crate) fn top_colour(
-    (observed, twin): (&PlateView, &PlateView),
+    (observed, twin): (&Sight, &Sight),
     brick: &Brick,
     camera_at: Vec3,
     light: &mut RoomLight,
@@ -180,13 +157,19 @@ pub(crate) fn recoloured(
     candidates: &mut Vec<CandidateRecord>,
     chosen: usize,
     context: &StepContext,
-    observed: &Observed,
+    (observed, seen): (&Observed, &Sight),
 ) -> Option<Scored> {
     let taken = &candidates[chosen];
-    let twin = verifier.patch(context.plan, &taken.brick, observed.origin());
-    let camera_at = verifier.camera().pose.translation.as_vec3();
+    let (frame, crop) = verifier.crop(context.plan, &taken.brick, observed.origin());
+    let twin_camera = *verifier.camera();
+    let twin = Sight {
+        frame: &frame,
+        crop,
+        camera: &twin_camera,
+    };
+    let camera_at = twin_camera.pose.translation.as_vec3();
     let colour = top_colour(
-        (&observed.window, &twin),
+        (seen, &twin),
         &taken.brick,
         camera_at,
         verifier.light_mut(),
@@ -210,8 +193,7 @@ mod tests {
     use lego::{BrickKind, Orientation, Plate, Structure};
     use twin::world::{PlateLook, Rgb};
     use twin::{DemoOptions, Demonstration, Renderer, World};
-    use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD};
-    use vision::patch::{Surroundings, render_twin, twin_patch};
+    use vision::patch::{Surroundings, render_twin, twin_crop};
 
     /// Four bricks on the plate, each in a colour the verifier confuses with the one beside it
     /// in the palette.
@@ -300,13 +282,19 @@ mod tests {
             let surroundings = Surroundings::seen(&first, &twin_empty, &observing, plan.plate);
             let last = demo.frame(demo.len() - 1).rgbd;
             let origin = [16, 16];
-            let observed = PlateView::of(&last, &observing, origin, PATCH_STUDS, PIXELS_PER_STUD);
+            let observed = Sight::whole(&last, &observing);
             let mut light = RoomLight::default();
             light.set_plate(surroundings.plate_albedo);
             for (i, truth) in plan.bricks.iter().enumerate() {
                 let mut wrong = plan.clone();
                 wrong.bricks[i].colour = confused(truth.colour);
-                let twin = twin_patch(&wrong, &calibration, &surroundings, origin, &mut renderer);
+                let (rendered, crop) =
+                    twin_crop(&wrong, &calibration, &surroundings, origin, &mut renderer);
+                let twin = Sight {
+                    frame: &rendered,
+                    crop,
+                    camera: &calibration,
+                };
                 let camera_at = calibration.pose.translation.as_vec3();
                 let found = read(&observed, &twin, &wrong.bricks[i], camera_at, &light);
                 if let Some((_, reading)) = found {
@@ -327,36 +315,35 @@ mod tests {
         let plan = plan();
         let mut renderer = Renderer::new();
         let camera = *Demonstration::new(&plan, DemoOptions::new(plan.plate)).calibration();
-        let origin = [16, 16];
-        let twin = twin_patch(
+        let (rendered, crop) = twin_crop(
             &plan,
             &camera,
             &Surroundings::default(),
-            origin,
+            [16, 16],
             &mut renderer,
         );
-        let mut unseen = twin.clone();
-        unseen.top.iter_mut().for_each(|t| *t = None);
-        assert_eq!(
+        let twin = Sight {
+            frame: &rendered,
+            crop,
+            camera: &camera,
+        };
+        let mut no_depth = rendered.clone();
+        no_depth.depth.iter_mut().for_each(|d| *d = 0);
+        let unseen = Sight {
+            frame: &no_depth,
+            ..twin
+        };
+        let read_of = |observed: &Sight| {
             read(
-                &unseen,
+                observed,
                 &twin,
                 &plan.bricks[1],
                 Vec3::Z,
-                &RoomLight::default()
-            ),
-            None
-        );
-        assert_eq!(
-            read(
-                &twin,
-                &twin,
-                &plan.bricks[1],
-                Vec3::Z,
-                &RoomLight::default()
+                &RoomLight::default(),
             )
-            .map(|r| r.0),
-            Some(Colour::Yellow)
-        );
+            .map(|r| r.0)
+        };
+        assert_eq!(read_of(&unseen), None);
+        assert_eq!(read_of(&twin), Some(Colour::Yellow));
     }
 }

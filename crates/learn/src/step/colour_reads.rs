@@ -8,12 +8,11 @@ use lego::generate::{GenerateOptions, random_plan_between};
 use rayon::prelude::*;
 use twin::demo::Phase;
 use twin::{DemoOptions, Demonstration, Renderer, World};
-use vision::patch::{
-    PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings, render_twin, twin_patch,
-};
+use vision::patch::{PATCH_STUDS, Surroundings, render_twin, twin_crop};
 
 use super::colour::read;
 use super::room_light::RoomLight;
+use super::top_pixels::Sight;
 
 /// Tops counted.
 #[derive(Debug, Default, Clone, Copy, PartialEq)]
@@ -87,10 +86,15 @@ fn reads(world: &World, plan_seed: u64, demo_seed: u64) -> Tally {
             window(brick.y, brick.extent_y()),
         ];
         let frame = demo.frame(still).rgbd;
-        let observed = PlateView::of(&frame, &camera, origin, PATCH_STUDS, PIXELS_PER_STUD);
+        let observed = Sight::whole(&frame, &camera);
         let mut so_far = Structure::new(plan.plate, plan.bricks[..=k].to_vec());
         so_far.bricks[k].colour = wrong(brick.colour);
-        let twin = twin_patch(&so_far, &camera, &surroundings, origin, &mut renderer);
+        let (rendered, crop) = twin_crop(&so_far, &camera, &surroundings, origin, &mut renderer);
+        let twin = Sight {
+            frame: &rendered,
+            crop,
+            camera: &camera,
+        };
         let camera_at = camera.pose.translation.as_vec3();
         if let Some((colour, top)) = read(&observed, &twin, &so_far.bricks[k], camera_at, &light) {
             light.record(top);

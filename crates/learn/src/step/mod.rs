@@ -27,6 +27,7 @@ mod propose;
 mod rise;
 mod rivals;
 mod room_light;
+mod top_pixels;
 mod track;
 mod verify;
 
@@ -34,4 +35,5 @@ pub use choose::NetworkSteps;
 pub(crate) use colour::top_colour;
 pub use context::{StepContext, StepExtractor, StepFinding};
 pub(crate) use room_light::RoomLight;
+pub(crate) use top_pixels::Sight;
 pub(crate) use track::CameraTrack;

@@ -10,7 +10,7 @@ use lego::catalogue::STUD_PITCH;
 use lego::{Brick, Structure};
 use rgbd::{Camera, RecordingInfo, RgbdFrame};
 use twin::Renderer;
-use vision::patch::{PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
+use vision::patch::{Crop, PATCH_STUDS, PIXELS_PER_STUD, PlateView, Surroundings};
 use vision::{Comparison, Verifier};
 
 use super::context::StepContext;
@@ -130,6 +130,20 @@ impl TwinVerifier {
         let mut structure = plan.clone();
         structure.bricks.push(brick.clone());
         self.plan_patch(&structure, origin)
+    }
+
+    /// The twin's render of `plan` with `brick` added, of the part of the image that sees the
+    /// window at `origin`, and where that part lies.
+    pub fn crop(&mut self, plan: &Structure, brick: &Brick, origin: [u32; 2]) -> (RgbdFrame, Crop) {
+        let mut structure = plan.clone();
+        structure.bricks.push(brick.clone());
+        vision::patch::twin_crop(
+            &structure,
+            &self.camera,
+            &self.surroundings,
+            origin,
+            &mut self.renderer,
+        )
     }
 
     /// The twin's view of the window at `origin` of `plan`.
