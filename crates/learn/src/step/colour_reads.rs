@@ -184,7 +184,7 @@ const HELDOUT_PARTS: [Factor; 8] = [
 
 /// What makes `heldout`'s tops hard to read: over 60 random plans, `heldout` as it is and with
 /// each of its parts in turn set back to `randomized`'s ranges. The camera's placement (farther
-/// and more tilted: fewer depth points on a top) is the part that costs most. Ignored in the
+/// and more tilted: a top is a few pixels) is the part that costs most. Ignored in the
 /// default run (about ten minutes in release: `cargo test --release -p learn --lib --
 /// --ignored heldout_tops --nocapture`).
 #[test]
