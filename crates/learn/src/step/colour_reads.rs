@@ -1,7 +1,8 @@
 //! How often a top reads its own colour, per world: the colour stage alone, each brick read
-//! through the camera that recorded it, in a still frame after it was placed, against the
-//! twin's view of the plan so far with the brick in a wrong colour, the room's light read from
-//! the plate and the bricks before it as the pipeline does.
+//! through the camera that recorded it (or through the calibration registered on the frame, as
+//! the pipeline reads), in a still frame after it was placed, against the twin's view of the
+//! plan so far with the brick in a wrong colour, the room's light read from the plate and the
+//! bricks before it as the pipeline does.
 
 use lego::Structure;
 use lego::generate::{GenerateOptions, random_plan_between};
@@ -36,9 +37,21 @@ impl std::ops::Add for Tally {
     }
 }
 
+/// The camera the tops are read through.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Through {
+    /// The one that recorded each frame, the twin rendering through it too: the colour stage
+    /// alone.
+    Truth,
+    /// The recording's stated calibration registered on each frame against the twin's render
+    /// of the empty plate through it, the twin rendering through the stated calibration: as
+    /// the pipeline reads a step.
+    Registration,
+}
+
 /// The tops of random plan `plan_seed` (8 to 20 bricks) demonstrated in `world` with
-/// `demo_seed`, read in turn.
-fn reads(world: &World, plan_seed: u64, demo_seed: u64) -> Tally {
+/// `demo_seed`, read in turn `through` a camera.
+fn reads(world: &World, plan_seed: u64, demo_seed: u64, through: Through) -> Tally {
     let options = GenerateOptions {
         max_layers: 7,
         ..GenerateOptions::default()
@@ -54,15 +67,25 @@ fn reads(world: &World, plan_seed: u64, demo_seed: u64) -> Tally {
     );
     let mut renderer = Renderer::new();
     let empty = Structure::new(plan.plate, Vec::new());
-    let first_camera = *demo.camera_at(0);
+    let twin_camera = |i: usize| match through {
+        Through::Truth => *demo.camera_at(i),
+        Through::Registration => *demo.calibration(),
+    };
     let twin_empty = render_twin(
         &empty,
-        &first_camera,
+        &twin_camera(0),
         &Surroundings::default(),
         &mut renderer,
     );
+    let observing = |i: usize, frame: &rgbd::RgbdFrame| match through {
+        Through::Truth => *demo.camera_at(i),
+        Through::Registration => {
+            let stated = demo.calibration();
+            vision::patch::register(frame, &twin_empty, stated, plan.plate, None).corrected(stated)
+        }
+    };
     let first = demo.frame(0).rgbd;
-    let surroundings = Surroundings::seen(&first, &twin_empty, &first_camera, plan.plate);
+    let surroundings = Surroundings::seen(&first, &twin_empty, &observing(0, &first), plan.plate);
     let mut light = RoomLight::default();
     light.set_plate(surroundings.plate_albedo);
     let mut tally = Tally::default();
@@ -74,7 +97,6 @@ fn reads(world: &World, plan_seed: u64, demo_seed: u64) -> Tally {
         }) else {
             continue;
         };
-        let camera = *demo.camera_at(still);
         let window = |start: u32, extent: u32| {
             let side = PATCH_STUDS as u32;
             (start + extent / 2)
@@ -86,16 +108,18 @@ fn reads(world: &World, plan_seed: u64, demo_seed: u64) -> Tally {
             window(brick.y, brick.extent_y()),
         ];
         let frame = demo.frame(still).rgbd;
+        let camera = observing(still, &frame);
         let observed = Sight::whole(&frame, &camera);
         let mut so_far = Structure::new(plan.plate, plan.bricks[..=k].to_vec());
         so_far.bricks[k].colour = wrong(brick.colour);
-        let (rendered, crop) = twin_crop(&so_far, &camera, &surroundings, origin, &mut renderer);
+        let rendering = twin_camera(still);
+        let (rendered, crop) = twin_crop(&so_far, &rendering, &surroundings, origin, &mut renderer);
         let twin = Sight {
             frame: &rendered,
             crop,
-            camera: &camera,
+            camera: &rendering,
         };
-        let camera_at = camera.pose.translation.as_vec3();
+        let camera_at = rendering.pose.translation.as_vec3();
         if let Some((colour, top)) = read(&observed, &twin, &so_far.bricks[k], camera_at, &light) {
             light.record(top);
             tally.read += 1;
@@ -121,7 +145,7 @@ fn measured(world: &str, seeds: (u64, u64)) -> Tally {
     let world = World::named(world).expect("a named world");
     (0..200u64)
         .into_par_iter()
-        .map(|i| reads(&world, seeds.0 + i, seeds.1 + i))
+        .map(|i| reads(&world, seeds.0 + i, seeds.1 + i, Through::Truth))
         .reduce(Tally::default, |a, b| a + b)
 }
 
@@ -194,12 +218,7 @@ fn heldout_tops_one_part_at_a_time() {
         World::named("heldout").expect("heldout"),
         World::named("randomized").expect("randomized"),
     );
-    let tally = |world: &World| {
-        (0..60u64)
-            .into_par_iter()
-            .map(|i| reads(world, 8_600_000 + i, 86_000 + i))
-            .reduce(Tally::default, |a, b| a + b)
-    };
+    let tally = |world: &World| sixty_plans(world, Through::Truth);
     let right = |t: Tally| t.right as f64 / t.tops as f64;
     let as_is = tally(&heldout);
     println!("heldout: {as_is:?}");
@@ -213,4 +232,38 @@ fn heldout_tops_one_part_at_a_time() {
     }
     let most = gains.iter().max_by(|a, b| a.0.total_cmp(&b.0));
     assert_eq!(most.map(|g| g.1), Some("camera placement"), "{gains:?}");
+}
+
+/// The tops of 60 random plans (8,600,000 on) demonstrated in `world`, read `through` a camera.
+fn sixty_plans(world: &World, through: Through) -> Tally {
+    (0..60u64)
+        .into_par_iter()
+        .map(|i| reads(world, 8_600_000 + i, 86_000 + i, through))
+        .reduce(Tally::default, |a, b| a + b)
+}
+
+/// Colour sitting 2–3 px off depth (`heldout`'s registration) costs the tops read through the
+/// camera that recorded them a sixth of their right reads, but through the calibration
+/// registered on each frame, as the pipeline reads, little: the registration aligns the colour
+/// image's edges with the twin's, which takes most of the offset out. Over 60 random plans in
+/// `heldout`, with and without the offset: under a tenth of the tops. Ignored in the default run
+/// (`cargo test --release -p learn --lib -- --ignored through_the_registration --nocapture`).
+#[test]
+#[ignore]
+fn heldout_tops_through_the_registration_lose_little_to_colour_off_depth() {
+    let heldout = World::named("heldout").expect("heldout");
+    let mut aligned = heldout.clone();
+    aligned.capture.registration_px = World::named("randomized")
+        .expect("randomized")
+        .capture
+        .registration_px;
+    let (off, on) = (
+        sixty_plans(&heldout, Through::Registration),
+        sixty_plans(&aligned, Through::Registration),
+    );
+    println!("heldout through the registration: {off:?}; colour on depth: {on:?}");
+    assert!(
+        on.right.saturating_sub(off.right) * 10 < off.tops,
+        "{off:?} {on:?}"
+    );
 }
