@@ -12,10 +12,11 @@
 //! highlight the twin does not draw). The twin draws the plate in the colour the recording's
 //! first keyframe shows ([`vision::patch::Surroundings`]), so the gain is how far the light and
 //! the camera moved since then. Each pixel of the brick's top then estimates its albedo under
-//! the first keyframe's light (pixels of the image, not of a plate view: [`super::top_pixels`]); the per-channel median over them is the brick's. Over that
-//! albedo, the room's light and the lamp's highlight as the plate and the bricks read so far
-//! show them ([`super::room_light`]) leave the palette colour nearest in log space (ratios, as
-//! light scales colours). The brick a step takes gets that colour ([`recoloured`]).
+//! the first keyframe's light (pixels of the image, not of a plate view:
+//! [`super::top_pixels`]); the per-channel median over them is the brick's. Over that albedo,
+//! the room's light and the lamp's highlight as the plate and the bricks read so far show them
+//! ([`super::room_light`]) leave the palette colour nearest in log space (ratios, as light
+//! scales colours). The brick a step takes gets that colour ([`recoloured`]).
 
 use glam::Vec3;
 use lego::catalogue::BRICK_HEIGHT;
