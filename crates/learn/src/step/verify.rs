@@ -30,8 +30,8 @@ use crate::thumbnail::Thumbnail;
 pub struct Observed {
     /// Through the plate-wide registration.
     pub plate: PlateView,
-    /// Through the registration refined on the window: the one the depth and the top's colour
-    /// are read through.
+    /// Through the registration refined on the window: the one the depth is read through (the
+    /// top's colour is read from the image, through the same camera: [`super::top_pixels`]).
     pub window: PlateView,
 }
 
